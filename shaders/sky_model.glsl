@@ -1,0 +1,440 @@
+// The AOAS sky model, written once.
+//
+// This file is GLSL (4.50 core) in a subset that also compiles as C++ with GLM: the host
+// defines Real / Real2 / Real3, IN(T) / OUT(T) and (in C++) pulls GLM's functions into
+// scope, then includes this file (see sky_core/src/model_float.cpp and model_double.cpp,
+// and export/'s shader assembly). The same code therefore runs in the GPU renderer, the
+// CPU evaluator (float, like the GPU) and the reference (double precision). It needs
+// sky_types.glsl before it.
+//
+// Rules of the subset: literals that meet a vector or a GLM function are written Real(x);
+// no recursion, no pointers, no arrays, structs returned by value; `bool` is fine.
+//
+// Notation follows Bruneton 2017: a ray starts at altitude h above a planet of radius R,
+// with mu = cos(view zenith angle), mu_s = cos(sun zenith angle), nu = cos(view-sun angle).
+// Every length is in km. Radiance is linear, in the units of the sun illuminance E.
+
+#ifndef AOAS_SKY_MODEL_GLSL
+#define AOAS_SKY_MODEL_GLSL
+
+// ---------------------------------------------------------------------------------------
+// Small numerics
+
+Real safeSqrt(Real a) { return sqrt(max(a, Real(0))); }
+Real clampCosine(Real mu) { return clamp(mu, Real(-1), Real(1)); }
+
+// r^2 - R^2 for a point at altitude h, without forming r^2 (REFERENCE.md §6).
+Real radiusSquaredExcess(Real R, Real h) { return h * (Real(2) * R + h); }
+
+// Altitude at distance t along a ray from altitude h with zenith cosine mu. Written as
+// (t^2 + 2 r mu t + h(2R+h)) / (r(t) + R) so it never subtracts two planet-sized numbers.
+Real altitudeAlongRay(Real R, Real h, Real mu, Real t) {
+  Real r = R + h;
+  Real excess = t * t + Real(2) * r * mu * t + radiusSquaredExcess(R, h);
+  Real rt = sqrt(max(r * r + Real(2) * r * mu * t + t * t, R * R));
+  return max(excess / (rt + R), Real(0));
+}
+
+// Zenith cosine of the same ray (or of any fixed direction whose cosine at the start is
+// mu0 and whose dot with the ray is nu0) at distance t: (r mu0 + t nu0) / r(t).
+Real cosineAlongRay(Real R, Real h, Real mu, Real mu0, Real nu0, Real t) {
+  Real r = R + h;
+  Real rt = sqrt(max(r * r + Real(2) * r * mu * t + t * t, R * R));
+  return clampCosine((r * mu0 + t * nu0) / rt);
+}
+
+// Nearest positive root of t^2 + 2 b t + c = 0 (b = r mu, c = r^2 - S^2), or -1 if the
+// ray misses. Stable form q = -(b + sign(b) sqrt(D)) of Ray Tracing Gems ch. 7; the far
+// root is returned when the start is inside the sphere (c < 0).
+Real sphereExitDistance(Real b, Real c) {
+  Real disc = b * b - c;
+  if (disc < Real(0)) return Real(-1);
+  Real s = sqrt(disc);
+  Real q = (b >= Real(0)) ? -(b + s) : (s - b);
+  if (c <= Real(0)) {
+    // Inside (or on) the sphere: one root >= 0.
+    if (b >= Real(0)) return (q != Real(0)) ? c / q : Real(0);
+    return q;
+  }
+  return Real(-1);
+}
+
+// Nearest intersection with a sphere we are outside of (c > 0), or -1.
+Real sphereEntryDistance(Real b, Real c) {
+  if (c <= Real(0) || b >= Real(0)) return Real(-1);
+  Real disc = b * b - c;
+  if (disc < Real(0)) return Real(-1);
+  Real q = sqrt(disc) - b;  // > 0
+  return c / q;
+}
+
+// Does a ray from altitude h with zenith cosine mu hit the planet?
+bool rayHitsGround(Real R, Real h, Real mu) {
+  if (mu >= Real(0)) return false;
+  Real b = (R + h) * mu;
+  return b * b - radiusSquaredExcess(R, h) >= Real(0);
+}
+
+// Cosine of the horizon (dip) direction from altitude h: -sqrt(1 - (R/r)^2).
+Real horizonCosine(Real R, Real h) {
+  Real r = R + h;
+  return -sqrt(max(radiusSquaredExcess(R, h), Real(0))) / r;
+}
+
+RaySegment atmosphereSegment(Real R, Real Htop, Real h, Real mu) {
+  RaySegment seg;
+  seg.tStart = Real(0);
+  seg.tEnd = Real(0);
+  seg.hitsGround = false;
+  seg.valid = true;
+  Real r = R + h;
+  Real b = r * mu;
+  // c = r^2 - (R + Htop)^2 = (h - Htop)(2R + h + Htop)
+  Real cTop = (h - Htop) * (Real(2) * R + h + Htop);
+  if (cTop > Real(0)) {
+    Real entry = sphereEntryDistance(b, cTop);
+    if (entry < Real(0)) {
+      seg.valid = false;
+      return seg;
+    }
+    seg.tStart = entry;
+    Real disc = max(b * b - cTop, Real(0));
+    seg.tEnd = sqrt(disc) - b;  // far root of the top sphere
+  } else {
+    seg.tEnd = max(sphereExitDistance(b, cTop), Real(0));
+  }
+  if (mu < Real(0)) {
+    Real cGround = radiusSquaredExcess(R, h);
+    Real disc = b * b - cGround;
+    if (disc >= Real(0)) {
+      Real q = sqrt(disc) - b;
+      Real tGround = (q > Real(0)) ? cGround / q : Real(0);
+      if (tGround <= seg.tEnd) {
+        seg.tEnd = max(tGround, seg.tStart);
+        seg.hitsGround = true;
+      }
+    }
+  }
+  return seg;
+}
+
+// Distance from altitude h along zenith cosine mu to the top of the atmosphere (inside).
+Real distanceToTop(Real R, Real Htop, Real h, Real mu) {
+  Real cTop = (min(h, Htop) - Htop) * (Real(2) * R + min(h, Htop) + Htop);
+  return max(sphereExitDistance((R + min(h, Htop)) * mu, cTop), Real(0));
+}
+
+// ---------------------------------------------------------------------------------------
+// Phase functions (REFERENCE.md §2)
+
+Real rayleighPhase(Real nu) {
+  return Real(3) * (Real(1) + nu * nu) / (Real(16) * kPi);
+}
+
+Real clampAnisotropy(Real g) { return clamp(g, Real(-0.999), Real(0.999)); }
+
+// Cornette-Shanks. 1 + g^2 - 2 g nu is formed as (1-g)^2 + 2g(1-nu), which keeps its
+// relative precision near the forward peak when |g| -> 1.
+Real cornetteShanksPhase(Real g, Real nu) {
+  g = clampAnisotropy(g);
+  Real g2 = g * g;
+  Real denom = (Real(1) - g) * (Real(1) - g) + Real(2) * g * (Real(1) - nu);
+  denom = max(denom, Real(1e-12));
+  return Real(3) * (Real(1) - g2) * (Real(1) + nu * nu) /
+         (Real(8) * kPi * (Real(2) + g2) * denom * sqrt(denom));
+}
+
+// Henyey-Greenstein, with the same stable denominator (used by the cloud layer).
+Real henyeyGreensteinPhase(Real g, Real nu) {
+  g = clampAnisotropy(g);
+  Real denom = (Real(1) - g) * (Real(1) - g) + Real(2) * g * (Real(1) - nu);
+  denom = max(denom, Real(1e-12));
+  return (Real(1) - g * g) / (Real(4) * kPi * denom * sqrt(denom));
+}
+
+// ---------------------------------------------------------------------------------------
+// Densities (integrated tier, reference)
+
+Real rayleighDensity(IN(SkyParams) p, Real h) { return exp(-h / p.rayleighScaleHeight); }
+Real mieDensity(IN(SkyParams) p, Real h) { return exp(-h / p.mieScaleHeight); }
+Real ozoneDensity(IN(SkyParams) p, Real h) {
+  if (p.ozoneHalfWidth <= Real(0)) return Real(0);
+  return max(Real(0), Real(1) - abs(h - p.ozoneCenter) / p.ozoneHalfWidth);
+}
+
+// Extinction coefficient (1/km) at altitude h.
+Real3 extinctionAt(IN(SkyParams) p, Real h) {
+  return p.rayleighScattering * rayleighDensity(p, h) + p.mieExtinction * mieDensity(p, h) +
+         p.ozoneAbsorption * ozoneDensity(p, h);
+}
+
+// ---------------------------------------------------------------------------------------
+// Sun disk (seen through the atmosphere's transmittance along the view ray)
+
+Real3 sunDisk(IN(SkyParams) p, IN(Real3) viewDir, IN(Real3) transmittance) {
+  Real alpha = p.sunAngularRadius;
+  if (alpha <= Real(0)) return Real3(0);
+  // The angle from the chord |d - s| = 2 sin(theta/2): acos(nu) is too coarse in float
+  // for a half-degree disk.
+  Real chord = length(viewDir - p.sunDirection);
+  Real theta = Real(2) * asin(min(chord * Real(0.5), Real(1)));
+  Real edge = Real(0.05) * alpha;  // soft edge, 5% of the radius, against aliasing
+  Real coverage = Real(1) - smoothstep(alpha - edge, alpha + edge, theta);
+  if (coverage <= Real(0)) return Real3(0);
+  Real x = min(theta / alpha, Real(1));
+  Real limb = Real(1) - p.sunLimbDarkening * (Real(1) - safeSqrt(Real(1) - x * x));
+  return p.sunDiskRadiance * transmittance * (coverage * limb);
+}
+
+// ---------------------------------------------------------------------------------------
+// Tier "integrated": Nishita 1993 single scattering by numerical quadrature.
+// Primary samples are midpoints in u with t = tStart + u^2 (tEnd - tStart), which puts
+// them where the density changes fastest; each sample's sun transmittance is integrated
+// with lightSamples warped midpoints. Positions are never accumulated: every altitude is
+// computed from the viewer's (h, mu) and the sample's t.
+
+Real3 integratedSunTransmittance(IN(SkyParams) p, Real h, Real mu_s) {
+  Real R = p.planetRadius;
+  if (rayHitsGround(R, h, mu_s)) return Real3(0);
+  Real tTop = distanceToTop(R, p.atmosphereHeight, h, mu_s);
+  int n = clamp(p.lightSamples, 1, 1024);
+  Real invN = Real(1) / Real(n);
+  Real3 depth = Real3(0);
+  for (int j = 0; j < n; ++j) {
+    Real u0 = Real(j) * invN;
+    Real u1 = Real(j + 1) * invN;
+    Real um = (Real(j) + Real(0.5)) * invN;
+    Real dt = (u1 * u1 - u0 * u0) * tTop;
+    Real hj = altitudeAlongRay(R, h, mu_s, um * um * tTop);
+    depth += extinctionAt(p, hj) * dt;
+  }
+  return exp(-depth);
+}
+
+SkySample integratedSky(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
+  SkySample s;
+  s.inscatter = Real3(0);
+  s.transmittance = Real3(1);
+  s.hitsGround = false;
+  s.groundIrradiance = Real3(0);
+  Real R = p.planetRadius;
+  RaySegment seg = atmosphereSegment(R, p.atmosphereHeight, h, mu);
+  if (!seg.valid) return s;
+  s.hitsGround = seg.hitsGround;
+  Real span = seg.tEnd - seg.tStart;
+  int n = clamp(p.viewSamples, 1, 1024);
+  Real invN = Real(1) / Real(n);
+  Real3 depth = Real3(0);  // optical depth from the entry point to the current sample's start
+  Real3 sumR = Real3(0);
+  Real3 sumM = Real3(0);
+  for (int i = 0; i < n; ++i) {
+    Real u0 = Real(i) * invN;
+    Real u1 = Real(i + 1) * invN;
+    Real um = (Real(i) + Real(0.5)) * invN;
+    Real ta = seg.tStart + u0 * u0 * span;
+    Real tb = seg.tStart + u1 * u1 * span;
+    Real t = seg.tStart + um * um * span;
+    Real hi = altitudeAlongRay(R, h, mu, t);
+    Real rhoR = rayleighDensity(p, hi);
+    Real rhoM = mieDensity(p, hi);
+    Real3 ext = p.rayleighScattering * rhoR + p.mieExtinction * rhoM +
+                p.ozoneAbsorption * ozoneDensity(p, hi);
+    Real3 depthHere = depth + ext * (t - ta);
+    depth += ext * (tb - ta);
+    Real mu_s_i = cosineAlongRay(R, h, mu, mu_s, nu, t);
+    Real3 tr = exp(-depthHere) * integratedSunTransmittance(p, hi, mu_s_i);
+    Real dt = tb - ta;
+    sumR += tr * (rhoR * dt);
+    sumM += tr * (rhoM * dt);
+  }
+  s.inscatter = p.sunIlluminance * (p.rayleighScattering * sumR * rayleighPhase(nu) +
+                                    p.mieScattering * sumM * cornetteShanksPhase(p.mieG, nu));
+  s.transmittance = exp(-depth);
+  if (seg.hitsGround) {
+    Real mu_s_g = cosineAlongRay(R, h, mu, mu_s, nu, seg.tEnd);
+    s.groundIrradiance = p.sunIlluminance * integratedSunTransmittance(p, Real(0), mu_s_g) *
+                             max(mu_s_g, Real(0)) +
+                         p.groundAmbient;
+  }
+  return s;
+}
+
+// ---------------------------------------------------------------------------------------
+// Tier "oneil": O'Neil 2005 (GPU Gems 2, ch. 16).
+// His scale function fits the optical depth to the top of an atmosphere whose top radius
+// is 1.025 R and whose (single) scale height is 0.25 of its thickness T. We evaluate it in
+// that "equivalent planet" in km: R' = 40 T, top = 41 T, H' = T / 4; the style's
+// coefficients are mapped onto it (host: oneilCoefficients) so the vertical optical depth
+// matches the physical atmosphere per channel.
+//
+// The fit is only valid for rays that go up (cos >= 0); below the local horizon the raw
+// polynomial grows without bound (x2.5e17 at cos = -1). We never evaluate it there:
+//  * a downward segment is measured backwards (along -d, which points up at both ends),
+//  * a ray that dips and rises again is split at its perigee, where cos = 0,
+//  * a sun ray that meets the planet is in the planet's shadow: transmittance 0.
+// So the tier stays finite for every direction and sun position (tested).
+
+Real oneilScale(Real c) {
+  Real x = Real(1) - clamp(c, Real(0), Real(1));
+  return Real(0.25) * exp(Real(-0.00287) + x * (Real(0.459) + x * (Real(3.83) + x * (Real(-6.80) + x * Real(5.25)))));
+}
+
+// Optical depth (density-weighted km) from altitude h to the top along an upward ray with
+// zenith cosine c >= 0, in the equivalent planet with thickness T.
+Real oneilDepthUp(Real T, Real h, Real c) {
+  return T * oneilScale(c) * exp(-h / (Real(0.25) * T));
+}
+
+// Same, for any direction that does not meet the planet: a downward ray is split at its
+// perigee (altitude hp), where the ray is horizontal.
+Real oneilDepthToSpace(Real T, Real h, Real c) {
+  if (c >= Real(0)) return oneilDepthUp(T, h, c);
+  Real R = Real(40) * T;
+  Real r = R + h;
+  Real rp = r * safeSqrt(Real(1) - c * c);
+  Real hp = max((radiusSquaredExcess(R, h) - r * r * c * c) / (rp + R), Real(0));
+  return max(Real(2) * oneilDepthUp(T, hp, Real(0)) - oneilDepthUp(T, h, -c), Real(0));
+}
+
+// Optical depth along a ray between its start (altitude h0, cosine mu0) and a point
+// further on (altitude ht, cosine mut). depth0 = oneilDepthUp(T, h0, |mu0|), depthPerigee =
+// 2 oneilDepthUp at the perigee (only used for rays that start downwards).
+Real oneilDepthBetween(Real T, Real mu0, Real depth0, Real depthPerigee2, Real ht, Real mut) {
+  Real dt = oneilDepthUp(T, ht, abs(mut));
+  Real d;
+  if (mu0 >= Real(0)) d = depth0 - dt;           // up all the way
+  else if (mut <= Real(0)) d = dt - depth0;      // still going down: measure backwards
+  else d = depthPerigee2 - depth0 - dt;          // down through the perigee, then up
+  return max(d, Real(0));
+}
+
+SkySample oneilSky(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
+  SkySample s;
+  s.inscatter = Real3(0);
+  s.transmittance = Real3(1);
+  s.hitsGround = false;
+  s.groundIrradiance = Real3(0);
+  Real T = p.atmosphereHeight;
+  Real R = Real(40) * T;
+  RaySegment seg = atmosphereSegment(R, T, h, mu);
+  if (!seg.valid) return s;
+  s.hitsGround = seg.hitsGround;
+
+  // The segment's start (the viewer, or where the ray enters from space).
+  Real h0 = altitudeAlongRay(R, h, mu, seg.tStart);
+  Real mu0 = cosineAlongRay(R, h, mu, mu, Real(1), seg.tStart);
+  Real depth0 = oneilDepthUp(T, h0, abs(mu0));
+  Real depthPerigee2 = Real(0);
+  if (mu0 < Real(0)) {
+    Real r0 = R + h0;
+    Real rp = r0 * safeSqrt(Real(1) - mu0 * mu0);
+    Real hp = max((radiusSquaredExcess(R, h0) - r0 * r0 * mu0 * mu0) / (rp + R), Real(0));
+    depthPerigee2 = Real(2) * oneilDepthUp(T, hp, Real(0));
+  }
+
+  int n = clamp(p.viewSamples, 1, 1024);
+  Real dt = (seg.tEnd - seg.tStart) / Real(n);
+  Real3 sum = Real3(0);
+  for (int i = 0; i < n; ++i) {
+    Real t = seg.tStart + (Real(i) + Real(0.5)) * dt;
+    Real hi = altitudeAlongRay(R, h, mu, t);
+    Real mu_i = cosineAlongRay(R, h, mu, mu, Real(1), t);
+    Real mu_s_i = cosineAlongRay(R, h, mu, mu_s, nu, t);
+    if (rayHitsGround(R, hi, mu_s_i)) continue;  // in the planet's shadow
+    Real depthView = oneilDepthBetween(T, mu0, depth0, depthPerigee2, hi, mu_i);
+    Real depthSun = oneilDepthToSpace(T, hi, mu_s_i);
+    Real density = exp(-hi / (Real(0.25) * T));
+    sum += exp(-p.oneilExtinction * (depthView + depthSun)) * (density * dt);
+  }
+  s.inscatter = p.sunIlluminance * (p.oneilRayleigh * rayleighPhase(nu) +
+                                    p.oneilMieScattering * cornetteShanksPhase(p.mieG, nu)) * sum;
+
+  Real hEnd = altitudeAlongRay(R, h, mu, seg.tEnd);
+  Real muEnd = cosineAlongRay(R, h, mu, mu, Real(1), seg.tEnd);
+  s.transmittance = exp(-p.oneilExtinction * oneilDepthBetween(T, mu0, depth0, depthPerigee2, hEnd, muEnd));
+  if (seg.hitsGround) {
+    Real mu_s_g = cosineAlongRay(R, h, mu, mu_s, nu, seg.tEnd);
+    Real3 sunT = rayHitsGround(R, Real(0), mu_s_g)
+                     ? Real3(0)
+                     : exp(-p.oneilExtinction * oneilDepthToSpace(T, Real(0), mu_s_g));
+    s.groundIrradiance = p.sunIlluminance * sunT * max(mu_s_g, Real(0)) + p.groundAmbient;
+  }
+  return s;
+}
+
+// ---------------------------------------------------------------------------------------
+// AOAS dome -> earth mapping (REFERENCE.md §1).
+// The dome's centre is the planet's centre. The viewer's offset from it gives the apex
+// (local up) direction; the viewer stands at R + viewerAltitude along it, whatever the
+// dome's size. The view direction d = normalize(P_f - P_v) is shared by both spaces, so
+// the colour along d does not depend on the dome's size or shape.
+
+Real3 domeApex(IN(Real3) viewerDome, IN(Real3) domeCentre, IN(Real3) domeUp) {
+  Real3 offset = viewerDome - domeCentre;
+  Real len = length(offset);
+  if (!(len > Real(0))) return domeUp;  // viewer exactly at the centre (or underflow)
+  return offset / len;
+}
+
+Real3 domeViewDirection(IN(Real3) viewerDome, IN(Real3) fragmentDome, IN(Real3) apex) {
+  Real3 v = fragmentDome - viewerDome;
+  Real len = length(v);
+  if (!(len > Real(0))) return apex;
+  return v / len;
+}
+
+// ---------------------------------------------------------------------------------------
+// Composition: tier + ground + sun disk.
+
+SkySample skySample(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
+  if (p.model == kModelIntegrated) return integratedSky(p, h, mu, mu_s, nu);
+  return oneilSky(p, h, mu, mu_s, nu);
+}
+
+// For ground mode "horizon": the direction on the horizon (just above the dip) with the
+// same azimuth as d. Straight down has no azimuth; any horizontal direction is as good.
+Real3 horizonDirection(IN(Real3) d, IN(Real3) up, Real muHorizon) {
+  Real3 horizontal = d - up * dot(d, up);
+  Real len = length(horizontal);
+  if (!(len > Real(1e-6))) {
+    horizontal = cross(up, Real3(0, 0, 1));
+    if (length(horizontal) < Real(1e-3)) horizontal = cross(up, Real3(1, 0, 0));
+    len = length(horizontal);
+  }
+  Real muH = min(muHorizon + Real(1e-4), Real(1));
+  return (horizontal / len) * safeSqrt(Real(1) - muH * muH) + up * muH;
+}
+
+// The earth-space radius of the planet a tier uses (O'Neil's is fixed by his fit).
+Real tierPlanetRadius(IN(SkyParams) p) {
+  return (p.model == kModelOneil) ? Real(40) * p.atmosphereHeight : p.planetRadius;
+}
+
+// What the viewer sees along d given the tier's sample s: the sky plus the sun disk, or
+// the ground as the style asks. horizonInscatter (the sky just above the horizon at d's
+// azimuth) is read only in ground mode "horizon". Linear HDR, never negative.
+Real3 composeRadiance(IN(SkyParams) p, IN(Real3) d, IN(SkySample) s, IN(Real3) horizonInscatter) {
+  Real3 L;
+  if (!s.hitsGround) L = s.inscatter + sunDisk(p, d, s.transmittance);
+  else if (p.groundMode == kGroundLit) L = s.inscatter + s.transmittance * p.groundColor * s.groundIrradiance / kPi;
+  else if (p.groundMode == kGroundHorizon) L = horizonInscatter;
+  else L = p.groundColor * p.sunIlluminance / kPi;
+  return max(L, Real3(0));
+}
+
+// Radiance reaching the viewer from direction d (unit) with local up `up` (unit).
+Real3 skyRadiance(IN(SkyParams) p, IN(Real3) d, IN(Real3) up) {
+  Real h = max(p.viewerAltitude, Real(0));
+  Real mu = clampCosine(dot(d, up));
+  Real mu_s = clampCosine(dot(p.sunDirection, up));
+  Real nu = clampCosine(dot(d, p.sunDirection));
+  SkySample s = skySample(p, h, mu, mu_s, nu);
+  Real3 horizonInscatter = Real3(0);
+  if (s.hitsGround && p.groundMode == kGroundHorizon) {
+    Real3 dh = horizonDirection(d, up, horizonCosine(tierPlanetRadius(p), h));
+    horizonInscatter = skySample(p, h, clampCosine(dot(dh, up)), mu_s, clampCosine(dot(dh, p.sunDirection))).inscatter;
+  }
+  return composeRadiance(p, d, s, horizonInscatter);
+}
+
+#endif  // AOAS_SKY_MODEL_GLSL

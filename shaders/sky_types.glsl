@@ -1,0 +1,79 @@
+// Types and constants of the AOAS sky model, shared by GLSL and C++ (see sky_model.glsl
+// for the rules of the subset). The host fills SkyParams; the model reads it.
+
+#ifndef AOAS_SKY_TYPES_GLSL
+#define AOAS_SKY_TYPES_GLSL
+
+const Real kPi = Real(3.14159265358979323846);
+
+// Model tiers (SkyParams.model).
+const int kModelOneil = 0;
+const int kModelIntegrated = 1;
+
+// Ground modes (SkyParams.groundMode).
+const int kGroundLit = 0;
+const int kGroundHorizon = 1;
+const int kGroundColor = 2;
+
+// Tone-mapping operators (tonemap.glsl).
+const int kToneExposure = 0;  // O'Neil's 1 - exp(-k L)
+const int kToneReinhard = 1;  // x / (1 + x)
+const int kToneAces = 2;      // Narkowicz 2015 fit of the ACES filmic curve
+const int kToneLinear = 3;    // clamp(x, 0, 1)
+
+// Every parameter the sky model reads. Filled by the host (sky_core/src/sky_params.cpp)
+// from a Style; mirrored as a uniform block by the GPU renderer.
+struct SkyParams {
+  int model;                  // kModelOneil | kModelIntegrated
+  int viewSamples;            // primary samples along the view ray, [1, 1024]
+  int lightSamples;           // samples towards the sun (integrated tier), [1, 1024]
+  int groundMode;             // kGround*
+
+  Real planetRadius;          // R, km, > 0
+  Real atmosphereHeight;      // top radius = R + atmosphereHeight, km, > 0
+  Real rayleighScaleHeight;   // H_R, km, > 0
+  Real mieScaleHeight;        // H_M, km, > 0
+  Real ozoneCenter;           // altitude of the ozone tent's peak, km
+  Real ozoneHalfWidth;        // half width of the tent, km (0 = no ozone)
+  Real viewerAltitude;        // km above the ground, >= 0
+  Real mieG;                  // Cornette-Shanks asymmetry, clamped to [-0.999, 0.999]
+
+  Real3 rayleighScattering;   // beta_R, 1/km, per channel
+  Real3 mieScattering;        // beta_M,s, 1/km
+  Real3 mieExtinction;        // beta_M,s + Mie absorption, 1/km
+  Real3 ozoneAbsorption;      // 1/km at the tent's peak (0 when disabled)
+
+  // O'Neil tier: the same coefficients mapped onto his fixed geometry so that the vertical
+  // optical depth from the ground matches per channel (host: oneilCoefficients()).
+  Real3 oneilRayleigh;        // 1/km in the equivalent planet (R' = 40 T, top = 41 T)
+  Real3 oneilMieScattering;
+  Real3 oneilExtinction;      // Rayleigh + Mie extinction + ozone, mapped
+
+  Real3 sunIlluminance;       // E: sun colour * intensity
+  Real3 sunDirection;         // unit vector, style frame (+Y up)
+  Real sunAngularRadius;      // radians
+  Real sunLimbDarkening;      // linear law coefficient u, [0, 1]
+  Real3 sunDiskRadiance;      // E * disk intensity; 0 hides the disk
+
+  Real3 groundColor;          // albedo (lit) or flat colour (color mode)
+  Real3 groundAmbient;        // irradiance from the sky on the ground (host: zenith radiance * pi)
+};
+
+// What a tier computes along one view ray.
+struct SkySample {
+  Real3 inscatter;            // single-scattered radiance reaching the viewer
+  Real3 transmittance;        // along the ray through the atmosphere (to the ground if hit)
+  bool hitsGround;
+  Real3 groundIrradiance;     // at the ground point (sun through the atmosphere + ambient)
+};
+
+// The part of a view ray inside the atmosphere: [tStart, tEnd], and whether it ends on the
+// ground. valid is false when the ray misses the atmosphere (viewer in space).
+struct RaySegment {
+  Real tStart;
+  Real tEnd;
+  bool hitsGround;
+  bool valid;
+};
+
+#endif  // AOAS_SKY_TYPES_GLSL

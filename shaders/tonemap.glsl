@@ -1,0 +1,36 @@
+// Tone mapping for previews and LDR files only: exposure, an operator, then the sRGB
+// transfer function. HDR outputs stay linear. Same GLSL/C++ subset as sky_model.glsl;
+// the operator ids (kTone*) are in sky_types.glsl.
+
+#ifndef AOAS_TONEMAP_GLSL
+#define AOAS_TONEMAP_GLSL
+
+Real toneCurve(Real x, int op) {
+  // Bounded so that x*x below stays finite in float; every curve is flat (1) there.
+  x = clamp(x, Real(0), Real(1e15));
+  if (op == kToneReinhard) return x / (Real(1) + x);
+  if (op == kToneAces) {
+    Real y = (x * (Real(2.51) * x + Real(0.03))) / (x * (Real(2.43) * x + Real(0.59)) + Real(0.14));
+    return clamp(y, Real(0), Real(1));
+  }
+  if (op == kToneLinear) return min(x, Real(1));
+  return Real(1) - exp(-x);
+}
+
+Real srgbEncode(Real c) {
+  c = clamp(c, Real(0), Real(1));
+  if (c <= Real(0.0031308)) return Real(12.92) * c;
+  return Real(1.055) * pow(c, Real(1) / Real(2.4)) - Real(0.055);
+}
+
+// Linear radiance -> display sRGB in [0, 1]. NaN or negative input maps to 0 (the
+// comparisons below are false for NaN), +Inf to 1.
+Real3 tonemapToSrgb(IN(Real3) radiance, Real exposure, int op) {
+  Real3 x = radiance * max(exposure, Real(0));
+  Real r = (x.x > Real(0)) ? x.x : Real(0);
+  Real g = (x.y > Real(0)) ? x.y : Real(0);
+  Real b = (x.z > Real(0)) ? x.z : Real(0);
+  return Real3(srgbEncode(toneCurve(r, op)), srgbEncode(toneCurve(g, op)), srgbEncode(toneCurve(b, op)));
+}
+
+#endif  // AOAS_TONEMAP_GLSL

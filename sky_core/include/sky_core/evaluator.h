@@ -1,0 +1,42 @@
+// The CPU evaluator: a style, a tier, and radiance for any direction. The oneil and
+// integrated tiers run the shared model in float (what the GPU computes); the reference
+// tier runs the double-precision quadrature.
+#pragma once
+
+#include <optional>
+
+#include <glm/glm.hpp>
+
+#include "sky_core/model.h"
+#include "sky_core/reference.h"
+#include "sky_core/style.h"
+
+namespace sky {
+
+class SkyEvaluator {
+ public:
+  explicit SkyEvaluator(const Style& style, std::optional<ModelTier> tierOverride = std::nullopt,
+                        ReferenceOptions referenceOptions = {});
+
+  ModelTier tier() const { return tier_; }
+  const dbl::SkyParams& params() const { return params_; }
+  const gpu::SkyParams& floatParams() const { return floatParams_; }
+
+  // Linear radiance along a unit direction in the style frame (+Y up), the viewer at the
+  // dome centre (apex = +Y).
+  glm::dvec3 radiance(const glm::dvec3& direction) const;
+
+  // Radiance with the AOAS dome mapping: viewer and fragment in dome space.
+  glm::dvec3 radianceDome(const glm::dvec3& viewerDome, const glm::dvec3& fragmentDome,
+                          const glm::dvec3& domeCentre, const glm::dvec3& domeUp = {0, 1, 0}) const;
+
+ private:
+  glm::dvec3 radianceWithUp(const glm::dvec3& d, const glm::dvec3& up) const;
+
+  ModelTier tier_;
+  ReferenceOptions referenceOptions_;
+  dbl::SkyParams params_;
+  gpu::SkyParams floatParams_;
+};
+
+}  // namespace sky

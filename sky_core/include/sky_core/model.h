@@ -1,0 +1,62 @@
+// The shared sky model (shaders/sky_types.glsl, sky_model.glsl, tonemap.glsl) seen from
+// C++, twice: sky::gpu in float (what the GPU computes; the CPU evaluator) and sky::dbl in
+// double (the reference's building blocks). The function bodies live in the GLSL files
+// and are compiled once per precision in model_float.cpp / model_double.cpp; this header
+// declares the ones C++ code calls.
+#pragma once
+
+#include "sky_core/glsl_compat.h"
+
+#define AOAS_DECLARE_MODEL_API                                                              \
+  Real safeSqrt(Real a);                                                                    \
+  Real radiusSquaredExcess(Real R, Real h);                                                 \
+  Real altitudeAlongRay(Real R, Real h, Real mu, Real t);                                   \
+  Real cosineAlongRay(Real R, Real h, Real mu, Real mu0, Real nu0, Real t);                 \
+  Real sphereExitDistance(Real b, Real c);                                                  \
+  Real sphereEntryDistance(Real b, Real c);                                                 \
+  bool rayHitsGround(Real R, Real h, Real mu);                                              \
+  Real horizonCosine(Real R, Real h);                                                       \
+  RaySegment atmosphereSegment(Real R, Real Htop, Real h, Real mu);                         \
+  Real distanceToTop(Real R, Real Htop, Real h, Real mu);                                   \
+  Real rayleighPhase(Real nu);                                                              \
+  Real clampAnisotropy(Real g);                                                             \
+  Real cornetteShanksPhase(Real g, Real nu);                                                \
+  Real henyeyGreensteinPhase(Real g, Real nu);                                              \
+  Real rayleighDensity(IN(SkyParams) p, Real h);                                            \
+  Real mieDensity(IN(SkyParams) p, Real h);                                                 \
+  Real ozoneDensity(IN(SkyParams) p, Real h);                                               \
+  Real3 extinctionAt(IN(SkyParams) p, Real h);                                              \
+  Real3 sunDisk(IN(SkyParams) p, IN(Real3) viewDir, IN(Real3) transmittance);               \
+  Real3 integratedSunTransmittance(IN(SkyParams) p, Real h, Real mu_s);                     \
+  SkySample integratedSky(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu);            \
+  Real oneilScale(Real c);                                                                  \
+  Real oneilDepthUp(Real T, Real h, Real c);                                                \
+  Real oneilDepthToSpace(Real T, Real h, Real c);                                           \
+  SkySample oneilSky(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu);                 \
+  Real3 domeApex(IN(Real3) viewerDome, IN(Real3) domeCentre, IN(Real3) domeUp);             \
+  Real3 domeViewDirection(IN(Real3) viewerDome, IN(Real3) fragmentDome, IN(Real3) apex);    \
+  SkySample skySample(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu);                \
+  Real3 horizonDirection(IN(Real3) d, IN(Real3) up, Real muHorizon);                        \
+  Real tierPlanetRadius(IN(SkyParams) p);                                                   \
+  Real3 composeRadiance(IN(SkyParams) p, IN(Real3) d, IN(SkySample) s, IN(Real3) horizonInscatter); \
+  Real3 skyRadiance(IN(SkyParams) p, IN(Real3) d, IN(Real3) up);                            \
+  Real toneCurve(Real x, int op);                                                           \
+  Real srgbEncode(Real c);                                                                  \
+  Real3 tonemapToSrgb(IN(Real3) radiance, Real exposure, int op);
+
+namespace sky::gpu {
+using Real = float;
+using Real2 = glm::vec2;
+using Real3 = glm::vec3;
+#include "sky_types.glsl"
+AOAS_DECLARE_MODEL_API
+}  // namespace sky::gpu
+
+namespace sky::dbl {
+using Real = double;
+using Real2 = glm::dvec2;
+using Real3 = glm::dvec3;
+#undef AOAS_SKY_TYPES_GLSL
+#include "sky_types.glsl"
+AOAS_DECLARE_MODEL_API
+}  // namespace sky::dbl

@@ -1,0 +1,148 @@
+// The style: everything an artist sets about a sky, in artist units (km, degrees, linear
+// Rec.709 colours). The JSON file format (styles/aoas-style.schema.json) mirrors this
+// struct one key per field; the defaults here are the built-in default style.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace sky {
+
+using Rgb = std::array<double, 3>;
+
+enum class ModelTier { ONeil, Integrated, Reference };
+enum class GroundMode { Lit, Horizon, Color };
+enum class ToneOperator { Exposure, Reinhard, Aces, Linear };
+
+// The gradient: the physically based composition of the atmosphere.
+struct OzoneLayer {
+  bool enabled = true;
+  Rgb absorptionPerKm{0.650e-3, 1.881e-3, 0.085e-3};  // at the peak of the tent profile
+  double peakAltitudeKm = 25.0;                        // centre of the tent
+  double widthKm = 30.0;                               // full width of the tent (10..40 km)
+};
+
+struct Atmosphere {
+  double planetRadiusKm = 6360.0;        // (0, 1e6]
+  double atmosphereHeightKm = 60.0;      // (0, 1e5]
+  double rayleighScaleHeightKm = 8.0;    // (0, 1e4]
+  double mieScaleHeightKm = 1.2;         // (0, 1e4]
+  OzoneLayer ozone;
+};
+
+// The hue: scattering constants, any colour allowed (non-photoreal included).
+struct Scattering {
+  Rgb rayleighPerKm{5.802e-3, 13.558e-3, 33.1e-3};
+  Rgb miePerKm{3.996e-3, 3.996e-3, 3.996e-3};
+  Rgb mieAbsorptionPerKm{0.444e-3, 0.444e-3, 0.444e-3};
+  double mieAnisotropy = 0.8;  // Cornette-Shanks g in [-1, 1]; |g| is clamped to 0.999
+};
+
+struct SunDisk {
+  bool visible = true;
+  double angularRadiusDeg = 0.2678;  // the real sun: 0.004675 rad
+  double intensity = 1000.0;         // disk-centre radiance / sun illuminance (real sun ≈ 14560)
+  double limbDarkening = 0.6;        // linear limb-darkening coefficient u in [0, 1]
+};
+
+struct Sun {
+  double azimuthDeg = 0.0;    // 0 = -Z (forward), 90 = +X
+  double elevationDeg = 30.0; // above the horizon
+  Rgb color{1.0, 1.0, 1.0};
+  double intensity = 20.0;    // illuminance scale: the sky is linear in it
+  SunDisk disk;
+};
+
+struct Viewer {
+  double altitudeKm = 0.0;    // above the ground, in earth space
+};
+
+struct Ambiguity {
+  double radiusDeg = 0.0;     // 0 = no perturbation
+  double grainDeg = 1.0;
+  std::uint32_t seed = 1;
+};
+
+struct SkyPoint {
+  double azimuthDeg = 0.0;
+  double elevationDeg = 0.0;
+  friend bool operator==(const SkyPoint&, const SkyPoint&) = default;
+};
+
+enum class CloudShapeKind { Points, Spline };
+
+struct CloudShape {
+  CloudShapeKind kind = CloudShapeKind::Points;
+  std::vector<SkyPoint> points;
+  double radiusDeg = 5.0;   // points: blob radius
+  double strength = 1.0;
+  bool closed = false;      // spline
+  double widthDeg = 3.0;    // spline: stroke width
+  bool fill = false;        // closed spline: fill the inside
+  friend bool operator==(const CloudShape&, const CloudShape&) = default;
+};
+
+struct Clouds {
+  double coverage = 0.0;    // [0, 1]
+  double density = 1.0;     // [0, 10]
+  int complexity = 4;       // fBm octaves [1, 8]
+  double scaleDeg = 20.0;
+  double softness = 0.3;    // [0, 1]
+  std::uint32_t seed = 1;
+  Rgb color{1.0, 1.0, 1.0};
+  std::vector<CloudShape> shapes;
+};
+
+struct Ground {
+  GroundMode mode = GroundMode::Lit;
+  Rgb color{0.25, 0.24, 0.22};  // albedo (lit) or flat colour
+};
+
+struct RenderSettings {
+  ModelTier model = ModelTier::ONeil;
+  std::optional<int> viewSamples;   // absent: the tier's default
+  std::optional<int> lightSamples;  // absent: the tier's default
+};
+
+struct Tonemap {
+  double exposure = 1.0;
+  ToneOperator op = ToneOperator::Exposure;
+};
+
+struct Style {
+  std::string name = "AOAS default";
+  std::string description = "Earth-like atmosphere, sun 30 degrees high.";
+  Atmosphere atmosphere;
+  Scattering scattering;
+  Sun sun;
+  Viewer viewer;
+  Ambiguity ambiguity;
+  Clouds clouds;
+  Ground ground;
+  RenderSettings render;
+  Tonemap tonemap;
+  nlohmann::json extras = nlohmann::json::object();
+  // Keys this build does not know, kept verbatim so that load -> save loses nothing.
+  nlohmann::json unknown = nlohmann::json::object();
+};
+
+// Sample counts each tier uses when the style does not set them (documented in README).
+struct TierDefaults {
+  int viewSamples;
+  int lightSamples;
+};
+TierDefaults tierDefaults(ModelTier tier);
+
+// Limits that keep every tier finite and affordable; the model clamps to them.
+inline constexpr int kMinSamples = 1;
+inline constexpr int kMaxSamples = 1024;
+
+const char* toString(ModelTier tier);
+std::optional<ModelTier> parseModelTier(const std::string& s);
+
+}  // namespace sky

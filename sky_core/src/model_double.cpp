@@ -1,0 +1,8 @@
+// The shared GLSL model compiled in double precision: the reference's building blocks.
+#include "sky_core/model.h"
+
+namespace sky::dbl {
+using namespace glm;
+#include "sky_model.glsl"
+#include "tonemap.glsl"
+}  // namespace sky::dbl
