@@ -1,17 +1,210 @@
+// aoas: the command line of AOAS Sky Studio. Each subcommand parses its arguments, calls
+// a library function and reports; errors go to stderr as one line and exit non-zero.
+#include <CLI/CLI.hpp>
+
+#include <cmath>
 #include <cstdio>
+#include <iostream>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "sky_core/bench.h"
 #include "sky_core/camera.h"
+#include "sky_core/evaluator.h"
+#include "sky_core/style_json.h"
 #include "sky_export/image_io.h"
+
+namespace {
+
+// Thrown for a user-facing error; main prints "aoas: <message>" and exits 1.
+struct CommandError {
+  std::string message;
+};
+
+sky::Style loadStyleOrDefault(const std::string& path) {
+  if (path.empty()) return sky::defaultStyle();
+  sky::StyleLoadResult result = sky::loadStyleFile(path);
+  for (const auto& w : result.warnings) std::cerr << "aoas: warning: " << w << "\n";
+  if (!result.ok()) {
+    std::string all;
+    for (const auto& e : result.errors) all += (all.empty() ? "" : "\n") + e;
+    throw CommandError{all};
+  }
+  return *result.style;
+}
+
+std::optional<sky::ModelTier> tierOption(const std::string& name) {
+  if (name.empty()) return std::nullopt;
+  auto tier = sky::parseModelTier(name);
+  if (!tier) throw CommandError{"--model: expected oneil, integrated or reference, got \"" + name + "\""};
+  return tier;
+}
+
+glm::dvec3 parseDirection(const std::string& text) {
+  std::vector<double> v;
+  std::stringstream ss(text);
+  std::string part;
+  while (std::getline(ss, part, ',')) {
+    try {
+      size_t used = 0;
+      const double x = std::stod(part, &used);
+      if (used != part.size() || !std::isfinite(x)) throw std::invalid_argument("bad");
+      v.push_back(x);
+    } catch (const std::exception&) {
+      throw CommandError{"--dir: expected three finite numbers x,y,z, got \"" + text + "\""};
+    }
+  }
+  if (v.size() != 3) throw CommandError{"--dir: expected three numbers x,y,z, got \"" + text + "\""};
+  const glm::dvec3 d(v[0], v[1], v[2]);
+  if (!(glm::length(d) > 0.0)) throw CommandError{"--dir: the direction \"" + text + "\" has zero length"};
+  return glm::normalize(d);
+}
+
+std::string formatNumber(double x) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.9g", x);
+  return buf;
+}
+
+// ----------------------------------------------------------------------------------------
+
+struct RenderArgs {
+  std::string style;
+  std::string output = "aoas-render.png";
+  std::string size = "1280x720";
+  double yaw = 0.0, pitch = 10.0, fov = 70.0;
+  std::string model;
+  unsigned threads = 0;
+};
+
+int runRender(const RenderArgs& a) {
+  sky::Style style = loadStyleOrDefault(a.style);
+  int width = 0, height = 0;
+  char x = 0;
+  std::istringstream sizeStream(a.size);
+  if (!(sizeStream >> width >> x >> height) || x != 'x' || !sizeStream.eof() || width < 1 || height < 1 ||
+      width > 16384 || height > 16384)
+    throw CommandError{"--size: expected WIDTHxHEIGHT with each in [1, 16384], got \"" + a.size + "\""};
+  if (!(a.fov > 0.0 && a.fov < 180.0)) throw CommandError{"--fov: expected degrees in (0, 180), got " + formatNumber(a.fov)};
+  if (!std::isfinite(a.yaw) || !(a.pitch >= -90.0 && a.pitch <= 90.0))
+    throw CommandError{"--pitch: expected degrees in [-90, 90], got " + formatNumber(a.pitch)};
+  sky::SkyEvaluator evaluator(style, tierOption(a.model));
+  sky::Camera camera{a.yaw, a.pitch, a.fov};
+  const sky::RgbImage image = sky::renderCameraCpu(evaluator, camera, width, height, a.threads);
+  sky::ImageWriteOptions options;
+  options.tonemap = style.tonemap;
+  options.styleJson = sky::serializeStyle(style);
+  const std::string error = sky::writeImage(a.output, image, options);
+  if (!error.empty()) throw CommandError{error};
+  std::cout << a.output << "\n";
+  return 0;
+}
+
+struct SampleArgs {
+  std::string style;
+  std::string model;
+  std::vector<std::string> dirs;
+};
+
+int runSample(const SampleArgs& a) {
+  sky::Style style = loadStyleOrDefault(a.style);
+  std::vector<glm::dvec3> dirs;
+  for (const auto& d : a.dirs) dirs.push_back(parseDirection(d));
+  sky::SkyEvaluator evaluator(style, tierOption(a.model));
+  std::cout << "[";
+  for (size_t i = 0; i < dirs.size(); ++i) {
+    const glm::dvec3 L = evaluator.radiance(dirs[i]);
+    std::cout << (i ? ",\n " : "") << "[" << formatNumber(L.x) << ", " << formatNumber(L.y) << ", "
+              << formatNumber(L.z) << "]";
+  }
+  std::cout << "]\n";
+  return 0;
+}
+
+struct BenchArgs {
+  std::string style;
+  bool quick = false;
+};
+
+int runBench(const BenchArgs& a) {
+  sky::Style style = loadStyleOrDefault(a.style);
+  sky::BenchOptions options;
+  options.quick = a.quick;
+  const sky::BenchReport report =
+      sky::runModelBench(style, options, [](const std::string& s) { std::cerr << "aoas bench: " << s << "\n"; });
+  std::cout << sky::formatBenchReport(report);
+  return 0;
+}
+
+int runValidate(const std::vector<std::string>& files) {
+  int bad = 0;
+  for (const auto& f : files) {
+    sky::StyleLoadResult result = sky::loadStyleFile(f);
+    for (const auto& w : result.warnings) std::cerr << "warning: " << w << "\n";
+    for (const auto& e : result.errors) std::cerr << e << "\n";
+    if (result.ok()) std::cout << f << ": valid\n";
+    else ++bad;
+  }
+  return bad == 0 ? 0 : 1;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
-  sky::Style style;
-  if (argc > 2) style.sun.elevationDeg = atof(argv[2]);
-  if (argc > 3) style.render.model = *sky::parseModelTier(argv[3]);
-  if (argc > 4) style.ground.mode = sky::GroundMode(atoi(argv[4]));
-  sky::SkyEvaluator ev(style);
-  sky::Camera cam; cam.fovYDeg = 100; cam.pitchDeg = 20;
-  auto img = sky::renderCameraCpu(ev, cam, 480, 270);
-  sky::ImageWriteOptions o; o.tonemap = style.tonemap;
-  auto err = sky::writeImage(argv[1], img, o);
-  if (!err.empty()) { fprintf(stderr, "%s\n", err.c_str()); return 1; }
-  auto z = ev.radiance({0,1,0}); auto hz = ev.radiance({0,0.05,-1});
-  printf("zenith %g %g %g  horizon %g %g %g\n", z.x,z.y,z.z,hz.x,hz.y,hz.z);
+  CLI::App app{"AOAS Sky Studio: design stylized skies (Aesthetically-Oriented Atmospheric Scattering) "
+               "and take them into any engine.\nA STYLE is a .json style file (see docs/style-format.md); "
+               "without one, the built-in default style is used."};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "aoas 0.1.0");
+
+  RenderArgs render;
+  CLI::App* renderCmd = app.add_subcommand("render", "Render one camera view of a style to a PNG (tone-mapped) or "
+                                                     "EXR/HDR (linear radiance) image on the CPU, and print its path.");
+  renderCmd->add_option("style", render.style, "Style file (default: the built-in default style)");
+  renderCmd->add_option("-o,--output", render.output, "Output image: .png, .exr or .hdr")->capture_default_str();
+  renderCmd->add_option("--size", render.size, "Image size WIDTHxHEIGHT")->capture_default_str();
+  renderCmd->add_option("--yaw", render.yaw, "View azimuth in degrees (0 = -Z, 90 = +X)")->capture_default_str();
+  renderCmd->add_option("--pitch", render.pitch, "View elevation in degrees")->capture_default_str();
+  renderCmd->add_option("--fov", render.fov, "Vertical field of view in degrees")->capture_default_str();
+  renderCmd->add_option("--model", render.model, "Model tier: oneil, integrated or reference (default: the style's)");
+  renderCmd->add_option("--threads", render.threads, "Worker threads (0 = all cores)")->capture_default_str();
+
+  SampleArgs sample;
+  CLI::App* sampleCmd = app.add_subcommand(
+      "sample", "Print a JSON array with the linear [r, g, b] radiance seen along each --dir (style frame, +Y up, "
+                "-Z forward), for scripts and engine integrators.");
+  sampleCmd->add_option("style", sample.style, "Style file (default: the built-in default style)");
+  sampleCmd->add_option("--model", sample.model, "Model tier: oneil, integrated or reference (default: the style's)");
+  sampleCmd->add_option("--dir", sample.dirs, "A direction x,y,z (normalised for you); repeat for more")
+      ->required()
+      ->allow_extra_args(false);
+
+  BenchArgs bench;
+  CLI::App* benchCmd = app.add_subcommand(
+      "bench", "Measure each model tier's CPU cost per direction against its error versus the double-precision "
+               "reference, on canonical skies derived from the style; prints a Markdown table.");
+  benchCmd->add_option("style", bench.style, "Style file the canonical skies start from (default: built-in)");
+  benchCmd->add_flag("--quick", bench.quick, "Few directions and configurations (a smoke test, not for figures)");
+
+  std::vector<std::string> validateFiles;
+  CLI::App* validateCmd = app.add_subcommand(
+      "validate", "Check style files; exit 0 when all are valid, else 1 with one line per problem.");
+  validateCmd->add_option("files", validateFiles, "Style files")->required();
+
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (*renderCmd) return runRender(render);
+    if (*sampleCmd) return runSample(sample);
+    if (*benchCmd) return runBench(bench);
+    if (*validateCmd) return runValidate(validateFiles);
+  } catch (const CommandError& e) {
+    std::cerr << "aoas: " << e.message << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "aoas: internal error: " << e.what() << "\n";
+    return 2;
+  }
+  return 0;
 }

@@ -193,22 +193,32 @@ Real3 sunDisk(IN(SkyParams) p, IN(Real3) viewDir, IN(Real3) transmittance) {
 // with lightSamples warped midpoints. Positions are never accumulated: every altitude is
 // computed from the viewer's (h, mu) and the sample's t.
 
+// Optical depth is accumulated as three scalar columns (Rayleigh, Mie, ozone density x
+// length) and weighted by the coefficients once: the same sum, a third of the work.
+Real3 columnsToDepth(IN(SkyParams) p, Real columnR, Real columnM, Real columnO) {
+  return p.rayleighScattering * columnR + p.mieExtinction * columnM + p.ozoneAbsorption * columnO;
+}
+
 Real3 integratedSunTransmittance(IN(SkyParams) p, Real h, Real mu_s) {
   Real R = p.planetRadius;
   if (rayHitsGround(R, h, mu_s)) return Real3(0);
   Real tTop = distanceToTop(R, p.atmosphereHeight, h, mu_s);
   int n = clamp(p.lightSamples, 1, 1024);
   Real invN = Real(1) / Real(n);
-  Real3 depth = Real3(0);
+  Real columnR = Real(0);
+  Real columnM = Real(0);
+  Real columnO = Real(0);
   for (int j = 0; j < n; ++j) {
     Real u0 = Real(j) * invN;
     Real u1 = Real(j + 1) * invN;
     Real um = (Real(j) + Real(0.5)) * invN;
     Real dt = (u1 * u1 - u0 * u0) * tTop;
     Real hj = altitudeAlongRay(R, h, mu_s, um * um * tTop);
-    depth += extinctionAt(p, hj) * dt;
+    columnR += rayleighDensity(p, hj) * dt;
+    columnM += mieDensity(p, hj) * dt;
+    columnO += ozoneDensity(p, hj) * dt;
   }
-  return exp(-depth);
+  return exp(-columnsToDepth(p, columnR, columnM, columnO));
 }
 
 SkySample integratedSky(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
@@ -224,7 +234,10 @@ SkySample integratedSky(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
   Real span = seg.tEnd - seg.tStart;
   int n = clamp(p.viewSamples, 1, 1024);
   Real invN = Real(1) / Real(n);
-  Real3 depth = Real3(0);  // optical depth from the entry point to the current sample's start
+  // Columns (density x length) from the entry point to the current sample's start.
+  Real columnR = Real(0);
+  Real columnM = Real(0);
+  Real columnO = Real(0);
   Real3 sumR = Real3(0);
   Real3 sumM = Real3(0);
   for (int i = 0; i < n; ++i) {
@@ -237,19 +250,21 @@ SkySample integratedSky(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
     Real hi = altitudeAlongRay(R, h, mu, t);
     Real rhoR = rayleighDensity(p, hi);
     Real rhoM = mieDensity(p, hi);
-    Real3 ext = p.rayleighScattering * rhoR + p.mieExtinction * rhoM +
-                p.ozoneAbsorption * ozoneDensity(p, hi);
-    Real3 depthHere = depth + ext * (t - ta);
-    depth += ext * (tb - ta);
+    Real rhoO = ozoneDensity(p, hi);
+    Real toSample = t - ta;
+    Real3 depthHere = columnsToDepth(p, columnR + rhoR * toSample, columnM + rhoM * toSample, columnO + rhoO * toSample);
+    Real dt = tb - ta;
+    columnR += rhoR * dt;
+    columnM += rhoM * dt;
+    columnO += rhoO * dt;
     Real mu_s_i = cosineAlongRay(R, h, mu, mu_s, nu, t);
     Real3 tr = exp(-depthHere) * integratedSunTransmittance(p, hi, mu_s_i);
-    Real dt = tb - ta;
     sumR += tr * (rhoR * dt);
     sumM += tr * (rhoM * dt);
   }
   s.inscatter = p.sunIlluminance * (p.rayleighScattering * sumR * rayleighPhase(nu) +
                                     p.mieScattering * sumM * cornetteShanksPhase(p.mieG, nu));
-  s.transmittance = exp(-depth);
+  s.transmittance = exp(-columnsToDepth(p, columnR, columnM, columnO));
   if (seg.hitsGround) {
     Real mu_s_g = cosineAlongRay(R, h, mu, mu_s, nu, seg.tEnd);
     s.groundIrradiance = p.sunIlluminance * integratedSunTransmittance(p, Real(0), mu_s_g) *
@@ -271,7 +286,8 @@ SkySample integratedSky(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
 // polynomial grows without bound (x2.5e17 at cos = -1). We never evaluate it there:
 //  * a downward segment is measured backwards (along -d, which points up at both ends),
 //  * a ray that dips and rises again is split at its perigee, where cos = 0,
-//  * a sun ray that meets the planet is in the planet's shadow: transmittance 0.
+//  * a sun ray that meets the planet continues the density below the ground (a soft
+//    planet shadow, oneilDepthToSpace), so its transmittance falls smoothly to 0.
 // So the tier stays finite for every direction and sun position (tested).
 
 Real oneilScale(Real c) {
@@ -279,28 +295,33 @@ Real oneilScale(Real c) {
   return Real(0.25) * exp(Real(-0.00287) + x * (Real(0.459) + x * (Real(3.83) + x * (Real(-6.80) + x * Real(5.25)))));
 }
 
-// Optical depth (density-weighted km) from altitude h to the top along an upward ray with
-// zenith cosine c >= 0, in the equivalent planet with thickness T.
-Real oneilDepthUp(Real T, Real h, Real c) {
-  return T * oneilScale(c) * exp(-h / (Real(0.25) * T));
-}
+// O'Neil's density exp(-h / H') with H' = T / 4.
+Real oneilDensity(Real T, Real h) { return exp(-h / (Real(0.25) * T)); }
 
-// Same, for any direction that does not meet the planet: a downward ray is split at its
-// perigee (altitude hp), where the ray is horizontal.
-Real oneilDepthToSpace(Real T, Real h, Real c) {
-  if (c >= Real(0)) return oneilDepthUp(T, h, c);
+// Optical depth (density-weighted km) from a point of density `density` to the top along
+// an upward ray with zenith cosine c >= 0, in the equivalent planet with thickness T.
+Real oneilDepthUp(Real T, Real density, Real c) { return T * oneilScale(c) * density; }
+
+// Same, for any direction from altitude h: a downward ray is split at its perigee, where
+// it is horizontal. A sun ray that meets the planet has its perigee below the ground; the
+// exponential density is continued there (a soft planet shadow), so the depth grows
+// smoothly and fast instead of jumping to infinity, and 5 samples show no shadow contour.
+// The perigee is bounded at 20 scale heights underground: exp(20) keeps float finite and
+// exp(-beta * depth) is already 0 well before it.
+Real oneilDepthToSpace(Real T, Real h, Real density, Real c) {
+  if (c >= Real(0)) return oneilDepthUp(T, density, c);
   Real R = Real(40) * T;
   Real r = R + h;
   Real rp = r * safeSqrt(Real(1) - c * c);
-  Real hp = max((radiusSquaredExcess(R, h) - r * r * c * c) / (rp + R), Real(0));
-  return max(Real(2) * oneilDepthUp(T, hp, Real(0)) - oneilDepthUp(T, h, -c), Real(0));
+  Real hp = max((radiusSquaredExcess(R, h) - r * r * c * c) / (rp + R), Real(-5) * T);
+  return max(Real(2) * oneilDepthUp(T, oneilDensity(T, hp), Real(0)) - oneilDepthUp(T, density, -c), Real(0));
 }
 
-// Optical depth along a ray between its start (altitude h0, cosine mu0) and a point
-// further on (altitude ht, cosine mut). depth0 = oneilDepthUp(T, h0, |mu0|), depthPerigee =
-// 2 oneilDepthUp at the perigee (only used for rays that start downwards).
-Real oneilDepthBetween(Real T, Real mu0, Real depth0, Real depthPerigee2, Real ht, Real mut) {
-  Real dt = oneilDepthUp(T, ht, abs(mut));
+// Optical depth along a ray between its start (cosine mu0) and a point further on
+// (density densityT, cosine mut). depth0 = oneilDepthUp at the start with |mu0|;
+// depthPerigee2 = twice oneilDepthUp at the perigee (only read for rays that start down).
+Real oneilDepthBetween(Real T, Real mu0, Real depth0, Real depthPerigee2, Real densityT, Real mut) {
+  Real dt = oneilDepthUp(T, densityT, abs(mut));
   Real d;
   if (mu0 >= Real(0)) d = depth0 - dt;           // up all the way
   else if (mut <= Real(0)) d = dt - depth0;      // still going down: measure backwards
@@ -323,27 +344,34 @@ SkySample oneilSky(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
   // The segment's start (the viewer, or where the ray enters from space).
   Real h0 = altitudeAlongRay(R, h, mu, seg.tStart);
   Real mu0 = cosineAlongRay(R, h, mu, mu, Real(1), seg.tStart);
-  Real depth0 = oneilDepthUp(T, h0, abs(mu0));
+  Real depth0 = oneilDepthUp(T, oneilDensity(T, h0), abs(mu0));
   Real depthPerigee2 = Real(0);
   if (mu0 < Real(0)) {
     Real r0 = R + h0;
     Real rp = r0 * safeSqrt(Real(1) - mu0 * mu0);
     Real hp = max((radiusSquaredExcess(R, h0) - r0 * r0 * mu0 * mu0) / (rp + R), Real(0));
-    depthPerigee2 = Real(2) * oneilDepthUp(T, hp, Real(0));
+    depthPerigee2 = Real(2) * oneilDepthUp(T, oneilDensity(T, hp), Real(0));
   }
 
   int n = clamp(p.viewSamples, 1, 1024);
-  Real dt = (seg.tEnd - seg.tStart) / Real(n);
+  // Midpoints in u with t = tStart + u^2 span, as in the integrated tier: O'Neil's uniform
+  // samples waste most of a near-horizontal ray on thin air (5 samples: 7% -> 2% RMS in
+  // his own domain, measured).
+  Real span = seg.tEnd - seg.tStart;
+  Real invN = Real(1) / Real(n);
   Real3 sum = Real3(0);
   for (int i = 0; i < n; ++i) {
-    Real t = seg.tStart + (Real(i) + Real(0.5)) * dt;
+    Real u0 = Real(i) * invN;
+    Real u1 = Real(i + 1) * invN;
+    Real um = (Real(i) + Real(0.5)) * invN;
+    Real t = seg.tStart + um * um * span;
+    Real dt = (u1 * u1 - u0 * u0) * span;
     Real hi = altitudeAlongRay(R, h, mu, t);
     Real mu_i = cosineAlongRay(R, h, mu, mu, Real(1), t);
     Real mu_s_i = cosineAlongRay(R, h, mu, mu_s, nu, t);
-    if (rayHitsGround(R, hi, mu_s_i)) continue;  // in the planet's shadow
-    Real depthView = oneilDepthBetween(T, mu0, depth0, depthPerigee2, hi, mu_i);
-    Real depthSun = oneilDepthToSpace(T, hi, mu_s_i);
-    Real density = exp(-hi / (Real(0.25) * T));
+    Real density = oneilDensity(T, hi);
+    Real depthView = oneilDepthBetween(T, mu0, depth0, depthPerigee2, density, mu_i);
+    Real depthSun = oneilDepthToSpace(T, hi, density, mu_s_i);
     sum += exp(-p.oneilExtinction * (depthView + depthSun)) * (density * dt);
   }
   s.inscatter = p.sunIlluminance * (p.oneilRayleigh * rayleighPhase(nu) +
@@ -351,12 +379,10 @@ SkySample oneilSky(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
 
   Real hEnd = altitudeAlongRay(R, h, mu, seg.tEnd);
   Real muEnd = cosineAlongRay(R, h, mu, mu, Real(1), seg.tEnd);
-  s.transmittance = exp(-p.oneilExtinction * oneilDepthBetween(T, mu0, depth0, depthPerigee2, hEnd, muEnd));
+  s.transmittance = exp(-p.oneilExtinction * oneilDepthBetween(T, mu0, depth0, depthPerigee2, oneilDensity(T, hEnd), muEnd));
   if (seg.hitsGround) {
     Real mu_s_g = cosineAlongRay(R, h, mu, mu_s, nu, seg.tEnd);
-    Real3 sunT = rayHitsGround(R, Real(0), mu_s_g)
-                     ? Real3(0)
-                     : exp(-p.oneilExtinction * oneilDepthToSpace(T, Real(0), mu_s_g));
+    Real3 sunT = exp(-p.oneilExtinction * oneilDepthToSpace(T, Real(0), Real(1), mu_s_g));
     s.groundIrradiance = p.sunIlluminance * sunT * max(mu_s_g, Real(0)) + p.groundAmbient;
   }
   return s;

@@ -6,6 +6,9 @@ add_library(aoas_sky_core
   src/reference.cpp
   src/evaluator.cpp
   src/camera.cpp
+  src/accuracy.cpp
+  src/bench.cpp
+  src/style_json.cpp
 )
 add_library(sky::core ALIAS aoas_sky_core)
 target_include_directories(aoas_sky_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

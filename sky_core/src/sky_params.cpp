@@ -54,8 +54,8 @@ OneilCoefficients oneilCoefficients(const Style& style) {
   const Scattering& s = style.scattering;
   const double top = a.atmosphereHeightKm;
   // O'Neil's zenith optical depth per unit coefficient, from the ground of his planet:
-  // oneilDepthUp(T, 0, 1) = T * scale(1).
-  const double oneilColumn = dbl::oneilDepthUp(top, 0.0, 1.0);
+  // oneilDepthUp(T, density 1, cos 1) = T * scale(1).
+  const double oneilColumn = dbl::oneilDepthUp(top, 1.0, 1.0);
   const double rayleighColumn = exponentialColumn(a.rayleighScaleHeightKm, top);
   const double mieColumn = exponentialColumn(a.mieScaleHeightKm, top);
   OneilCoefficients c;

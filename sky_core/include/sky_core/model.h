@@ -27,11 +27,13 @@
   Real ozoneDensity(IN(SkyParams) p, Real h);                                               \
   Real3 extinctionAt(IN(SkyParams) p, Real h);                                              \
   Real3 sunDisk(IN(SkyParams) p, IN(Real3) viewDir, IN(Real3) transmittance);               \
+  Real3 columnsToDepth(IN(SkyParams) p, Real columnR, Real columnM, Real columnO);          \
   Real3 integratedSunTransmittance(IN(SkyParams) p, Real h, Real mu_s);                     \
   SkySample integratedSky(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu);            \
   Real oneilScale(Real c);                                                                  \
-  Real oneilDepthUp(Real T, Real h, Real c);                                                \
-  Real oneilDepthToSpace(Real T, Real h, Real c);                                           \
+  Real oneilDensity(Real T, Real h);                                                        \
+  Real oneilDepthUp(Real T, Real density, Real c);                                          \
+  Real oneilDepthToSpace(Real T, Real h, Real density, Real c);                             \
   SkySample oneilSky(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu);                 \
   Real3 domeApex(IN(Real3) viewerDome, IN(Real3) domeCentre, IN(Real3) domeUp);             \
   Real3 domeViewDirection(IN(Real3) viewerDome, IN(Real3) fragmentDome, IN(Real3) apex);    \

@@ -110,7 +110,7 @@ struct RenderSettings {
 };
 
 struct Tonemap {
-  double exposure = 1.0;
+  double exposure = 2.0;
   ToneOperator op = ToneOperator::Exposure;
 };
 

@@ -1,0 +1,44 @@
+// Per-direction cost of each model tier on one core, with Google Benchmark.
+//   build/bench/aoas_microbench --benchmark_repetitions=9 --benchmark_report_aggregates_only=true
+#include <benchmark/benchmark.h>
+
+#include "sky_core/accuracy.h"
+#include "sky_core/evaluator.h"
+
+namespace {
+
+const std::vector<glm::dvec3>& directions() {
+  static const std::vector<glm::dvec3> dirs = sky::skyDirections(1024);
+  return dirs;
+}
+
+void runTier(benchmark::State& state, sky::ModelTier tier, double sunElevationDeg) {
+  sky::Style style;
+  style.sun.elevationDeg = sunElevationDeg;
+  style.render.model = tier;
+  if (state.range(0) > 0) style.render.viewSamples = int(state.range(0));
+  if (state.range(1) > 0) style.render.lightSamples = int(state.range(1));
+  const sky::SkyEvaluator sky(style);
+  const auto& dirs = directions();
+  size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(sky.radiance(dirs[i]));
+    i = (i + 1) % dirs.size();
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
+void BM_Oneil(benchmark::State& state) { runTier(state, sky::ModelTier::ONeil, 30.0); }
+void BM_Integrated(benchmark::State& state) { runTier(state, sky::ModelTier::Integrated, 30.0); }
+void BM_OneilLowSun(benchmark::State& state) { runTier(state, sky::ModelTier::ONeil, 4.0); }
+void BM_IntegratedLowSun(benchmark::State& state) { runTier(state, sky::ModelTier::Integrated, 4.0); }
+
+}  // namespace
+
+// Args: view samples, light samples (0 = the tier's default).
+BENCHMARK(BM_Oneil)->Args({0, 0})->Args({2, 0})->Args({10, 0})->Args({32, 0});
+BENCHMARK(BM_OneilLowSun)->Args({0, 0});
+BENCHMARK(BM_Integrated)->Args({0, 0})->Args({16, 8})->Args({64, 24});
+BENCHMARK(BM_IntegratedLowSun)->Args({0, 0});
+
+BENCHMARK_MAIN();

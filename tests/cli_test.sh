@@ -1,0 +1,89 @@
+#!/usr/bin/env bash
+# End-to-end tests of the aoas command line: outputs, exit codes and error messages.
+# Env: AOAS (the binary), SRC (the source tree).
+set -uo pipefail
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+passed=0
+failed=0
+pass() { passed=$((passed + 1)); }
+fail() { echo "FAIL: $*"; failed=$((failed + 1)); }
+
+# expect_fail "description" "expected stderr substring" command...
+expect_fail() {
+  local what="$1" needle="$2"; shift 2
+  local err
+  if err=$("$@" 2>&1 >/dev/null); then fail "$what: exited 0"; return; fi
+  if [[ "$err" != *"$needle"* ]]; then fail "$what: stderr was: $err"; return; fi
+  pass
+}
+
+# --- help
+"$AOAS" --help | grep -q "render" && pass || fail "--help lists render"
+for cmd in render sample bench validate; do
+  "$AOAS" "$cmd" --help | grep -qi "usage" && pass || fail "$cmd --help"
+done
+
+# --- render: default style to PNG, prints the path; EXR holds linear radiance
+out=$("$AOAS" render -o "$work/sky.png" --size 64x32) && [ "$out" = "$work/sky.png" ] && [ -s "$work/sky.png" ] \
+  && pass || fail "render png prints its path ($out)"
+python3 - "$work/sky.png" <<'PY' && pass || fail "render png is a 64x32 PNG"
+import struct, sys
+data = open(sys.argv[1], 'rb').read()
+assert data[:8] == b'\x89PNG\r\n\x1a\n'
+w, h = struct.unpack('>II', data[16:24])
+assert (w, h) == (64, 32), (w, h)
+PY
+"$AOAS" render -o "$work/sky.exr" --size 32x16 --model integrated >/dev/null && [ -s "$work/sky.exr" ] \
+  && pass || fail "render exr"
+if command -v oiiotool >/dev/null; then
+  # Top rows (sky) are blue-ish: mean blue > mean red over the image's top half.
+  stats=$(oiiotool "$work/sky.exr" --cut 32x8+0+0 --printstats 2>/dev/null | grep -i "avg" | head -1)
+  python3 - "$stats" <<'PY' && pass || fail "exr sky is blue: $stats"
+import sys, re
+nums = [float(x) for x in re.findall(r'[-+0-9.eE]+', sys.argv[1].split(':', 1)[1])]
+assert nums[2] > nums[0] > 0, nums
+PY
+fi
+
+# --- render errors
+expect_fail "render to a missing folder" "output folder" "$AOAS" render -o "$work/nope/sky.png" --size 8x8
+expect_fail "render unknown extension" "unsupported image extension" "$AOAS" render -o "$work/sky.bmp" --size 8x8
+expect_fail "render bad size" "--size: expected WIDTHxHEIGHT" "$AOAS" render -o "$work/a.png" --size 0x10
+expect_fail "render absurd size" "--size: expected WIDTHxHEIGHT" "$AOAS" render -o "$work/a.png" --size 100000x100000
+expect_fail "render bad fov" "--fov" "$AOAS" render -o "$work/a.png" --fov 180
+[ ! -e "$work/a.png" ] && pass || fail "failed renders leave no file"
+ls -a "$work" | grep -q '^\.tmp-' && fail "temporary files left behind" || pass
+
+# --- sample: a JSON array of [r, g, b], linear, one per direction
+json=$("$AOAS" sample --dir 0,1,0 --dir 0,0.05,-1 --dir 0,-1,0)
+python3 - "$json" <<'PY' && pass || fail "sample prints 3 finite rgb triples: $json"
+import json, math, sys
+v = json.loads(sys.argv[1])
+assert len(v) == 3 and all(len(c) == 3 for c in v)
+assert all(math.isfinite(x) and x >= 0 for c in v for x in c)
+zenith, horizon = v[0], v[1]
+assert zenith[2] > zenith[0]                # blue zenith
+assert sum(horizon) > sum(zenith)           # brighter horizon, sun 30 degrees high
+PY
+a=$("$AOAS" sample --model integrated --dir 0.3,0.5,-0.2)
+b=$("$AOAS" sample --model reference --dir 0.3,0.5,-0.2)
+python3 - "$a" "$b" <<'PY' && pass || fail "integrated within 1% of reference: $a vs $b"
+import json, sys
+a, b = json.loads(sys.argv[1])[0], json.loads(sys.argv[2])[0]
+assert all(abs(x - y) <= 0.01 * y for x, y in zip(a, b)), (a, b)
+PY
+expect_fail "sample bad direction" '--dir: expected three numbers x,y,z, got "1,2"' "$AOAS" sample --dir 1,2
+expect_fail "sample NaN direction" '--dir: expected three finite numbers' "$AOAS" sample --dir nan,1,0
+expect_fail "sample zero direction" 'has zero length' "$AOAS" sample --dir 0,0,0
+expect_fail "sample bad model" '--model: expected oneil, integrated or reference, got "fast"' "$AOAS" sample --model fast --dir 0,1,0
+expect_fail "sample without --dir" "--dir is required" "$AOAS" sample
+expect_fail "missing style file" "nope.json" "$AOAS" sample "$work/nope.json" --dir 0,1,0
+
+# --- bench (smoke: the table's header and every tier)
+bench=$("$AOAS" bench --quick 2>/dev/null)
+echo "$bench" | grep -q "| sky | tier |" && echo "$bench" | grep -q "oneil (default)" \
+  && echo "$bench" | grep -q "integrated (default)" && pass || fail "bench --quick table: $bench"
+
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]
