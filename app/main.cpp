@@ -14,7 +14,11 @@
 #include "sky_core/camera.h"
 #include "sky_core/evaluator.h"
 #include "sky_core/style_json.h"
+#include "sky_export/exporter.h"
 #include "sky_export/image_io.h"
+#include "sky_export/renderer.h"
+
+#include <unistd.h>
 
 namespace {
 
@@ -76,8 +80,21 @@ struct RenderArgs {
   std::string size = "1280x720";
   double yaw = 0.0, pitch = 10.0, fov = 70.0;
   std::string model;
+  std::string backend = "cpu";
   unsigned threads = 0;
 };
+
+std::unique_ptr<sky::SkyRenderer> makeRenderer(const sky::Style& style, const std::string& backend,
+                                               std::optional<sky::ModelTier> tier, unsigned threads) {
+  if (backend != "gpu" && backend != "cpu")
+    throw CommandError{"--backend: expected gpu or cpu, got \"" + backend + "\""};
+  if (backend == "gpu") {
+    std::string why;
+    if (auto gpu = sky::makeGpuRenderer(style, tier, &why)) return gpu;
+    std::cerr << "aoas: warning: no GPU renderer (" << why << "); rendering on the CPU instead\n";
+  }
+  return sky::makeCpuRenderer(style, tier, threads);
+}
 
 int runRender(const RenderArgs& a) {
   sky::Style style = loadStyleOrDefault(a.style);
@@ -90,9 +107,9 @@ int runRender(const RenderArgs& a) {
   if (!(a.fov > 0.0 && a.fov < 180.0)) throw CommandError{"--fov: expected degrees in (0, 180), got " + formatNumber(a.fov)};
   if (!std::isfinite(a.yaw) || !(a.pitch >= -90.0 && a.pitch <= 90.0))
     throw CommandError{"--pitch: expected degrees in [-90, 90], got " + formatNumber(a.pitch)};
-  sky::SkyEvaluator evaluator(style, tierOption(a.model));
   sky::Camera camera{a.yaw, a.pitch, a.fov};
-  const sky::RgbImage image = sky::renderCameraCpu(evaluator, camera, width, height, a.threads);
+  auto renderer = makeRenderer(style, a.backend, tierOption(a.model), a.threads);
+  sky::RgbImage image = renderer->renderView(sky::cameraBasis(camera, width, height), width, height);
   sky::ImageWriteOptions options;
   options.tonemap = style.tonemap;
   options.styleJson = sky::serializeStyle(style);
@@ -105,6 +122,7 @@ int runRender(const RenderArgs& a) {
 struct SampleArgs {
   std::string style;
   std::string model;
+  std::string backend = "cpu";
   std::vector<std::string> dirs;
 };
 
@@ -112,10 +130,12 @@ int runSample(const SampleArgs& a) {
   sky::Style style = loadStyleOrDefault(a.style);
   std::vector<glm::dvec3> dirs;
   for (const auto& d : a.dirs) dirs.push_back(parseDirection(d));
-  sky::SkyEvaluator evaluator(style, tierOption(a.model));
+  auto renderer = makeRenderer(style, a.backend, tierOption(a.model), 0);
   std::cout << "[";
   for (size_t i = 0; i < dirs.size(); ++i) {
-    const glm::dvec3 L = evaluator.radiance(dirs[i]);
+    // A 1x1 view whose only texel centre looks exactly along the direction.
+    const sky::RgbImage texel = renderer->renderView({dirs[i], glm::dvec3(0.0), glm::dvec3(0.0)}, 1, 1);
+    const glm::dvec3 L(texel.pixels[0], texel.pixels[1], texel.pixels[2]);
     std::cout << (i ? ",\n " : "") << "[" << formatNumber(L.x) << ", " << formatNumber(L.y) << ", "
               << formatNumber(L.z) << "]";
   }
@@ -135,6 +155,71 @@ int runBench(const BenchArgs& a) {
   const sky::BenchReport report =
       sky::runModelBench(style, options, [](const std::string& s) { std::cerr << "aoas bench: " << s << "\n"; });
   std::cout << sky::formatBenchReport(report);
+  return 0;
+}
+
+struct ExportArgs {
+  std::string style;
+  std::string outputDir = ".";
+  std::string name;
+  int size = 1024;
+  std::string layout, format, target = "opengl", backend = "gpu", model;
+  bool force = false, exrFloat = false, png16 = false, quiet = false;
+};
+
+// A one-line progress bar on a terminal (nothing when stderr is not one).
+class ProgressBar {
+ public:
+  explicit ProgressBar(bool enabled) : enabled_(enabled && ::isatty(STDERR_FILENO)) {}
+  void update(const sky::ExportProgress& p) {
+    if (!enabled_) return;
+    const int width = 30, filled = int(p.fraction * width + 0.5);
+    std::fprintf(stderr, "\r[%s%s] %3d%% %-40.40s", std::string(size_t(filled), '#').c_str(),
+                 std::string(size_t(width - filled), ' ').c_str(), int(p.fraction * 100 + 0.5), p.stage.c_str());
+    std::fflush(stderr);
+  }
+  ~ProgressBar() {
+    if (enabled_) std::fprintf(stderr, "\r%80s\r", "");
+  }
+
+ private:
+  bool enabled_;
+};
+
+int runExport(const ExportArgs& a) {
+  sky::Style style = loadStyleOrDefault(a.style);
+  sky::ExportOptions o;
+  o.outputDir = a.outputDir;
+  o.baseName = a.name;
+  o.size = a.size;
+  o.force = a.force;
+  o.exrFloat = a.exrFloat;
+  o.png16 = a.png16;
+  o.model = tierOption(a.model);
+  if (o.model == sky::ModelTier::Reference) throw CommandError{"--model: export renders oneil or integrated"};
+  auto target = sky::parseTarget(a.target);
+  if (!target)
+    throw CommandError{"--target: expected opengl, unity, unreal, godot, threejs, babylon or blender, got \"" + a.target + "\""};
+  o.target = *target;
+  if (!a.layout.empty()) {
+    o.layout = sky::parseLayout(a.layout);
+    if (!o.layout) throw CommandError{"--layout: expected faces, strip, cross or equirect, got \"" + a.layout + "\""};
+  }
+  if (!a.format.empty()) {
+    o.format = sky::parseImageFormat(a.format);
+    if (!o.format) throw CommandError{"--format: expected exr, hdr or png, got \"" + a.format + "\""};
+  }
+  if (a.backend != "gpu" && a.backend != "cpu") throw CommandError{"--backend: expected gpu or cpu, got \"" + a.backend + "\""};
+  o.backend = a.backend == "gpu" ? sky::Backend::Gpu : sky::Backend::Cpu;
+  sky::ExportResult r;
+  {
+    ProgressBar bar(!a.quiet);
+    r = sky::exportSky(style, o, [&](const sky::ExportProgress& p) { bar.update(p); });
+  }
+  for (const auto& w : r.warnings) std::cerr << "aoas: warning: " << w << "\n";
+  if (!r.ok()) throw CommandError{r.error};
+  std::printf("exported %zu files in %.2f s (%s):\n", r.files.size(), r.seconds, r.backendDescription.c_str());
+  for (const auto& f : r.files) std::printf("  %s\n", f.c_str());
   return 0;
 }
 
@@ -169,7 +254,8 @@ int main(int argc, char** argv) {
   renderCmd->add_option("--pitch", render.pitch, "View elevation in degrees")->capture_default_str();
   renderCmd->add_option("--fov", render.fov, "Vertical field of view in degrees")->capture_default_str();
   renderCmd->add_option("--model", render.model, "Model tier: oneil, integrated or reference (default: the style's)");
-  renderCmd->add_option("--threads", render.threads, "Worker threads (0 = all cores)")->capture_default_str();
+  renderCmd->add_option("--backend", render.backend, "gpu (headless EGL) or cpu")->capture_default_str();
+  renderCmd->add_option("--threads", render.threads, "CPU worker threads (0 = all cores)")->capture_default_str();
 
   SampleArgs sample;
   CLI::App* sampleCmd = app.add_subcommand(
@@ -177,6 +263,7 @@ int main(int argc, char** argv) {
                 "-Z forward), for scripts and engine integrators.");
   sampleCmd->add_option("style", sample.style, "Style file (default: the built-in default style)");
   sampleCmd->add_option("--model", sample.model, "Model tier: oneil, integrated or reference (default: the style's)");
+  sampleCmd->add_option("--backend", sample.backend, "gpu (headless EGL) or cpu")->capture_default_str();
   sampleCmd->add_option("--dir", sample.dirs, "A direction x,y,z (normalised for you); repeat for more")
       ->required()
       ->allow_extra_args(false);
@@ -187,6 +274,25 @@ int main(int argc, char** argv) {
                "reference, on canonical skies derived from the style; prints a Markdown table.");
   benchCmd->add_option("style", bench.style, "Style file the canonical skies start from (default: built-in)");
   benchCmd->add_flag("--quick", bench.quick, "Few directions and configurations (a smoke test, not for figures)");
+
+  ExportArgs exportArgs;
+  CLI::App* exportCmd = app.add_subcommand(
+      "export", "Export a style as the HDR cubemap or panorama an engine loads (faces px nx py ny pz nz, a 6x1 strip, "
+                "a horizontal cross or a 2:1 equirect), with a sidecar <name>.aoas.json; see the README's engine table.");
+  exportCmd->add_option("style", exportArgs.style, "Style file (default: the built-in default style)");
+  exportCmd->add_option("-o,--output", exportArgs.outputDir, "Output folder (must exist)")->capture_default_str();
+  exportCmd->add_option("--name", exportArgs.name, "File name stem (default: from the style's name)");
+  exportCmd->add_option("--size", exportArgs.size, "Face size in pixels; a panorama is 2*size x size")->capture_default_str();
+  exportCmd->add_option("--layout", exportArgs.layout, "faces, strip, cross or equirect (default: the target's)");
+  exportCmd->add_option("--format", exportArgs.format, "exr, hdr or png (default: the target's)");
+  exportCmd->add_option("--target", exportArgs.target, "opengl, unity, unreal, godot, threejs, babylon or blender")
+      ->capture_default_str();
+  exportCmd->add_option("--backend", exportArgs.backend, "gpu (headless EGL; falls back to cpu) or cpu")->capture_default_str();
+  exportCmd->add_option("--model", exportArgs.model, "oneil or integrated (default: the style's)");
+  exportCmd->add_flag("--force", exportArgs.force, "Overwrite existing files");
+  exportCmd->add_flag("--exr-float", exportArgs.exrFloat, "Write 32-bit float EXR instead of half");
+  exportCmd->add_flag("--png16", exportArgs.png16, "Write 16-bit PNG instead of 8-bit");
+  exportCmd->add_flag("-q,--quiet", exportArgs.quiet, "No progress bar");
 
   std::vector<std::string> validateFiles;
   CLI::App* validateCmd = app.add_subcommand(
@@ -199,6 +305,7 @@ int main(int argc, char** argv) {
     if (*sampleCmd) return runSample(sample);
     if (*benchCmd) return runBench(bench);
     if (*validateCmd) return runValidate(validateFiles);
+    if (*exportCmd) return runExport(exportArgs);
   } catch (const CommandError& e) {
     std::cerr << "aoas: " << e.message << "\n";
     return 1;

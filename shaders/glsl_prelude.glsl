@@ -2,5 +2,6 @@
 #define Real float
 #define Real2 vec2
 #define Real3 vec3
+#define Real4 vec4
 #define IN(T) in T
 #define OUT(T) out T

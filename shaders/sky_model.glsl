@@ -412,9 +412,17 @@ Real3 domeViewDirection(IN(Real3) viewerDome, IN(Real3) fragmentDome, IN(Real3) 
 // ---------------------------------------------------------------------------------------
 // Composition: tier + ground + sun disk.
 
+// AOAS_TIER (GPU builds) compiles a single tier in; without it both are, and
+// p.model chooses at run time.
 SkySample skySample(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
+#if defined(AOAS_TIER) && AOAS_TIER == 0
+  return oneilSky(p, h, mu, mu_s, nu);
+#elif defined(AOAS_TIER) && AOAS_TIER == 1
+  return integratedSky(p, h, mu, mu_s, nu);
+#else
   if (p.model == kModelIntegrated) return integratedSky(p, h, mu, mu_s, nu);
   return oneilSky(p, h, mu, mu_s, nu);
+#endif
 }
 
 // For ground mode "horizon": the direction on the horizon (just above the dip) with the

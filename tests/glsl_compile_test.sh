@@ -7,6 +7,7 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 {
   echo "#version 450 core"
+  echo "#define AOAS_TIER -1"
   cat "$shaders/glsl_prelude.glsl" "$shaders/sky_types.glsl" "$shaders/sky_model.glsl" "$shaders/tonemap.glsl"
   cat <<'GLSL'
 layout(location = 0) in vec3 vDirection;

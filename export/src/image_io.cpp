@@ -1,9 +1,11 @@
 #include "sky_export/image_io.h"
 
+#include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <system_error>
 #include <unistd.h>
@@ -16,15 +18,35 @@ namespace {
 
 namespace fs = std::filesystem;
 
+constexpr int kRowsPerChunk = 64;  // scanlines converted and written at a time (bounded memory)
+
 std::string lowerExtension(const std::string& path) {
   std::string ext = fs::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
   return ext;
 }
 
+// Deterministic triangular-PDF dither in (-1, 1) LSB for texel (x, y), channel c: the
+// difference of two uniform hashes. The same image always quantises the same way.
+float ditherNoise(uint32_t x, uint32_t y, uint32_t c) {
+  auto hash = [](uint32_t v) {
+    v ^= v >> 16;
+    v *= 0x7feb352dU;
+    v ^= v >> 15;
+    v *= 0x846ca68bU;
+    v ^= v >> 16;
+    return v;
+  };
+  const uint32_t seed = x * 0x9E3779B1U ^ (y * 0x85EBCA77U) ^ (c * 0xC2B2AE3DU);
+  const float a = float(hash(seed) >> 8) * (1.0f / 16777216.0f);
+  const float b = float(hash(seed ^ 0x68E31DA4U) >> 8) * (1.0f / 16777216.0f);
+  return a - b;
+}
+
 }  // namespace
 
-std::string writeImage(const std::string& path, const RgbImage& image, const ImageWriteOptions& options) {
+std::string writeImage(const std::string& path, RgbImage& image, const ImageWriteOptions& options,
+                       ImageWriteReport* report) {
   const std::string ext = lowerExtension(path);
   if (ext != ".png" && ext != ".exr" && ext != ".hdr")
     return path + ": unsupported image extension \"" + ext + "\" (expected .png, .exr or .hdr)";
@@ -40,47 +62,77 @@ std::string writeImage(const std::string& path, const RgbImage& image, const Ima
   // The temporary keeps the real extension so that OpenImageIO picks the right writer.
   const fs::path temp = dir / (".tmp-" + std::to_string(::getpid()) + "-" + target.filename().string());
 
-  OIIO::ImageSpec spec;
-  std::vector<float> linear;
-  std::vector<std::uint8_t> ldr;
-  const void* data = nullptr;
-  OIIO::TypeDesc dataType = OIIO::TypeDesc::FLOAT;
-  if (ext == ".png") {
-    spec = OIIO::ImageSpec(image.width, image.height, 3, OIIO::TypeDesc::UINT8);
-    ldr.resize(image.pixels.size());
-    const float exposure = float(options.tonemap.exposure);
-    const int op = toneOperatorId(options.tonemap.op);
-    for (size_t i = 0; i < image.pixels.size(); i += 3) {
-      const glm::vec3 c = gpu::tonemapToSrgb(glm::vec3(image.pixels[i], image.pixels[i + 1], image.pixels[i + 2]),
-                                             exposure, op);
-      for (int k = 0; k < 3; ++k) ldr[i + k] = std::uint8_t(std::lround(std::clamp(c[k], 0.0f, 1.0f) * 255.0f));
+  // Sanitise in place: nothing non-finite or negative reaches a file, half stays in range.
+  const bool half = ext == ".exr" && options.exrHalf;
+  const float limit = half ? 65504.0f : 3.0e38f;
+  ImageWriteReport local;
+  ImageWriteReport& rep = report ? *report : local;
+  rep = ImageWriteReport{};
+  for (float& v : image.pixels) {
+    if (!std::isfinite(v)) {
+      ++rep.nonFinite;
+      v = 0.0f;
+    } else if (v < 0.0f) {
+      v = 0.0f;
+    } else if (v > limit) {
+      ++rep.clampedToHalf;
+      v = limit;
     }
-    data = ldr.data();
-    dataType = OIIO::TypeDesc::UINT8;
-  } else {
-    const bool half = ext == ".exr" && options.exrHalf;
-    spec = OIIO::ImageSpec(image.width, image.height, 3, half ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::FLOAT);
-    linear = image.pixels;
-    const float limit = half ? 65504.0f : 3.0e38f;
-    for (float& v : linear) v = std::isfinite(v) ? std::clamp(v, 0.0f, limit) : 0.0f;
-    data = linear.data();
-    if (ext == ".exr") spec.attribute("compression", "zip");
   }
-  if (!options.styleJson.empty()) spec.attribute("aoas:style", options.styleJson);
+
+  const bool ldr = ext == ".png";
+  const OIIO::TypeDesc fileType = ldr ? (options.png16 ? OIIO::TypeDesc::UINT16 : OIIO::TypeDesc::UINT8)
+                                      : (half ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::FLOAT);
+  OIIO::ImageSpec spec(image.width, image.height, 3, fileType);
+  if (ext == ".exr") spec.attribute("compression", "zip");
+  if (!options.styleJson.empty()) {
+    spec.attribute("aoas:style", options.styleJson);
+    spec.attribute("ImageDescription", options.styleJson);
+  }
+  for (const auto& [key, value] : options.attributes) spec.attribute(key, value);
   spec.attribute("Software", "AOAS Sky Studio");
+  if (ldr) spec.attribute("oiio:ColorSpace", "sRGB");
+  else spec.attribute("oiio:ColorSpace", "linear");
 
   auto out = OIIO::ImageOutput::create(temp.string());
   if (!out) return path + ": cannot create an image writer: " + OIIO::geterror();
+  auto abandon = [&](const std::string& why) {
+    out->close();
+    fs::remove(temp, ec);
+    return path + ": cannot write: " + why;
+  };
   if (!out->open(temp.string(), spec)) {
-    std::string err = out->geterror();
+    const std::string err = out->geterror();
     fs::remove(temp, ec);
     return path + ": cannot write: " + err;
   }
-  const bool ok = out->write_image(dataType, data);
-  std::string err = ok ? std::string() : out->geterror();
-  const bool closed = out->close();
-  if (!ok || !closed) {
-    if (err.empty()) err = out->geterror();
+  const int op = toneOperatorId(options.tonemap.op);
+  const float exposure = float(options.tonemap.exposure);
+  const float scale = options.png16 ? 65535.0f : 255.0f;
+  std::vector<float> chunk;
+  for (int y0 = 0; y0 < image.height; y0 += kRowsPerChunk) {
+    const int y1 = std::min(image.height, y0 + kRowsPerChunk);
+    const float* rows = &image.pixels[size_t(y0) * image.width * 3];
+    if (ldr) {
+      // Tone map, encode, dither, then hand OpenImageIO values already on the integer grid.
+      chunk.resize(size_t(y1 - y0) * image.width * 3);
+      for (int y = y0; y < y1; ++y) {
+        for (int x = 0; x < image.width; ++x) {
+          const size_t i = (size_t(y) * image.width + x) * 3, j = (size_t(y - y0) * image.width + x) * 3;
+          const glm::vec3 c = gpu::tonemapToSrgb(
+              glm::vec3(image.pixels[i], image.pixels[i + 1], image.pixels[i + 2]), exposure, op);
+          for (int k = 0; k < 3; ++k) {
+            const float q = std::round(c[k] * scale + ditherNoise(uint32_t(x), uint32_t(y), uint32_t(k)));
+            chunk[j + k] = std::clamp(q, 0.0f, scale) / scale;
+          }
+        }
+      }
+      rows = chunk.data();
+    }
+    if (!out->write_scanlines(y0, y1, 0, OIIO::TypeDesc::FLOAT, rows)) return abandon(out->geterror());
+  }
+  if (!out->close()) {
+    const std::string err = out->geterror();
     fs::remove(temp, ec);
     return path + ": cannot write: " + err;
   }
@@ -90,6 +142,19 @@ std::string writeImage(const std::string& path, const RgbImage& image, const Ima
     fs::remove(temp, ec);
     return path + ": cannot replace the file: " + reason;
   }
+  return {};
+}
+
+std::string readImage(const std::string& path, RgbImage& image, std::string* styleJson) {
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) return path + ": cannot read: " + OIIO::geterror();
+  const OIIO::ImageSpec& spec = in->spec();
+  image.width = spec.width;
+  image.height = spec.height;
+  image.pixels.assign(size_t(spec.width) * spec.height * 3, 0.0f);
+  if (!in->read_image(0, 0, 0, 3, OIIO::TypeDesc::FLOAT, image.pixels.data())) return path + ": " + in->geterror();
+  if (styleJson) *styleJson = spec.get_string_attribute("aoas:style", spec.get_string_attribute("ImageDescription"));
+  in->close();
   return {};
 }
 

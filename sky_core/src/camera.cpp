@@ -5,11 +5,12 @@
 #include <mutex>
 #include <thread>
 
+#include "sky_core/model.h"
 #include "sky_core/sky_params.h"
 
 namespace sky {
 
-glm::dvec3 cameraRayDirection(const Camera& camera, double x, double y, int width, int height) {
+ViewBasis cameraBasis(const Camera& camera, int width, int height) {
   const glm::dvec3 forward = directionFromAzimuthElevation(camera.yawDeg, camera.pitchDeg);
   const glm::dvec3 worldUp(0.0, 1.0, 0.0);
   glm::dvec3 right = glm::cross(forward, worldUp);
@@ -19,9 +20,12 @@ glm::dvec3 cameraRayDirection(const Camera& camera, double x, double y, int widt
   const glm::dvec3 up = glm::cross(right, forward);
   const double tanHalf = std::tan(0.5 * camera.fovYDeg * 3.14159265358979323846 / 180.0);
   const double aspect = double(width) / double(height);
-  const double sx = (2.0 * (x + 0.5) / width - 1.0) * tanHalf * aspect;
-  const double sy = (1.0 - 2.0 * (y + 0.5) / height) * tanHalf;
-  return glm::normalize(forward + right * sx + up * sy);
+  return {forward, right * (tanHalf * aspect), -up * tanHalf};
+}
+
+glm::dvec3 cameraRayDirection(const Camera& camera, double x, double y, int width, int height) {
+  const ViewBasis b = cameraBasis(camera, width, height);
+  return dbl::faceDirection(b.forward, b.right, b.down, (x + 0.5) / width, (y + 0.5) / height);
 }
 
 void parallelRows(int rows, unsigned threads, const std::function<void(int)>& body,

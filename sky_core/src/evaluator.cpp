@@ -32,6 +32,12 @@ glm::dvec3 SkyEvaluator::radiance(const glm::dvec3& direction) const {
   return radianceWithUp(glm::normalize(direction), glm::dvec3(0.0, 1.0, 0.0));
 }
 
+glm::vec3 SkyEvaluator::radianceFloat(const glm::vec3& unitDirection) const {
+  if (tier_ == ModelTier::Reference)
+    return glm::vec3(referenceRadiance(params_, glm::dvec3(unitDirection), glm::dvec3(0.0, 1.0, 0.0), referenceOptions_));
+  return gpu::skyRadiance(floatParams_, unitDirection, glm::vec3(0.0f, 1.0f, 0.0f));
+}
+
 glm::dvec3 SkyEvaluator::radianceDome(const glm::dvec3& viewerDome, const glm::dvec3& fragmentDome,
                                       const glm::dvec3& domeCentre, const glm::dvec3& domeUp) const {
   if (tier_ == ModelTier::Reference) {

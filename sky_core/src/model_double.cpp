@@ -5,4 +5,5 @@ namespace sky::dbl {
 using namespace glm;
 #include "sky_model.glsl"
 #include "tonemap.glsl"
+#include "projection.glsl"
 }  // namespace sky::dbl

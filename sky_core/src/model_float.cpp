@@ -5,4 +5,5 @@ namespace sky::gpu {
 using namespace glm;
 #include "sky_model.glsl"
 #include "tonemap.glsl"
+#include "projection.glsl"
 }  // namespace sky::gpu

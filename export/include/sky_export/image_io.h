@@ -1,10 +1,14 @@
 // Writing images through OpenImageIO. HDR formats (.exr, .hdr) hold linear radiance;
-// .png is tone-mapped (the style's exposure and operator) and sRGB-encoded.
-// Files are written to a temporary name beside the target and renamed, so a failed
-// write never leaves a truncated file or destroys an existing one.
+// .png is tone-mapped (the style's exposure and operator), sRGB-encoded and dithered
+// against banding, in 8 or 16 bits. Files are written to a temporary name beside the
+// target and renamed, so a failed write never leaves a truncated file or destroys an
+// existing one.
 #pragma once
 
+#include <cstddef>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "sky_core/camera.h"
 #include "sky_core/style.h"
@@ -12,12 +16,25 @@
 namespace sky {
 
 struct ImageWriteOptions {
-  Tonemap tonemap;              // for LDR formats
-  bool exrHalf = true;          // .exr: half float (clamped to 65504) or full float
-  std::string styleJson;        // stored in the image's metadata when not empty
+  Tonemap tonemap;              // for .png
+  bool exrHalf = true;          // .exr: half float (values above 65504 are clamped) or float
+  bool png16 = false;           // .png: 16 bits per channel instead of 8
+  std::string styleJson;        // stored as the "aoas:style" attribute (and ImageDescription) when set
+  std::vector<std::pair<std::string, std::string>> attributes;  // more string metadata
 };
 
-// Returns an empty string on success, else a message naming the path and the reason.
-std::string writeImage(const std::string& path, const RgbImage& image, const ImageWriteOptions& options);
+struct ImageWriteReport {
+  size_t clampedToHalf = 0;     // values above half float's 65504, clamped
+  size_t nonFinite = 0;         // NaN/Inf replaced by 0 (the model never produces them)
+};
+
+// Writes `image` to `path` (format from the extension: .exr, .hdr, .png). The image's
+// values are sanitised in place (non-finite -> 0, negative -> 0, half range) so that no
+// second copy is made. Returns "" on success, else one line naming the path and the reason.
+std::string writeImage(const std::string& path, RgbImage& image, const ImageWriteOptions& options,
+                       ImageWriteReport* report = nullptr);
+
+// Reads an image back as linear RGB floats (tests, tools). Returns "" on success.
+std::string readImage(const std::string& path, RgbImage& image, std::string* styleJson = nullptr);
 
 }  // namespace sky

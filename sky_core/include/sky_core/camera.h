@@ -17,8 +17,22 @@ struct Camera {
   double fovYDeg = 70.0;   // vertical field of view, (0, 179]
 };
 
+// A square or rectangular view by its basis: the direction through texel centre (s, t)
+// (t = 0 the top row) is normalize(forward + (2s-1) right + (2t-1) down), as
+// faceDirection() in shaders/projection.glsl computes it on both backends.
+struct ViewBasis {
+  glm::dvec3 forward;
+  glm::dvec3 right;
+  glm::dvec3 down;
+};
+
+// The camera's basis for a width x height image: right and down scaled by the half-extent
+// of the view plane (tan(fov/2), times the aspect for right). The image's right is the
+// camera's right (+X for yaw 0).
+ViewBasis cameraBasis(const Camera& camera, int width, int height);
+
 // Unit direction through the centre of pixel (x, y) of a width x height image whose first
-// row is the top. The image's right is the camera's right (+X for yaw 0).
+// row is the top.
 glm::dvec3 cameraRayDirection(const Camera& camera, double x, double y, int width, int height);
 
 // Interleaved linear RGB floats, first row at the top.

@@ -26,6 +26,10 @@ class SkyEvaluator {
   // dome centre (apex = +Y).
   glm::dvec3 radiance(const glm::dvec3& direction) const;
 
+  // The same for a unit float direction, as the GPU computes it (no renormalisation in
+  // double): what the CPU export backend calls for every texel.
+  glm::vec3 radianceFloat(const glm::vec3& unitDirection) const;
+
   // Radiance with the AOAS dome mapping: viewer and fragment in dome space.
   glm::dvec3 radianceDome(const glm::dvec3& viewerDome, const glm::dvec3& fragmentDome,
                           const glm::dvec3& domeCentre, const glm::dvec3& domeUp = {0, 1, 0}) const;

@@ -1,4 +1,5 @@
-// The shared sky model (shaders/sky_types.glsl, sky_model.glsl, tonemap.glsl) seen from
+// The shared sky model (shaders/sky_types.glsl, sky_model.glsl, tonemap.glsl,
+// projection.glsl) seen from
 // C++, twice: sky::gpu in float (what the GPU computes; the CPU evaluator) and sky::dbl in
 // double (the reference's building blocks). The function bodies live in the GLSL files
 // and are compiled once per precision in model_float.cpp / model_double.cpp; this header
@@ -44,12 +45,15 @@
   Real3 skyRadiance(IN(SkyParams) p, IN(Real3) d, IN(Real3) up);                            \
   Real toneCurve(Real x, int op);                                                           \
   Real srgbEncode(Real c);                                                                  \
-  Real3 tonemapToSrgb(IN(Real3) radiance, Real exposure, int op);
+  Real3 tonemapToSrgb(IN(Real3) radiance, Real exposure, int op);                           \
+  Real3 faceDirection(IN(Real3) forward, IN(Real3) right, IN(Real3) down, Real s, Real t);  \
+  Real3 equirectDirection(Real u, Real v, Real yaw);
 
 namespace sky::gpu {
 using Real = float;
 using Real2 = glm::vec2;
 using Real3 = glm::vec3;
+using Real4 = glm::vec4;
 #include "sky_types.glsl"
 AOAS_DECLARE_MODEL_API
 }  // namespace sky::gpu
@@ -58,6 +62,7 @@ namespace sky::dbl {
 using Real = double;
 using Real2 = glm::dvec2;
 using Real3 = glm::dvec3;
+using Real4 = glm::dvec4;
 #undef AOAS_SKY_TYPES_GLSL
 #include "sky_types.glsl"
 AOAS_DECLARE_MODEL_API

@@ -1,0 +1,76 @@
+// `aoas export` as a library call: render a style as the files an engine loads (cube
+// faces, a 6x1 strip, a horizontal cross or a 2:1 equirect; EXR, HDR or PNG), with the
+// engine's orientation and naming, the style in every image's metadata and a sidecar
+// <name>.aoas.json beside them. Returns an error the CLI or the editor can show.
+#pragma once
+
+#include <atomic>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sky_core/style.h"
+#include "sky_export/renderer.h"
+#include "sky_export/targets.h"
+
+namespace sky {
+
+struct ExportOptions {
+  std::string outputDir = ".";
+  std::string baseName;                 // "" = derived from the style's name, made safe
+  int size = 1024;                      // face edge, or the panorama's height (width = 2 x size)
+  EngineTarget target = EngineTarget::OpenGL;
+  std::optional<CubeLayout> layout;     // default: the target's
+  std::optional<ImageFormat> format;    // default: the target's
+  Backend backend = Backend::Gpu;       // falls back to the CPU (with a warning) without GL
+  std::optional<ModelTier> model;       // default: the style's
+  bool force = false;                   // overwrite existing files
+  bool exrFloat = false;                // full float EXR instead of half
+  bool png16 = false;                   // 16-bit PNG
+  unsigned threads = 0;                 // CPU backend threads (0 = all cores)
+};
+
+struct ExportProgress {
+  double fraction = 0.0;                // of the whole export
+  std::string stage;                    // "rendering +X", "writing sky_px.exr", ...
+};
+
+struct ExportResult {
+  std::string error;                    // empty on success
+  std::vector<std::string> files;       // written (images, then the sidecar)
+  std::vector<std::string> warnings;
+  std::string backendDescription;
+  double seconds = 0.0;
+  bool ok() const { return error.empty(); }
+};
+
+// Limits on the size: at least 1, at most 16384 and what the backend supports, and the
+// layout's image may not need more than kMaxExportBytes of memory.
+inline constexpr int kMaxExportSize = 16384;
+inline constexpr size_t kMaxExportBytes = size_t(6) << 30;
+
+// A file-name stem that cannot leave the output folder: [A-Za-z0-9._-] only, no leading
+// dot, at most 64 characters, "sky" when nothing is left.
+std::string safeFileStem(const std::string& name);
+
+// The image files an export would write (full paths), in order, and the sidecar's path.
+std::vector<std::string> plannedImageFiles(const ExportOptions& options, const std::string& stem, CubeLayout layout,
+                                           ImageFormat format);
+
+// cancel, if set, is polled between stages; a cancelled export removes what it wrote.
+ExportResult exportSky(const Style& style, const ExportOptions& options,
+                       const std::function<void(const ExportProgress&)>& progress = {},
+                       const std::atomic<bool>* cancel = nullptr);
+
+// The sun as the ground sees it (for engines to match their sun light to the sky):
+// direction (style frame), colour (normalised so its largest channel is 1) and intensity
+// (that largest channel of E * transmittance).
+struct GroundSun {
+  glm::dvec3 direction;
+  glm::dvec3 color;
+  double intensity;
+};
+GroundSun groundSun(const Style& style);
+
+}  // namespace sky

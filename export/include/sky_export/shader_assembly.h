@@ -1,0 +1,24 @@
+// Building the GPU sky shader from the embedded shared sources. Features a style does not
+// use are compiled out with defines, so a scene pays only for what it needs.
+#pragma once
+
+#include <string>
+
+#include "sky_core/style.h"
+
+namespace sky {
+
+struct ShaderFeatures {
+  int tier = -1;  // -1: both tiers (uniform switch); otherwise only gpu::kModelOneil or kModelIntegrated
+  bool ambiguity = false;
+  bool clouds = false;
+};
+
+ShaderFeatures shaderFeaturesFor(const Style& style, ModelTier tier);
+
+// The fragment shader of the sky pass for a GLSL version such as 450 or 330.
+std::string assembleSkyFragmentShader(const ShaderFeatures& features, int glslVersion = 450);
+// The matching vertex shader (a full-screen triangle from gl_VertexID).
+std::string skyVertexShader(int glslVersion = 450);
+
+}  // namespace sky

@@ -1,0 +1,282 @@
+#include "sky_export/exporter.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <system_error>
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include "sky_core/reference.h"
+#include "sky_core/sky_params.h"
+#include "sky_core/style_json.h"
+#include "sky_export/image_io.h"
+
+namespace sky {
+namespace {
+
+namespace fs = std::filesystem;
+
+nlohmann::ordered_json vec3Json(const glm::dvec3& v) { return {v.x, v.y, v.z}; }
+
+size_t layoutPixels(CubeLayout layout, int n) {
+  const size_t face = size_t(n) * size_t(n);
+  switch (layout) {
+    case CubeLayout::Faces: return face;  // one face at a time
+    case CubeLayout::Strip: return 6 * face;
+    case CubeLayout::Cross: return 12 * face;
+    case CubeLayout::Equirect: return 2 * face;
+  }
+  return face;
+}
+
+// Copies a face into a layout image at cell (cx, cy) of size n.
+void paste(RgbImage& dst, const RgbImage& face, int cx, int cy) {
+  const int n = face.width;
+  for (int y = 0; y < n; ++y)
+    std::memcpy(&dst.pixels[(size_t(cy * n + y) * dst.width + size_t(cx) * n) * 3], &face.pixels[size_t(y) * n * 3],
+                size_t(n) * 3 * sizeof(float));
+}
+
+std::string faceFileName(const std::string& stem, const TargetConvention& t, int face, ImageFormat format) {
+  std::string name = stem + "_" + kFaceIds[size_t(face)];
+  if (!t.faceSlots[size_t(face)].empty()) name += "_" + t.faceSlots[size_t(face)];
+  return name + fileExtension(format);
+}
+
+}  // namespace
+
+std::string safeFileStem(const std::string& name) {
+  std::string out;
+  for (unsigned char c : name) {
+    if (std::isalnum(c) || c == '-' || c == '_') out += char(c);
+    else if (c == ' ' || c == '.') out += '-';
+    if (out.size() >= 64) break;
+  }
+  while (!out.empty() && (out.front() == '-' || out.front() == '.')) out.erase(out.begin());
+  while (!out.empty() && out.back() == '-') out.pop_back();
+  return out.empty() ? "sky" : out;
+}
+
+std::vector<std::string> plannedImageFiles(const ExportOptions& options, const std::string& stem, CubeLayout layout,
+                                           ImageFormat format) {
+  const TargetConvention& t = targetConvention(options.target);
+  const fs::path dir(options.outputDir);
+  std::vector<std::string> files;
+  if (layout == CubeLayout::Faces) {
+    for (int f = 0; f < 6; ++f) files.push_back((dir / faceFileName(stem, t, f, format)).string());
+  } else {
+    files.push_back((dir / (stem + "_" + toString(layout) + fileExtension(format))).string());
+  }
+  return files;
+}
+
+GroundSun groundSun(const Style& style) {
+  const dbl::SkyParams p = makeSkyParams(style, ModelTier::Reference);
+  const glm::dvec3 up(0, 1, 0);
+  const glm::dvec3 E = p.sunIlluminance * referenceSunTransmittance(p, p.viewerAltitude, glm::dot(p.sunDirection, up));
+  const double intensity = std::max({E.x, E.y, E.z});
+  return {p.sunDirection, intensity > 0 ? E / intensity : glm::dvec3(0.0), intensity};
+}
+
+ExportResult exportSky(const Style& style, const ExportOptions& options,
+                       const std::function<void(const ExportProgress&)>& progress, const std::atomic<bool>* cancel) {
+  const auto start = std::chrono::steady_clock::now();
+  ExportResult result;
+  const TargetConvention& target = targetConvention(options.target);
+  const CubeLayout layout = options.layout.value_or(target.defaultLayout);
+  const ImageFormat format = options.format.value_or(target.defaultFormat);
+  auto fail = [&](std::string message) {
+    result.error = std::move(message);
+    return result;
+  };
+
+  // Arguments first, before anything is rendered or written.
+  if (std::find(target.layouts.begin(), target.layouts.end(), layout) == target.layouts.end()) {
+    std::string supported;
+    for (CubeLayout l : target.layouts) supported += (supported.empty() ? "" : ", ") + std::string(toString(l));
+    return fail(std::string("--layout ") + toString(layout) + ": " + target.displayName + " loads " + supported);
+  }
+  if (options.size < 1 || options.size > kMaxExportSize)
+    return fail("--size: expected a face size in [1, " + std::to_string(kMaxExportSize) + "], got " +
+                std::to_string(options.size));
+  if (layoutPixels(layout, options.size) * 3 * sizeof(float) > kMaxExportBytes)
+    return fail("--size " + std::to_string(options.size) + ": a " + toString(layout) + " image would need " +
+                std::to_string(layoutPixels(layout, options.size) * 12 >> 20) + " MiB (at most " +
+                std::to_string(kMaxExportBytes >> 20) + " MiB)");
+  std::error_code ec;
+  const fs::path dir(options.outputDir);
+  if (!fs::is_directory(dir, ec)) return fail(options.outputDir + ": output folder does not exist");
+  if (::access(dir.c_str(), W_OK) != 0) return fail(options.outputDir + ": output folder is not writable: " + std::strerror(errno));
+
+  const std::string stem = safeFileStem(options.baseName.empty() ? style.name : options.baseName);
+  const std::vector<std::string> images = plannedImageFiles(options, stem, layout, format);
+  const std::string sidecar = (dir / (stem + ".aoas.json")).string();
+  if (!options.force) {
+    for (const std::string& f : images)
+      if (fs::exists(f, ec)) return fail(f + ": exists (use --force to overwrite)");
+    if (fs::exists(sidecar, ec)) return fail(sidecar + ": exists (use --force to overwrite)");
+  }
+
+  // The renderer: the GPU if asked and possible, else the CPU with a warning.
+  std::unique_ptr<SkyRenderer> renderer;
+  if (options.backend == Backend::Gpu) {
+    std::string why;
+    renderer = makeGpuRenderer(style, options.model, &why);
+    if (!renderer) result.warnings.push_back("no GPU renderer (" + why + "); rendering on the CPU instead");
+  }
+  if (!renderer) renderer = makeCpuRenderer(style, options.model, options.threads);
+  result.backendDescription = renderer->description();
+  const int limit = renderer->maxImageSize();
+  const int widest = layout == CubeLayout::Equirect ? 2 * options.size : options.size;
+  if (widest > limit)
+    return fail("--size " + std::to_string(options.size) + ": the renderer draws at most " + std::to_string(limit) +
+                " pixels across (" + renderer->description() + ")");
+
+  const std::string styleJson = serializeStyle(style);
+  ImageWriteOptions writeOptions;
+  writeOptions.tonemap = style.tonemap;
+  writeOptions.exrHalf = !options.exrFloat;
+  writeOptions.png16 = options.png16;
+  writeOptions.styleJson = styleJson;
+  writeOptions.attributes = {{"aoas:target", toString(options.target)}, {"aoas:layout", toString(layout)}};
+
+  const int renders = layout == CubeLayout::Equirect ? 1 : 6;
+  int rendered = 0;
+  auto report = [&](double within, const std::string& stage) {
+    if (progress) progress({std::min(1.0, (rendered + within) / (renders + 1.0)), stage});
+  };
+  size_t clamped = 0;
+  // Every file is first written under a staged name in the output folder and renamed only
+  // when the whole set is done: a failed or cancelled export leaves no image behind and
+  // never touches an existing file.
+  std::vector<std::pair<std::string, std::string>> staged;  // (staged path, final path)
+  auto stagedPath = [&](const std::string& finalPath) {
+    return (dir / (".aoas-staged-" + std::to_string(::getpid()) + "-" + fs::path(finalPath).filename().string())).string();
+  };
+  auto cleanup = [&] {
+    for (const auto& [temp, final] : staged) fs::remove(temp, ec);
+  };
+  auto cancelled = [&] { return cancel && cancel->load(); };
+  auto write = [&](const std::string& path, RgbImage& image) -> bool {
+    report(0.0, "writing " + fs::path(path).filename().string());
+    ImageWriteReport rep;
+    const std::string temp = stagedPath(path);
+    const std::string error = writeImage(temp, image, writeOptions, &rep);
+    if (!error.empty()) {
+      result.error = path + error.substr(std::min(error.size(), temp.size()));  // name the real file
+      return false;
+    }
+    clamped += rep.clampedToHalf;
+    staged.emplace_back(temp, path);
+    return true;
+  };
+
+  if (layout == CubeLayout::Equirect) {
+    RgbImage pano = renderer->renderEquirect(2 * options.size, options.size, target.equirectYawRadians,
+                                             [&](double f) { report(f, "rendering the panorama"); });
+    rendered = 1;
+    if (cancelled()) return fail("cancelled");
+    if (!write(images[0], pano)) return cleanup(), result;
+  } else {
+    RgbImage assembled;
+    if (layout == CubeLayout::Strip) assembled = {6 * options.size, options.size, {}};
+    if (layout == CubeLayout::Cross) assembled = {4 * options.size, 3 * options.size, {}};
+    if (layout != CubeLayout::Faces) assembled.pixels.assign(size_t(assembled.width) * assembled.height * 3, 0.0f);
+    for (int face = 0; face < 6; ++face) {
+      if (cancelled()) return cleanup(), fail("cancelled");
+      const std::string stage = std::string("rendering ") + kFaceAxes[size_t(face)];
+      RgbImage img = renderer->renderView(targetFaceBasis(target, face), options.size, options.size,
+                                          [&](double f) { report(f, stage); });
+      ++rendered;
+      if (layout == CubeLayout::Faces) {
+        if (!write(images[size_t(face)], img)) return cleanup(), result;  // streamed: one face in memory
+      } else if (layout == CubeLayout::Strip) {
+        paste(assembled, img, face, 0);
+      } else {
+        for (int cy = 0; cy < 3; ++cy)
+          for (int cx = 0; cx < 4; ++cx)
+            if (kCrossCells[cy][cx] == face) paste(assembled, img, cx, cy);
+      }
+    }
+    if (layout != CubeLayout::Faces && !write(images[0], assembled)) return cleanup(), result;
+  }
+  if (clamped > 0)
+    result.warnings.push_back(std::to_string(clamped) +
+                              " values above 65504 were clamped to fit half float (the sun disk?); use --exr-float");
+
+  // The sidecar: the style, the conventions used, and the sun as the ground sees it.
+  nlohmann::ordered_json side;
+  side["format"] = "aoas-export";
+  side["version"] = 1;
+  side["target"] = toString(options.target);
+  side["engine"] = target.displayName;
+  side["layout"] = toString(layout);
+  side["imageFormat"] = toString(format);
+  side["encoding"] = format == ImageFormat::Png ? "sRGB, tone-mapped (style.tonemap), dithered" : "linear radiance";
+  side["faceSize"] = options.size;
+  side["model"] = toString(options.model.value_or(style.render.model));
+  side["frame"] = {{"handedness", "right"}, {"up", "+Y"}, {"forward", "-Z (azimuth 0)"}, {"azimuth90", "+X"},
+                   {"engineToStyle", {vec3Json(target.engineToStyle[0]), vec3Json(target.engineToStyle[1]),
+                                      vec3Json(target.engineToStyle[2])}}};
+  nlohmann::ordered_json files = nlohmann::ordered_json::array();
+  for (size_t i = 0; i < images.size(); ++i) {
+    nlohmann::ordered_json f;
+    f["file"] = fs::path(images[i]).filename().string();
+    if (layout == CubeLayout::Faces) {
+      const ViewBasis b = targetFaceBasis(target, int(i));
+      f["face"] = kFaceAxes[i];
+      if (!target.faceSlots[i].empty()) f["slot"] = target.faceSlots[i];
+      f["forward"] = vec3Json(b.forward);
+      f["right"] = vec3Json(b.right);
+      f["down"] = vec3Json(b.down);
+    }
+    files.push_back(f);
+  }
+  side["files"] = files;
+  if (layout == CubeLayout::Equirect)
+    side["equirect"] = {{"yawDeg", target.equirectYawRadians * 180.0 / 3.14159265358979323846},
+                        {"centreColumn", target.panoramaCentre},
+                        {"convention", "top row = +90 deg latitude; longitude = pi (1 - 2u) + yaw; "
+                                       "direction = (sin lon cos lat, sin lat, cos lon cos lat)"}};
+  if (layout == CubeLayout::Cross) side["cross"] = "4x3: row 0 [. +Y . .], row 1 [-X +Z +X -Z], row 2 [. -Y . .]";
+  if (layout == CubeLayout::Strip) side["strip"] = "6x1: +X -X +Y -Y +Z -Z";
+  const GroundSun sun = groundSun(style);
+  side["sun"] = {{"direction", vec3Json(sun.direction)},
+                 {"directionEngine", vec3Json(glm::inverse(target.engineToStyle) * sun.direction)},
+                 {"color", vec3Json(sun.color)},
+                 {"intensity", sun.intensity},
+                 {"note", "sunlight reaching the viewer through the atmosphere, linear, in the sky's units"}};
+  side["howToLoad"] = target.howToLoad;
+  side["style"] = styleToJson(style);
+  {
+    const std::string temp = stagedPath(sidecar);
+    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
+    out << side.dump(2) << "\n";
+    out.close();
+    if (!out) {
+      fs::remove(temp, ec);
+      cleanup();
+      return fail(sidecar + ": cannot write");
+    }
+    staged.emplace_back(temp, sidecar);
+  }
+  if (cancelled()) return cleanup(), fail("cancelled");
+  for (const auto& [temp, final] : staged) {
+    fs::rename(temp, final, ec);
+    if (ec) {
+      const std::string reason = ec.message();
+      cleanup();
+      return fail(final + ": cannot write: " + reason);
+    }
+    result.files.push_back(final);
+  }
+  if (progress) progress({1.0, "done"});
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace sky

@@ -1,0 +1,39 @@
+#include "sky_export/shader_assembly.h"
+
+#include "aoas_embedded_shaders.h"
+#include "sky_core/model.h"
+
+namespace sky {
+
+ShaderFeatures shaderFeaturesFor(const Style& style, ModelTier tier) {
+  ShaderFeatures f;
+  f.tier = (tier == ModelTier::ONeil) ? gpu::kModelOneil : gpu::kModelIntegrated;
+  f.ambiguity = style.ambiguity.radiusDeg > 0.0;
+  f.clouds = style.clouds.coverage > 0.0 || !style.clouds.shapes.empty();
+  return f;
+}
+
+std::string assembleSkyFragmentShader(const ShaderFeatures& features, int glslVersion) {
+  std::string src = "#version " + std::to_string(glslVersion) + " core\n";
+  src += "#define AOAS_TIER " + std::to_string(features.tier) + "\n";
+  src += std::string("#define AOAS_ENABLE_AMBIGUITY ") + (features.ambiguity ? "1" : "0") + "\n";
+  src += std::string("#define AOAS_ENABLE_CLOUDS ") + (features.clouds ? "1" : "0") + "\n";
+  for (std::string_view part : {aoas::shaders::kGlslPrelude, aoas::shaders::kSkyTypes, aoas::shaders::kSkyModel,
+                                aoas::shaders::kTonemap, aoas::shaders::kProjection, aoas::shaders::kSkyPass}) {
+    src += part;
+    src += "\n";
+  }
+  return src;
+}
+
+std::string skyVertexShader(int glslVersion) {
+  return "#version " + std::to_string(glslVersion) +
+         " core\n"
+         "// A triangle covering the viewport: (-1,-1), (3,-1), (-1,3).\n"
+         "void main() {\n"
+         "  vec2 p = vec2(float((gl_VertexID & 1) << 2) - 1.0, float((gl_VertexID & 2) << 1) - 1.0);\n"
+         "  gl_Position = vec4(p, 0.0, 1.0);\n"
+         "}\n";
+}
+
+}  // namespace sky

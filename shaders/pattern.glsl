@@ -1,0 +1,384 @@
+// The AOAS pattern layer (seed 002, "Aesthetic principles: pattern"), written once in the
+// GLSL/C++ subset of sky_model.glsl: ambiguity (the view direction perturbed within a
+// neighbourhood) and clouds (improved Perlin fBm for their complexity, artist shapes from
+// points and splines, lit by the tier's sun transmittance). Needs sky_types.glsl,
+// sky_model.glsl and pattern_types.glsl before it; compiled for the CPU in
+// sky_core/src/pattern_float.cpp and pattern_double.cpp.
+//
+// Everything here is a function of the view direction in the style frame and of the
+// parameters only, never of pixels: the preview, every cube face, every export size and
+// every backend see the same pattern, and there are no seams (the noise is evaluated on
+// the direction in 3-D, so there is no pole and no wrap-around either).
+//
+// GPU builds may compile either feature out with AOAS_ENABLE_AMBIGUITY 0 or
+// AOAS_ENABLE_CLOUDS 0; the CPU compiles both in and skips them at run time.
+
+#ifndef AOAS_PATTERN_GLSL
+#define AOAS_PATTERN_GLSL
+
+#ifndef AOAS_ENABLE_AMBIGUITY
+#define AOAS_ENABLE_AMBIGUITY 1
+#endif
+#ifndef AOAS_ENABLE_CLOUDS
+#define AOAS_ENABLE_CLOUDS 1
+#endif
+
+// ---------------------------------------------------------------------------------------
+// Hashing and improved Perlin noise
+
+// PCG-RXS-M-XS 32-bit hash (Jarzynski & Olano 2020, "Hash Functions for GPU Rendering").
+// Unsigned arithmetic wraps in GLSL and in C++, so both compute the same bits.
+Uint pcgHash(Uint v) {
+  Uint state = v * 747796405u + 2891336453u;
+  Uint word = ((state >> ((state >> 28u) + 4u)) ^ state) * 277803737u;
+  return (word >> 22u) ^ word;
+}
+
+// Perlin 2002's quintic fade 6t^5 - 15t^4 + 10t^3 (C2 across cell faces).
+Real perlinFade(Real t) { return t * t * t * (t * (t * Real(6) - Real(15)) + Real(10)); }
+
+// Perlin 2002's gradient: dot((x, y, z), g) for one of the 12 cube-edge directions
+// (1,1,0), (-1,1,0), ... chosen by the low 4 bits of the hash (16 cases, 4 repeated).
+Real perlinGradient(Uint hash, Real x, Real y, Real z) {
+  int h = int(hash & 15u);
+  Real u = (h < 8) ? x : y;
+  Real v = (h < 4) ? y : ((h == 12 || h == 14) ? x : z);
+  return (((h & 1) == 0) ? u : -u) + (((h & 2) == 0) ? v : -v);
+}
+
+// Improved Perlin noise (Perlin 2002) in 3-D, range about [-1, 1], 0 at lattice points.
+// Perlin's 256-entry permutation table is replaced by a hash of the lattice coordinates
+// and the seed (a C++ aggregate cannot be written as a GLSL array constructor, and a hash
+// has no period): hash(x + hash(y + hash(z + seed))), the way the table is indexed.
+Real improvedPerlinNoise(IN(Real3) x, Uint seed) {
+  Real3 cell = floor(x);
+  Real3 f = x - cell;
+  Uint x0 = Uint(int(cell.x) + kLatticeBias);
+  Uint y0 = Uint(int(cell.y) + kLatticeBias);
+  Uint z0 = Uint(int(cell.z) + kLatticeBias);
+  Uint x1 = x0 + 1u;
+  Uint y1 = y0 + 1u;
+  Uint hz0 = pcgHash(z0 + seed);
+  Uint hz1 = pcgHash(z0 + 1u + seed);
+  Uint h00 = pcgHash(y0 + hz0);
+  Uint h10 = pcgHash(y1 + hz0);
+  Uint h01 = pcgHash(y0 + hz1);
+  Uint h11 = pcgHash(y1 + hz1);
+  Real g000 = perlinGradient(pcgHash(x0 + h00), f.x, f.y, f.z);
+  Real g100 = perlinGradient(pcgHash(x1 + h00), f.x - Real(1), f.y, f.z);
+  Real g010 = perlinGradient(pcgHash(x0 + h10), f.x, f.y - Real(1), f.z);
+  Real g110 = perlinGradient(pcgHash(x1 + h10), f.x - Real(1), f.y - Real(1), f.z);
+  Real g001 = perlinGradient(pcgHash(x0 + h01), f.x, f.y, f.z - Real(1));
+  Real g101 = perlinGradient(pcgHash(x1 + h01), f.x - Real(1), f.y, f.z - Real(1));
+  Real g011 = perlinGradient(pcgHash(x0 + h11), f.x, f.y - Real(1), f.z - Real(1));
+  Real g111 = perlinGradient(pcgHash(x1 + h11), f.x - Real(1), f.y - Real(1), f.z - Real(1));
+  Real u = perlinFade(f.x);
+  Real v = perlinFade(f.y);
+  Real w = perlinFade(f.z);
+  return mix(mix(mix(g000, g100, u), mix(g010, g110, u), v),
+             mix(mix(g001, g101, u), mix(g011, g111, u), v), w);
+}
+
+// Fractional Brownian motion: octaves of improved Perlin noise, each at twice the
+// frequency and half the amplitude of the previous one, with its own seed and a shift
+// that keeps the octaves' lattice points apart. Divided by the sum's standard deviation
+// (sigma sqrt(sum a_k^2)), so the result is close to a unit normal variable for any
+// octave count: coverage means the same fraction of sky at every complexity.
+Real fbmNoise(IN(Real3) x, int octaves, Uint seed) {
+  Real sum = Real(0);
+  Real amplitude = Real(1);
+  Real sumSquares = Real(0);
+  Real3 p = x;
+  int count = clamp(octaves, 1, kMaxCloudOctaves);
+  for (int octave = 0; octave < count; ++octave) {
+    Real shift = Real(octave) * Real(0.37);
+    sum += amplitude * improvedPerlinNoise(p + Real3(shift, Real(2) * shift, Real(3) * shift),
+                                           pcgHash(seed + Uint(octave)));
+    sumSquares += amplitude * amplitude;
+    amplitude *= Real(0.5);
+    p = p * Real(2);
+  }
+  return sum / (sqrt(max(sumSquares, Real(1))) * kPerlinNoiseStdDev);
+}
+
+// Maps a roughly unit-normal value to (0, 1), roughly uniformly: the logistic
+// approximation of the normal CDF, 1 / (1 + exp(-1.702 z)) (error < 0.01).
+Real uniformizeNoise(Real z) { return Real(1) / (Real(1) + exp(Real(-1.702) * z)); }
+
+// ---------------------------------------------------------------------------------------
+// Ambiguity: the colour along d is the unperturbed sky colour along d', a direction within
+// ambiguityRadius of d. The offset comes from a smooth 3-D vector field of improved Perlin
+// noise with cells of one grain (so the look is set in degrees, not pixels): its part
+// tangent to the sphere at d gives the direction of the step, its length the step's
+// fraction of the radius. The three components sample the noise at shifted points so that
+// they do not all vanish on the lattice. The angle is at most the radius by construction.
+
+Real3 ambiguousDirection(IN(PatternParams) q, IN(Real3) d) {
+  if (!(q.ambiguityRadius > Real(0))) return d;
+  Real3 x = d * q.ambiguityFrequency;
+  Real3 field = Real3(improvedPerlinNoise(x, pcgHash(q.ambiguitySeed)),
+                      improvedPerlinNoise(x + Real3(Real(0.5), Real(0.5), Real(0.5)), pcgHash(q.ambiguitySeed + 1u)),
+                      improvedPerlinNoise(x + Real3(Real(0.25), Real(0.75), Real(0.5)), pcgHash(q.ambiguitySeed + 2u)));
+  Real3 tangent = field - d * dot(field, d);
+  Real len = length(tangent);
+  if (!(len > Real(0))) return d;
+  Real angle = q.ambiguityRadius * min(len / kAmbiguityFullOffset, Real(1));
+  return normalize(d * cos(angle) + tangent * (sin(angle) / len));
+}
+
+// ---------------------------------------------------------------------------------------
+// Cloud shapes: blobs at points, strokes along tessellated splines, filled closed splines.
+// Distances are angles on the sphere, computed from chords (|a - b| = 2 sin(theta/2)),
+// which keep their precision for small angles where acos(dot) does not.
+
+Real angleFromChord(Real chord) { return Real(2) * asin(min(chord * Real(0.5), Real(1))); }
+
+// Smooth falloff: 1 at x = 0, 0 from x = 1 on, flat at both ends.
+Real cloudFalloff(Real x) { return Real(1) - smoothstep(Real(0), Real(1), x); }
+
+// Squared chord from d to the nearest point of the minor great arc from a to b.
+// abNormal = cross(a, b); inverseSine = 1 / |abNormal| (0 for a degenerate arc: only the
+// end points count). The nearest point is inside the arc when d's projection onto the
+// arc's plane lies between a and b: (a x d).(a x b) >= 0 and (d x b).(a x b) >= 0, i.e.
+// d.b - (a.b)(d.a) >= 0 and d.a - (a.b)(d.b) >= 0. Its distance is then asin(|d.n|), with
+// chord^2 = 2 s^2 / (1 + sqrt(1 - s^2)) for s = |d.n| (2 - 2 cos, without cancellation).
+Real chordSquaredToArc(IN(Real3) d, IN(Real3) a, IN(Real3) b, IN(Real3) abNormal, Real inverseSine) {
+  Real3 toA = d - a;
+  Real3 toB = d - b;
+  Real nearest = min(dot(toA, toA), dot(toB, toB));
+  if (inverseSine > Real(0)) {
+    Real da = dot(d, a);
+    Real db = dot(d, b);
+    Real ab = dot(a, b);
+    if (db - ab * da >= Real(0) && da - ab * db >= Real(0)) {
+      Real s = min(abs(dot(d, abNormal)) * inverseSine, Real(1));
+      nearest = min(nearest, Real(2) * s * s / (Real(1) + sqrt(Real(1) - s * s)));
+    }
+  }
+  return nearest;
+}
+
+// Does the minor great arc a -> b cross the minor arc d -> m? Each arc's end points must
+// lie on opposite sides of the other's plane (half-open: "> 0" against "<= 0", so a
+// vertex exactly on the arc is counted for one of its two segments), and the two planes'
+// crossing points found on each arc must be the same point, not antipodes. dmNormal =
+// cross(d, m), abNormal = cross(a, b).
+bool arcsCross(IN(Real3) d, IN(Real3) m, IN(Real3) dmNormal, IN(Real3) a, IN(Real3) b, IN(Real3) abNormal) {
+  Real sa = dot(dmNormal, a);
+  Real sb = dot(dmNormal, b);
+  if ((sa > Real(0)) == (sb > Real(0))) return false;
+  Real sd = dot(abNormal, d);
+  Real sm = dot(abNormal, m);
+  if ((sd > Real(0)) == (sm > Real(0))) return false;
+  Real3 onAB = a * abs(sb) + b * abs(sa);  // where a -> b meets the plane of d, m
+  Real3 onDM = d * abs(sm) + m * abs(sd);  // where d -> m meets the plane of a, b
+  return dot(onAB, onDM) > Real(0);
+}
+
+// Strongest blob at d: strength * falloff(angle / radius), blobs combined by max so each
+// one's peak stays at its point.
+Real cloudBlobMask(IN(PatternParams) q, IN(Real3) d) {
+  Real mask = Real(0);
+  for (int i = 0; i < q.cloudBlobCount; ++i) {
+    Real4 blob = q.cloudBlobs[i];
+    Real angle = angleFromChord(length(d - Real3(blob)));
+    mask = max(mask, q.cloudBlobStrengths[i / 4][i % 4] * cloudFalloff(angle / blob.w));
+  }
+  return mask;
+}
+
+// Strongest spline at d. A stroke falls off over its half width from the polyline; a
+// filled spline is 1 inside and falls off the same way outside. Inside is decided by the
+// parity of crossings between the polyline and the arc from d to the spline's reference
+// direction, whose side the host determined (even-odd rule: a self-intersecting loop
+// alternates, and stays finite). Directions outside the spline's bounding cone skip it.
+Real cloudSplineMask(IN(PatternParams) q, IN(Real3) d) {
+  Real mask = Real(0);
+  for (int s = 0; s < q.cloudSplineCount; ++s) {
+    Real4 bound = q.cloudSplineBounds[s];
+    if (dot(d, Real3(bound)) < bound.w) continue;
+    Real4 span = q.cloudSplineSpans[s];
+    int first = int(span.x);
+    int last = first + int(span.y) - 1;
+    Real4 fill = q.cloudSplineFill[s];
+    int fillMode = int(fill.w);
+    Real3 reference = Real3(fill);
+    Real3 dmNormal = cross(d, reference);
+    bool inside = (fillMode == kCloudFillReferenceInside);
+    Real nearest = Real(4);
+    for (int i = first; i < last; ++i) {
+      Real4 va = q.cloudVertices[i];
+      Real3 a = Real3(va);
+      Real3 b = Real3(q.cloudVertices[i + 1]);
+      Real3 abNormal = cross(a, b);
+      nearest = min(nearest, chordSquaredToArc(d, a, b, abNormal, va.w));
+      if (fillMode != kCloudFillNone && arcsCross(d, reference, dmNormal, a, b, abNormal)) inside = !inside;
+    }
+    Real value = (fillMode != kCloudFillNone && inside) ? Real(1) : cloudFalloff(angleFromChord(sqrt(nearest)) / span.z);
+    mask = max(mask, span.w * value);
+  }
+  return mask;
+}
+
+// The artist shapes at d (0 = none), in units of cloud density.
+Real cloudShapeMask(IN(PatternParams) q, IN(Real3) d) {
+  return max(cloudBlobMask(q, d), cloudSplineMask(q, d));
+}
+
+// ---------------------------------------------------------------------------------------
+// Cloud density: the noise layer and the shapes.
+
+// The cloud noise at d, roughly uniform in (0, 1): fBm with `complexity` octaves whose
+// first octave has cells of scaleDeg.
+Real cloudNoiseField(IN(PatternParams) q, IN(Real3) d) {
+  return uniformizeNoise(fbmNoise(d * q.cloudFrequency, q.cloudOctaves, q.cloudSeed));
+}
+
+// The noise layer's density for a noise value u: clouds where u is in the top `coverage`
+// of its range (so coverage is the fraction of sky with any cloud), each rising smoothly
+// from 0 at its edge to 1 over the first cloudEdgeWidth of its range.
+Real cloudCoverageMask(IN(PatternParams) q, Real u) {
+  if (!(q.cloudCoverage > Real(0))) return Real(0);
+  Real depth = (u - (Real(1) - q.cloudCoverage)) / q.cloudCoverage;
+  return smoothstep(Real(0), q.cloudEdgeWidth, depth);
+}
+
+// Density of the cloud at d, before the horizon fade: the noise layer united (max) with
+// the shapes, which keep their outline but take the noise's texture: mask * mix(1, u, k).
+Real cloudDensity(IN(PatternParams) q, IN(Real3) d) {
+  Real shapes = cloudShapeMask(q, d);
+  if (!(q.cloudCoverage > Real(0)) && !(shapes > Real(0))) return Real(0);
+  Real u = cloudNoiseField(q, d);
+  return max(cloudCoverageMask(q, u), shapes * mix(Real(1), u, kCloudShapeNoiseDetail));
+}
+
+// ---------------------------------------------------------------------------------------
+// Cloud lighting: a thin slab of optical depth tau = cloudOpticalDepth * density, lit by
+// the sun through the atmosphere and by the sky, seen from below.
+
+// Two-lobe Henyey-Greenstein (Frostbite, seed 000): the forward lobe makes silver linings.
+Real cloudPhase(Real nu) {
+  return mix(henyeyGreensteinPhase(kCloudForwardG, nu), henyeyGreensteinPhase(kCloudBackwardG, nu), kCloudBackwardWeight);
+}
+
+// Sun transmittance from altitude h with sun zenith cosine mu_s, computed as the tier in
+// use computes it (0, or smoothly towards 0, in the planet's shadow): sunset clouds turn
+// orange because the sunlight that reaches them does.
+Real3 cloudSunTransmittance(IN(SkyParams) p, Real h, Real mu_s) {
+#if defined(AOAS_TIER) && AOAS_TIER == 0
+  Real T = p.atmosphereHeight;
+  return exp(-p.oneilExtinction * oneilDepthToSpace(T, h, oneilDensity(T, h), mu_s));
+#elif defined(AOAS_TIER) && AOAS_TIER == 1
+  return integratedSunTransmittance(p, h, mu_s);
+#else
+  if (p.model == kModelIntegrated) return integratedSunTransmittance(p, h, mu_s);
+  Real T = p.atmosphereHeight;
+  return exp(-p.oneilExtinction * oneilDepthToSpace(T, h, oneilDensity(T, h), mu_s));
+#endif
+}
+
+// The cloud layer along d (unit, style frame) with local up `up`: none below the horizon,
+// fading out over its lowest 5 degrees (where real layers thin into haze). The layer is
+// painted on the dome and lit as a slab kCloudLayerHeightKm above the viewer, at the
+// point where the view ray meets that altitude (so the sun's elevation there is used).
+// Per unit of opacity alpha = 1 - e^-tau, the slab sends towards the viewer:
+//  * sunlight scattered once: E T_sun P(nu) tau e^-tau / alpha (the exact single
+//    scattering of a slab seen in transmission, normal incidence; -> E T_sun P as tau -> 0),
+//  * sunlight scattered many times: the two-stream diffuse transmittance minus the direct
+//    and single-scattered parts, spread as a Lambertian emitter (/ pi),
+//  * skylight, as bright as the zenith everywhere (groundAmbient / pi), diffusely
+//    transmitted: denser clouds have darker bases.
+CloudLayer cloudLayer(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) d, IN(Real3) up) {
+  CloudLayer c;
+  c.alpha = Real(0);
+  c.radiance = Real3(0);
+  if (q.cloudsEnabled == 0) return c;
+  Real mu = dot(d, up);
+  if (!(mu > Real(0))) return c;
+  Real tau = q.cloudOpticalDepth * cloudDensity(q, d) * smoothstep(Real(0), kCloudHorizonFadeMu, mu);
+  if (!(tau > Real(0))) return c;
+  Real direct = exp(-tau);
+  c.alpha = Real(1) - direct;
+  // tau e^-tau / (1 - e^-tau), by its series where 1 - e^-tau loses its digits.
+  Real singleScattered = (tau > Real(1e-3)) ? tau * direct / c.alpha : Real(1) - Real(0.5) * tau;
+  Real twoStream = Real(1) / (Real(1) + kCloudTwoStreamSlope * tau);
+  Real invAlpha = Real(1) / max(c.alpha, Real(1e-30));
+  Real diffuseSun = max(twoStream - direct - tau * direct, Real(0)) * invAlpha;
+  Real diffuseSky = max(twoStream - direct, Real(0)) * invAlpha;
+
+  Real R = tierPlanetRadius(p);
+  Real h = max(p.viewerAltitude, Real(0));
+  Real hCloud = h + kCloudLayerHeightKm;
+  Real mu_s = clamp(dot(p.sunDirection, up), Real(-1), Real(1));
+  Real nu = clamp(dot(d, p.sunDirection), Real(-1), Real(1));
+  Real tCloud = max(sphereExitDistance((R + h) * mu, (h - hCloud) * (Real(2) * R + h + hCloud)), Real(0));
+  Real mu_s_cloud = cosineAlongRay(R, h, mu, mu_s, nu, tCloud);
+  Real3 sunlight = p.sunIlluminance * cloudSunTransmittance(p, hCloud, mu_s_cloud);
+  Real3 skylight = p.groundAmbient / kPi;
+  c.radiance = Real3(q.cloudTint) * (sunlight * (cloudPhase(nu) * singleScattered + diffuseSun / kPi) + skylight * diffuseSky);
+  return c;
+}
+
+// The cloud over what lies behind it (sky, sun disk, ground), in linear HDR.
+Real3 compositeCloudLayer(IN(Real3) behind, IN(CloudLayer) c) {
+  return behind * (Real(1) - c.alpha) + c.radiance * c.alpha;
+}
+
+// ---------------------------------------------------------------------------------------
+// Composition
+
+// The sun disk at d (not perturbed), seen through d's own transmittance; 0 where d is
+// off the disk (checked first, so the extra sky sample is only paid inside the disk).
+Real3 unperturbedSunDisk(IN(SkyParams) p, IN(Real3) d, IN(Real3) up) {
+  Real alpha = p.sunAngularRadius;
+  if (!(alpha > Real(0))) return Real3(0);
+  // sunDisk's own test: the disk and its 5% soft edge end at 1.05 alpha.
+  if (angleFromChord(length(d - p.sunDirection)) >= Real(1.05) * alpha) return Real3(0);
+  Real h = max(p.viewerAltitude, Real(0));
+  SkySample s = skySample(p, h, clamp(dot(d, up), Real(-1), Real(1)), clamp(dot(p.sunDirection, up), Real(-1), Real(1)),
+                          clamp(dot(d, p.sunDirection), Real(-1), Real(1)));
+  if (s.hitsGround) return Real3(0);
+  return sunDisk(p, d, s.transmittance);
+}
+
+// The sky with ambiguity: the sky (or ground) of the perturbed direction d', composed as
+// skyRadiance composes it but without its sun disk, plus the disk at d itself.
+Real3 ambiguousSkyRadiance(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) d, IN(Real3) up) {
+  Real3 perturbed = ambiguousDirection(q, d);
+  Real h = max(p.viewerAltitude, Real(0));
+  Real mu_s = clamp(dot(p.sunDirection, up), Real(-1), Real(1));
+  SkySample s = skySample(p, h, clamp(dot(perturbed, up), Real(-1), Real(1)), mu_s,
+                          clamp(dot(perturbed, p.sunDirection), Real(-1), Real(1)));
+  Real3 horizonInscatter = Real3(0);
+  if (s.hitsGround && p.groundMode == kGroundHorizon) {
+    Real3 dh = horizonDirection(perturbed, up, horizonCosine(tierPlanetRadius(p), h));
+    horizonInscatter = skySample(p, h, clamp(dot(dh, up), Real(-1), Real(1)), mu_s,
+                                 clamp(dot(dh, p.sunDirection), Real(-1), Real(1))).inscatter;
+  }
+  // composeRadiance draws the disk through s.transmittance on sky rays: zero it there
+  // (ground rays keep theirs, it attenuates the lit ground).
+  if (!s.hitsGround) s.transmittance = Real3(0);
+  return composeRadiance(p, perturbed, s, horizonInscatter) + unperturbedSunDisk(p, d, up);
+}
+
+// The entry point: radiance from direction d (unit, style frame) with local up `up`,
+// with the pattern layer. With no ambiguity and no clouds it is skyRadiance(p, d, up),
+// bit for bit.
+Real3 patternedSkyRadiance(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) d, IN(Real3) up) {
+  Real3 L;
+#if AOAS_ENABLE_AMBIGUITY
+  if (q.ambiguityRadius > Real(0)) L = ambiguousSkyRadiance(p, q, d, up);
+  else L = skyRadiance(p, d, up);
+#else
+  L = skyRadiance(p, d, up);
+#endif
+#if AOAS_ENABLE_CLOUDS
+  if (q.cloudsEnabled != 0) {
+    CloudLayer c = cloudLayer(p, q, d, up);
+    if (c.alpha > Real(0)) L = compositeCloudLayer(L, c);
+  }
+#endif
+  return L;
+}
+
+#endif  // AOAS_PATTERN_GLSL

@@ -1,0 +1,97 @@
+// Types and constants of the pattern layer (ambiguity and clouds, pattern.glsl), shared by
+// GLSL and C++ in the subset of sky_model.glsl. The host fills PatternParams from a Style
+// (sky_core/src/pattern.cpp); the GPU renderer mirrors it as a std140 uniform block.
+//
+// Layout: PatternParams holds only 4-byte scalars (in groups of four) and Real4 arrays, so
+// that its float C++ version (sky::gpu::PatternParams) has exactly the std140 layout of
+// the GLSL struct and can be uploaded as is (static_asserts in sky_core/pattern.h). Its
+// size, 13 888 bytes, stays under 16 384, the smallest GL_MAX_UNIFORM_BLOCK_SIZE that
+// OpenGL 4.5 allows.
+
+#ifndef AOAS_PATTERN_TYPES_GLSL
+#define AOAS_PATTERN_TYPES_GLSL
+
+// C++ defines Uint as std::uint32_t before including this file (sky_core/pattern.h).
+// Both sides wrap unsigned arithmetic modulo 2^32, so the hashes agree bit for bit.
+#ifndef __cplusplus
+#define Uint uint
+#endif
+
+// Capacities of the packed shape arrays. The style loader allows 64 shapes of up to 256
+// points each; the host packs what fits and reports the rest (PatternPackingReport).
+const int kMaxCloudBlobs = 128;     // one blob per point of the "points" shapes
+const int kMaxCloudSplines = 64;    // "spline" shapes
+const int kMaxCloudVertices = 512;  // tessellated spline vertices, all splines together
+const int kMaxCloudOctaves = 8;     // fBm octaves ("complexity")
+
+// Fill modes of a spline (PatternParams.cloudSplineFill[i].w).
+const int kCloudFillNone = 0;                // open, or closed without fill: a stroke only
+const int kCloudFillReferenceOutside = 1;    // filled; its reference direction is outside
+const int kCloudFillReferenceInside = 2;     // filled; its reference direction is inside
+
+// Improved Perlin noise lattice coordinates are offset by this before they are hashed as
+// unsigned integers, so that no negative int is converted (the host keeps |lattice
+// coordinate| < 2^17 by bounding the frequencies).
+const int kLatticeBias = 1073741824;  // 2^30
+
+// Standard deviation of improvedPerlinNoise over the unit sphere at frequencies 2..400
+// (measured: 0.264 .. 0.276). fbmNoise divides by it so that its result is close to a unit
+// normal variable whatever the octave count; after uniformizeNoise the deciles come out
+// within 0.01 of uniform (measured, 1, 4 and 8 octaves).
+const Real kPerlinNoiseStdDev = Real(0.27);
+
+// The ambiguity offset field's tangent part reaches the full radius at this length. Its
+// median length is 0.33 and its 90th percentile 0.57 (measured), so the median
+// perturbation is two thirds of the radius and about a sixth of directions reach it.
+const Real kAmbiguityFullOffset = Real(0.5);
+
+// The cloud layer.
+const Real kCloudLayerHeightKm = Real(2);             // lit as if 2 km above the viewer
+const Real kCloudHorizonFadeMu = Real(0.0871557427);  // sin(5 deg): clouds fade out below it
+const Real kCloudOpticalDepthPerDensity = Real(3);    // density 1 -> tau 3, alpha 0.95
+const Real kCloudShapeNoiseDetail = Real(0.5);        // shapes: density = mask * mix(1, noise, k)
+// Two-lobe Henyey-Greenstein phase, Frostbite's defaults (Hillaire 2016, seed 000):
+// lerp(HG(0.8), HG(-0.5), 0.5).
+const Real kCloudForwardG = Real(0.8);
+const Real kCloudBackwardG = Real(-0.5);
+const Real kCloudBackwardWeight = Real(0.5);
+// Diffuse transmittance of a conservative slab, two-stream (Eddington) form
+// 1 / (1 + 3/4 (1 - g) tau) with the asymmetry of cloud droplets, g = 0.85.
+const Real kCloudTwoStreamSlope = Real(0.1125);
+
+// Every parameter the pattern layer reads. Angles in radians, frequencies in lattice
+// cells per radian of arc (the noise is evaluated at direction * frequency).
+struct PatternParams {
+  Real ambiguityRadius;     // [0, pi]; 0 = no perturbation (the sky is left untouched)
+  Real ambiguityFrequency;  // 1 / grain
+  Uint ambiguitySeed;
+  int cloudsEnabled;        // 0 = no cloud layer at all
+
+  Real cloudCoverage;       // [0, 1]: fraction of the sky the noise layer covers
+  Real cloudOpticalDepth;   // optical depth where the cloud density is 1
+  Real cloudFrequency;      // 1 / feature size of the first octave
+  Real cloudEdgeWidth;      // (0, 1]: soft edge, as a fraction of each cloud's noise range
+
+  Uint cloudSeed;
+  int cloudOctaves;         // [1, kMaxCloudOctaves]
+  int cloudBlobCount;       // used entries of cloudBlobs
+  int cloudSplineCount;     // used entries of cloudSpline*
+
+  Real4 cloudTint;          // rgb: the artist's cloud colour (linear); w unused
+
+  Real4 cloudBlobs[kMaxCloudBlobs];                // xyz unit direction, w radius
+  Real4 cloudBlobStrengths[kMaxCloudBlobs / 4];    // strength of blob i: [i / 4][i % 4]
+  Real4 cloudVertices[kMaxCloudVertices];          // xyz unit direction, w = 1 / |v_i x v_i+1| (0: none)
+  Real4 cloudSplineSpans[kMaxCloudSplines];        // x first vertex, y vertex count, z half width, w strength
+  Real4 cloudSplineBounds[kMaxCloudSplines];       // xyz cone axis, w cos(cone radius); -2: unbounded
+  Real4 cloudSplineFill[kMaxCloudSplines];         // xyz reference direction, w fill mode (kCloudFill*)
+};
+
+// The cloud layer along one view direction: its opacity and the radiance it sends to the
+// viewer where it is opaque (composited as L = L_behind (1 - alpha) + radiance alpha).
+struct CloudLayer {
+  Real alpha;
+  Real3 radiance;
+};
+
+#endif  // AOAS_PATTERN_TYPES_GLSL

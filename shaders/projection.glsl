@@ -1,0 +1,26 @@
+// Texel -> direction for the images we render, shared by the GPU renderer and the CPU
+// backend so both look along exactly the same directions (same GLSL/C++ subset as
+// sky_model.glsl). s, t in [0, 1] are texel centres; t = 0 is the image's top row.
+
+#ifndef AOAS_PROJECTION_GLSL
+#define AOAS_PROJECTION_GLSL
+
+// A cube face (or any square view) by its basis: the direction through the face centre,
+// and the directions that s and t grow along. OpenGL's +X face, for instance, has
+// forward = +X, right = -Z, down = -Y (REFERENCE.md §10: sc = -z, tc = -y).
+Real3 faceDirection(IN(Real3) forward, IN(Real3) right, IN(Real3) down, Real s, Real t) {
+  return normalize(forward + right * (Real(2) * s - Real(1)) + down * (Real(2) * t - Real(1)));
+}
+
+// A 2:1 latitude-longitude panorama. Latitude +90° at the top row; longitude falls from
+// +180° at the left edge to -180° at the right, so the centre column looks along
+// longitude 0 = +Z (OpenEXR's envmap convention) and u = 0.25 along +X. yaw (radians) turns
+// the whole panorama about +Y: a target whose centre column must be +X uses yaw = pi/2.
+Real3 equirectDirection(Real u, Real v, Real yaw) {
+  Real longitude = kPi * (Real(1) - Real(2) * u) + yaw;
+  Real latitude = kPi * (Real(0.5) - v);
+  Real c = cos(latitude);
+  return Real3(sin(longitude) * c, sin(latitude), cos(longitude) * c);
+}
+
+#endif  // AOAS_PROJECTION_GLSL

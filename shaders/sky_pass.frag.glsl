@@ -1,0 +1,24 @@
+// The sky pass (GPU only): one full-screen triangle; each fragment looks along the
+// direction its texel centre has in the image being rendered (projection.glsl) and
+// writes the model's radiance. Assembled after the prelude, the model and projection.glsl
+// by export/src/shader_assembly.cpp, which also sets the feature defines.
+
+layout(location = 0) out vec4 fragColor;
+
+uniform SkyParams uSky;
+uniform int uProjection;      // 0: square view by basis (cube face, camera), 1: equirect
+uniform vec3 uForward;        // basis of a square view (projection 0)
+uniform vec3 uRight;
+uniform vec3 uDown;
+uniform float uYaw;           // equirect yaw, radians (projection 1)
+uniform vec2 uImageSize;      // the whole image, pixels
+uniform vec2 uTileOffset;     // this draw's tile: its lower-left corner in GL pixels
+uniform vec3 uUp;             // the viewer's apex (local up)
+
+void main() {
+  vec2 pixel = gl_FragCoord.xy + uTileOffset;
+  float s = pixel.x / uImageSize.x;
+  float t = Real(1) - pixel.y / uImageSize.y;  // t = 0 is the image's top row
+  vec3 d = (uProjection == 1) ? equirectDirection(s, t, uYaw) : faceDirection(uForward, uRight, uDown, s, t);
+  fragColor = vec4(skyRadiance(uSky, d, uUp), 1.0);
+}
