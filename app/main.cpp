@@ -14,6 +14,7 @@
 #include "sky_core/camera.h"
 #include "sky_core/evaluator.h"
 #include "sky_core/style_json.h"
+#include "sky_export/export_bench.h"
 #include "sky_export/exporter.h"
 #include "sky_export/image_io.h"
 #include "sky_export/renderer.h"
@@ -146,15 +147,26 @@ int runSample(const SampleArgs& a) {
 struct BenchArgs {
   std::string style;
   bool quick = false;
+  bool exportOnly = false;
+  bool modelOnly = false;
 };
 
 int runBench(const BenchArgs& a) {
   sky::Style style = loadStyleOrDefault(a.style);
-  sky::BenchOptions options;
-  options.quick = a.quick;
-  const sky::BenchReport report =
-      sky::runModelBench(style, options, [](const std::string& s) { std::cerr << "aoas bench: " << s << "\n"; });
-  std::cout << sky::formatBenchReport(report);
+  auto log = [](const std::string& s) { std::cerr << "aoas bench: " << s << "\n"; };
+  if (!a.exportOnly) {
+    sky::BenchOptions options;
+    options.quick = a.quick;
+    std::cout << sky::formatBenchReport(sky::runModelBench(style, options, log)) << "\n";
+  }
+  if (!a.modelOnly) {
+    std::string why, gpu = "none";
+    if (auto r = sky::makeGpuRenderer(style, sky::ModelTier::ONeil, &why)) gpu = r->description();
+    else gpu = "none (" + why + ")";
+    sky::ExportBenchOptions options;
+    options.quick = a.quick;
+    std::cout << sky::formatExportBench(sky::runExportBench(style, options, log), gpu);
+  }
   return 0;
 }
 
@@ -273,7 +285,9 @@ int main(int argc, char** argv) {
       "bench", "Measure each model tier's CPU cost per direction against its error versus the double-precision "
                "reference, on canonical skies derived from the style; prints a Markdown table.");
   benchCmd->add_option("style", bench.style, "Style file the canonical skies start from (default: built-in)");
-  benchCmd->add_flag("--quick", bench.quick, "Few directions and configurations (a smoke test, not for figures)");
+  benchCmd->add_flag("--quick", bench.quick, "Few directions, sizes and runs (a smoke test, not for figures)");
+  benchCmd->add_flag("--model-only", bench.modelOnly, "Only the model table (tiers: cost per direction vs error)");
+  benchCmd->add_flag("--export-only", bench.exportOnly, "Only the export timings (GPU vs CPU, per tier)");
 
   ExportArgs exportArgs;
   CLI::App* exportCmd = app.add_subcommand(

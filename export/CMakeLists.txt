@@ -6,6 +6,7 @@ add_library(aoas_export
   src/gpu_renderer.cpp
   src/targets.cpp
   src/exporter.cpp
+  src/export_bench.cpp
 )
 add_library(sky::export ALIAS aoas_export)
 target_include_directories(aoas_export PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -80,6 +80,17 @@ expect_fail "sample bad model" '--model: expected oneil, integrated or reference
 expect_fail "sample without --dir" "--dir is required" "$AOAS" sample
 expect_fail "missing style file" "nope.json" "$AOAS" sample "$work/nope.json" --dir 0,1,0
 
+# --- validate: every preset is valid; a bad file gives one line naming file, pointer, value
+presets=$(ls "$SRC"/styles/*.json | grep -v '\.schema\.json$')
+"$AOAS" validate $presets >/dev/null && pass || fail "validate presets"
+printf '{"format": "aoas-style", "version": 1, "sun": {"elevationDeg": "high"}}' > "$work/sunset.json"
+expect_fail "validate bad style" 'sunset.json: /sun/elevationDeg: expected a number in [-90, 90], got "high"' \
+  "$AOAS" validate "$work/sunset.json"
+expect_fail "render with a bad style" '/sun/elevationDeg' "$AOAS" render "$work/sunset.json" -o "$work/x.png"
+[ ! -e "$work/x.png" ] && pass || fail "a bad style renders nothing"
+# every command that takes a style reads the format: a preset renders and samples
+"$AOAS" sample "$SRC/styles/earth-sunset.json" --dir 0,0.1,-1 >/dev/null && pass || fail "sample a preset"
+
 # --- bench (smoke: the table's header and every tier)
 bench=$("$AOAS" bench --quick 2>/dev/null)
 echo "$bench" | grep -q "| sky | tier |" && echo "$bench" | grep -q "oneil (default)" \
