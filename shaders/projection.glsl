@@ -23,4 +23,18 @@ Real3 equirectDirection(Real u, Real v, Real yaw) {
   return Real3(sin(longitude) * c, sin(latitude), cos(longitude) * c);
 }
 
+// The dome view: the whole upper hemisphere as an azimuthal equidistant fisheye (the
+// talk's figures), zenith at the centre, the horizon on the inscribed circle, azimuth 0
+// (-Z) at the top and 90° (+X) to the right. Outside the circle: below the horizon,
+// continued to the nadir at the corners' distance (r up to sqrt(2)).
+Real3 domeDirection(Real s, Real t) {
+  Real x = Real(2) * s - Real(1);
+  Real y = Real(1) - Real(2) * t;
+  Real r = sqrt(x * x + y * y);
+  Real elevation = Real(0.5) * kPi * (Real(1) - min(r, Real(2)));
+  Real azimuth = (r > Real(0)) ? atan(x, y) : Real(0);
+  Real c = cos(elevation);
+  return Real3(sin(azimuth) * c, sin(elevation), -cos(azimuth) * c);
+}
+
 #endif  // AOAS_PROJECTION_GLSL

@@ -6,7 +6,7 @@
 layout(location = 0) out vec4 fragColor;
 
 uniform SkyParams uSky;
-uniform int uProjection;      // 0: square view by basis (cube face, camera), 1: equirect
+uniform int uProjection;      // 0: square view by basis (cube face, camera), 1: equirect, 2: dome fisheye
 uniform vec3 uForward;        // basis of a square view (projection 0)
 uniform vec3 uRight;
 uniform vec3 uDown;
@@ -14,11 +14,17 @@ uniform float uYaw;           // equirect yaw, radians (projection 1)
 uniform vec2 uImageSize;      // the whole image, pixels
 uniform vec2 uTileOffset;     // this draw's tile: its lower-left corner in GL pixels
 uniform vec3 uUp;             // the viewer's apex (local up)
+uniform int uOutputSrgb;      // 0: linear radiance; 1: tone-mapped sRGB (previews)
+uniform float uExposure;
+uniform int uToneOperator;
 
 void main() {
   vec2 pixel = gl_FragCoord.xy + uTileOffset;
   float s = pixel.x / uImageSize.x;
   float t = Real(1) - pixel.y / uImageSize.y;  // t = 0 is the image's top row
-  vec3 d = (uProjection == 1) ? equirectDirection(s, t, uYaw) : faceDirection(uForward, uRight, uDown, s, t);
-  fragColor = vec4(skyRadiance(uSky, d, uUp), 1.0);
+  vec3 d = (uProjection == 1)   ? equirectDirection(s, t, uYaw)
+           : (uProjection == 2) ? domeDirection(s, t)
+                                : faceDirection(uForward, uRight, uDown, s, t);
+  vec3 L = skyRadiance(uSky, d, uUp);
+  fragColor = vec4((uOutputSrgb == 1) ? tonemapToSrgb(L, uExposure, uToneOperator) : L, 1.0);
 }

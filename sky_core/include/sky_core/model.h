@@ -47,7 +47,8 @@
   Real srgbEncode(Real c);                                                                  \
   Real3 tonemapToSrgb(IN(Real3) radiance, Real exposure, int op);                           \
   Real3 faceDirection(IN(Real3) forward, IN(Real3) right, IN(Real3) down, Real s, Real t);  \
-  Real3 equirectDirection(Real u, Real v, Real yaw);
+  Real3 equirectDirection(Real u, Real v, Real yaw);                                        \
+  Real3 domeDirection(Real s, Real t);
 
 namespace sky::gpu {
 using Real = float;

@@ -1,0 +1,68 @@
+// The GPU backend, for the exporter (headless EGL) and the editor (in the window's own GL
+// context): the shared model as a fragment shader over a full-screen triangle. Offscreen
+// renders go through tiles of an RGBA32F framebuffer and are read back; previews draw
+// tone-mapped sRGB straight into the caller's framebuffer.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "sky_core/evaluator.h"
+#include "sky_export/gl_context.h"
+#include "sky_export/renderer.h"
+#include "sky_export/shader_assembly.h"
+
+namespace sky {
+
+enum class GpuProjection { View = 0, Equirect = 1, Dome = 2 };
+
+class GpuSkyRenderer final : public SkyRenderer {
+ public:
+  // Makes its own headless EGL context.
+  static std::unique_ptr<GpuSkyRenderer> createHeadless(const Style& style, std::optional<ModelTier> tier,
+                                                        std::string* error);
+  // Uses the GL context current on this thread (e.g. the editor's GLFW window); that
+  // context must outlive the renderer and be current whenever the renderer is used.
+  static std::unique_ptr<GpuSkyRenderer> createInCurrentContext(const Style& style, std::optional<ModelTier> tier,
+                                                                std::string* error);
+  ~GpuSkyRenderer() override;
+
+  // Switches to another style; the shader is rebuilt only when the compiled-in features
+  // change (tier, ambiguity, clouds). Returns false with *error when the shader fails.
+  bool setStyle(const Style& style, std::optional<ModelTier> tier, std::string* error);
+  const SkyEvaluator& evaluator() const { return *sky_; }
+
+  Backend backend() const override { return Backend::Gpu; }
+  std::string description() const override;
+  int maxImageSize() const override { return maxSize_; }
+  RgbImage renderView(const ViewBasis& basis, int width, int height, const ProgressFn& progress = {}) override;
+  RgbImage renderEquirect(int width, int height, double yawRadians, const ProgressFn& progress = {}) override;
+  RgbImage renderDome(int size, const ProgressFn& progress = {});
+
+  // Draws into the currently bound framebuffer, in the viewport (x, y, width, height)
+  // (GL pixels, origin bottom-left), tone-mapped to sRGB with the style's tonemap unless
+  // `linear`. basis is read for GpuProjection::View, yawRadians for Equirect.
+  void draw(GpuProjection projection, const ViewBasis& basis, double yawRadians, int x, int y, int width, int height,
+            bool linear = false);
+
+ private:
+  GpuSkyRenderer() = default;
+  bool initialise(const Style& style, std::optional<ModelTier> tier, std::string* error);
+  bool buildProgram(std::string* error);
+  void uploadSkyParams();
+  int uniform(const char* name) const;
+  void setProjection(GpuProjection projection, const ViewBasis& basis, double yawRadians);
+  RgbImage renderOffscreen(int width, int height, const ProgressFn& progress);
+
+  std::unique_ptr<HeadlessGlContext> ownedContext_;  // null when drawing in the caller's context
+  std::unique_ptr<SkyEvaluator> sky_;  // the parameters (and ground ambient) exactly as the CPU has them
+  Tonemap tonemap_;
+  ShaderFeatures features_;
+  std::string contextDescription_;
+  unsigned program_ = 0, vao_ = 0, texture_ = 0, fbo_ = 0;
+  int glslVersion_ = 450;
+  int maxSize_ = 0;
+};
+
+}  // namespace sky
