@@ -7,6 +7,8 @@ set(AOAS_SHADER_FILES
   kSkyModel=${CMAKE_CURRENT_SOURCE_DIR}/sky_model.glsl
   kTonemap=${CMAKE_CURRENT_SOURCE_DIR}/tonemap.glsl
   kProjection=${CMAKE_CURRENT_SOURCE_DIR}/projection.glsl
+  kPatternTypes=${CMAKE_CURRENT_SOURCE_DIR}/pattern_types.glsl
+  kPattern=${CMAKE_CURRENT_SOURCE_DIR}/pattern.glsl
   kSkyPass=${CMAKE_CURRENT_SOURCE_DIR}/sky_pass.frag.glsl
 )
 set(embedded ${CMAKE_CURRENT_BINARY_DIR}/generated/aoas_embedded_shaders.h)

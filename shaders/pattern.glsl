@@ -39,11 +39,13 @@ Real perlinFade(Real t) { return t * t * t * (t * (t * Real(6) - Real(15)) + Rea
 
 // Perlin 2002's gradient: dot((x, y, z), g) for one of the 12 cube-edge directions
 // (1,1,0), (-1,1,0), ... chosen by the low 4 bits of the hash (16 cases, 4 repeated).
+// The signs are applied as factors +-1 (exact) rather than branches: the hash bits are
+// random, so branches would be mispredicted on the CPU half of the time.
 Real perlinGradient(Uint hash, Real x, Real y, Real z) {
   int h = int(hash & 15u);
   Real u = (h < 8) ? x : y;
   Real v = (h < 4) ? y : ((h == 12 || h == 14) ? x : z);
-  return (((h & 1) == 0) ? u : -u) + (((h & 2) == 0) ? v : -v);
+  return u * Real(1 - 2 * (h & 1)) + v * Real(1 - (h & 2));
 }
 
 // Improved Perlin noise (Perlin 2002) in 3-D, range about [-1, 1], 0 at lattice points.
@@ -112,6 +114,8 @@ Real uniformizeNoise(Real z) { return Real(1) / (Real(1) + exp(Real(-1.702) * z)
 // tangent to the sphere at d gives the direction of the step, its length the step's
 // fraction of the radius. The three components sample the noise at shifted points so that
 // they do not all vanish on the lattice. The angle is at most the radius by construction.
+// Only the atmosphere is perturbed: the sun disk and the clouds are drawn at d itself, so
+// the disk is not smeared and cloud shapes keep their outline.
 
 Real3 ambiguousDirection(IN(PatternParams) q, IN(Real3) d) {
   if (!(q.ambiguityRadius > Real(0))) return d;
@@ -314,6 +318,15 @@ CloudLayer cloudLayer(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) d, IN(Real
   Real tCloud = max(sphereExitDistance((R + h) * mu, (h - hCloud) * (Real(2) * R + h + hCloud)), Real(0));
   Real mu_s_cloud = cosineAlongRay(R, h, mu, mu_s, nu, tCloud);
   Real3 sunlight = p.sunIlluminance * cloudSunTransmittance(p, hCloud, mu_s_cloud);
+  // Self-shadowing (kCloudShadowStep): one more density sample, towards the sun along the
+  // sphere, attenuates the sunlight that reaches this part of the cloud.
+  Real3 towardSun = p.sunDirection - d * nu;
+  Real towardSunLength = length(towardSun);
+  if (towardSunLength > Real(1e-6)) {
+    Real3 dShadow = normalize(d + towardSun * (kCloudShadowStep / (q.cloudFrequency * towardSunLength)));
+    Real tauShadow = q.cloudOpticalDepth * cloudDensity(q, dShadow);
+    sunlight *= exp(-kCloudShadowStrength * tauShadow);
+  }
   Real3 skylight = p.groundAmbient / kPi;
   c.radiance = Real3(q.cloudTint) * (sunlight * (cloudPhase(nu) * singleScattered + diffuseSun / kPi) + skylight * diffuseSky);
   return c;

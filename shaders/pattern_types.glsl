@@ -49,7 +49,11 @@ const Real kAmbiguityFullOffset = Real(0.5);
 const Real kCloudLayerHeightKm = Real(2);             // lit as if 2 km above the viewer
 const Real kCloudHorizonFadeMu = Real(0.0871557427);  // sin(5 deg): clouds fade out below it
 const Real kCloudOpticalDepthPerDensity = Real(3);    // density 1 -> tau 3, alpha 0.95
-const Real kCloudShapeNoiseDetail = Real(0.5);        // shapes: density = mask * mix(1, noise, k)
+const Real kCloudShapeNoiseDetail = Real(0.5);
+// Self-shadowing: the density a quarter of a base feature towards the sun shadows the
+// sunlit terms, so the far side of a cloud is darker and the near edge lights up.
+const Real kCloudShadowStep = Real(0.25);             // in units of the first octave's cell
+const Real kCloudShadowStrength = Real(0.6);          // optical depth per unit of that density        // shapes: density = mask * mix(1, noise, k)
 // Two-lobe Henyey-Greenstein phase, Frostbite's defaults (Hillaire 2016, seed 000):
 // lerp(HG(0.8), HG(-0.5), 0.5).
 const Real kCloudForwardG = Real(0.8);

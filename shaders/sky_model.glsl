@@ -43,6 +43,19 @@ Real cosineAlongRay(Real R, Real h, Real mu, Real mu0, Real nu0, Real t) {
   return clampCosine((r * mu0 + t * nu0) / rt);
 }
 
+// Where a ray (from altitude h with zenith cosine mu; the sun at mu_s, nu) is at distance
+// t: its altitude and the view and sun zenith cosines there (RayPoint), sharing one r(t).
+RayPoint rayPointAt(Real R, Real h, Real mu, Real mu_s, Real nu, Real t) {
+  Real r = R + h;
+  Real rt = sqrt(max(r * r + Real(2) * r * mu * t + t * t, R * R));
+  Real invRt = Real(1) / rt;
+  RayPoint q;
+  q.h = max((t * t + Real(2) * r * mu * t + radiusSquaredExcess(R, h)) / (rt + R), Real(0));
+  q.mu = clampCosine((r * mu + t) * invRt);
+  q.mu_s = clampCosine((r * mu_s + t * nu) * invRt);
+  return q;
+}
+
 // Nearest positive root of t^2 + 2 b t + c = 0 (b = r mu, c = r^2 - S^2), or -1 if the
 // ray misses. Stable form q = -(b + sign(b) sqrt(D)) of Ray Tracing Gems ch. 7; the far
 // root is returned when the start is inside the sphere (c < 0).
@@ -247,7 +260,8 @@ SkySample integratedSky(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
     Real ta = seg.tStart + u0 * u0 * span;
     Real tb = seg.tStart + u1 * u1 * span;
     Real t = seg.tStart + um * um * span;
-    Real hi = altitudeAlongRay(R, h, mu, t);
+    RayPoint q = rayPointAt(R, h, mu, mu_s, nu, t);
+    Real hi = q.h;
     Real rhoR = rayleighDensity(p, hi);
     Real rhoM = mieDensity(p, hi);
     Real rhoO = ozoneDensity(p, hi);
@@ -257,8 +271,7 @@ SkySample integratedSky(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
     columnR += rhoR * dt;
     columnM += rhoM * dt;
     columnO += rhoO * dt;
-    Real mu_s_i = cosineAlongRay(R, h, mu, mu_s, nu, t);
-    Real3 tr = exp(-depthHere) * integratedSunTransmittance(p, hi, mu_s_i);
+    Real3 tr = exp(-depthHere) * integratedSunTransmittance(p, hi, q.mu_s);
     sumR += tr * (rhoR * dt);
     sumM += tr * (rhoM * dt);
   }
@@ -366,12 +379,10 @@ SkySample oneilSky(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
     Real um = (Real(i) + Real(0.5)) * invN;
     Real t = seg.tStart + um * um * span;
     Real dt = (u1 * u1 - u0 * u0) * span;
-    Real hi = altitudeAlongRay(R, h, mu, t);
-    Real mu_i = cosineAlongRay(R, h, mu, mu, Real(1), t);
-    Real mu_s_i = cosineAlongRay(R, h, mu, mu_s, nu, t);
-    Real density = oneilDensity(T, hi);
-    Real depthView = oneilDepthBetween(T, mu0, depth0, depthPerigee2, density, mu_i);
-    Real depthSun = oneilDepthToSpace(T, hi, density, mu_s_i);
+    RayPoint q = rayPointAt(R, h, mu, mu_s, nu, t);
+    Real density = oneilDensity(T, q.h);
+    Real depthView = oneilDepthBetween(T, mu0, depth0, depthPerigee2, density, q.mu);
+    Real depthSun = oneilDepthToSpace(T, q.h, density, q.mu_s);
     sum += exp(-p.oneilExtinction * (depthView + depthSun)) * (density * dt);
   }
   s.inscatter = p.sunIlluminance * (p.oneilRayleigh * rayleighPhase(nu) +

@@ -17,6 +17,9 @@ uniform vec3 uUp;             // the viewer's apex (local up)
 uniform int uOutputSrgb;      // 0: linear radiance; 1: tone-mapped sRGB (previews)
 uniform float uExposure;
 uniform int uToneOperator;
+// The pattern layer's parameters (pattern_types.glsl), std140; inactive (and not bound)
+// when both features are compiled out.
+layout(std140) uniform PatternBlock { PatternParams uPattern; };
 
 void main() {
   vec2 pixel = gl_FragCoord.xy + uTileOffset;
@@ -25,6 +28,10 @@ void main() {
   vec3 d = (uProjection == 1)   ? equirectDirection(s, t, uYaw)
            : (uProjection == 2) ? domeDirection(s, t)
                                 : faceDirection(uForward, uRight, uDown, s, t);
+#if AOAS_ENABLE_AMBIGUITY || AOAS_ENABLE_CLOUDS
+  vec3 L = patternedSkyRadiance(uSky, uPattern, d, uUp);
+#else
   vec3 L = skyRadiance(uSky, d, uUp);
+#endif
   fragColor = vec4((uOutputSrgb == 1) ? tonemapToSrgb(L, uExposure, uToneOperator) : L, 1.0);
 }

@@ -76,4 +76,11 @@ struct RaySegment {
   bool valid;
 };
 
+// A point along a view ray: altitude, and the view and sun zenith cosines there.
+struct RayPoint {
+  Real h;
+  Real mu;
+  Real mu_s;
+};
+
 #endif  // AOAS_SKY_TYPES_GLSL

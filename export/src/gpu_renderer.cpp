@@ -66,6 +66,7 @@ GpuSkyRenderer::~GpuSkyRenderer() {
   if (fbo_) glDeleteFramebuffers(1, &fbo_);
   if (texture_) glDeleteTextures(1, &texture_);
   if (vao_) glDeleteVertexArrays(1, &vao_);
+  if (patternUbo_) glDeleteBuffers(1, &patternUbo_);
 }
 
 std::string GpuSkyRenderer::description() const {
@@ -189,6 +190,18 @@ void GpuSkyRenderer::uploadSkyParams() {
   f3("uSky.groundColor", p.groundColor);
   f3("uSky.groundAmbient", p.groundAmbient);
   f3("uUp", glm::vec3(0.0f, 1.0f, 0.0f));
+  // The pattern layer goes in a uniform buffer (14 KB, std140 == the C++ layout, see
+  // pattern.h's static_asserts), bound at point 1.
+  const GLuint block = glGetUniformBlockIndex(program_, "PatternBlock");
+  if (block != GL_INVALID_INDEX && sky_->floatPattern()) {
+    constexpr GLuint kPatternBinding = 1;
+    if (!patternUbo_) glGenBuffers(1, &patternUbo_);
+    glBindBuffer(GL_UNIFORM_BUFFER, patternUbo_);
+    glBufferData(GL_UNIFORM_BUFFER, sizeof(gpu::PatternParams), sky_->floatPattern(), GL_STATIC_DRAW);
+    glBindBuffer(GL_UNIFORM_BUFFER, 0);
+    glUniformBlockBinding(program_, block, kPatternBinding);
+    glBindBufferBase(GL_UNIFORM_BUFFER, kPatternBinding, patternUbo_);
+  }
 }
 
 void GpuSkyRenderer::setProjection(GpuProjection projection, const ViewBasis& b, double yawRadians) {

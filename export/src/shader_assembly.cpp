@@ -2,14 +2,15 @@
 
 #include "aoas_embedded_shaders.h"
 #include "sky_core/model.h"
+#include "sky_core/pattern.h"
 
 namespace sky {
 
 ShaderFeatures shaderFeaturesFor(const Style& style, ModelTier tier) {
   ShaderFeatures f;
   f.tier = (tier == ModelTier::ONeil) ? gpu::kModelOneil : gpu::kModelIntegrated;
-  f.ambiguity = style.ambiguity.radiusDeg > 0.0;
-  f.clouds = style.clouds.coverage > 0.0 || !style.clouds.shapes.empty();
+  f.ambiguity = ambiguityEnabled(style);
+  f.clouds = cloudsEnabled(style);
   return f;
 }
 
@@ -19,7 +20,8 @@ std::string assembleSkyFragmentShader(const ShaderFeatures& features, int glslVe
   src += std::string("#define AOAS_ENABLE_AMBIGUITY ") + (features.ambiguity ? "1" : "0") + "\n";
   src += std::string("#define AOAS_ENABLE_CLOUDS ") + (features.clouds ? "1" : "0") + "\n";
   for (std::string_view part : {aoas::shaders::kGlslPrelude, aoas::shaders::kSkyTypes, aoas::shaders::kSkyModel,
-                                aoas::shaders::kTonemap, aoas::shaders::kProjection, aoas::shaders::kSkyPass}) {
+                                aoas::shaders::kTonemap, aoas::shaders::kProjection, aoas::shaders::kPatternTypes,
+                                aoas::shaders::kPattern, aoas::shaders::kSkyPass}) {
     src += part;
     src += "\n";
   }

@@ -21,10 +21,34 @@ SkyEvaluator::SkyEvaluator(const Style& style, std::optional<ModelTier> tierOver
   params_.groundAmbient = radianceWithUp(up, up) * kPi;
   params_.sunDiskRadiance = diskRadiance;
   floatParams_ = toFloat(params_);
+  // The clouds read the (unpatterned) ambient above as their skylight, so the pattern
+  // layer is set up last.
+  if (patternEnabled(style)) {
+    pattern_ = std::make_shared<const dbl::PatternParams>(makePatternParams(style));
+    floatPattern_ = std::make_shared<const gpu::PatternParams>(toFloat(*pattern_));
+  }
+}
+
+glm::dvec3 SkyEvaluator::referenceWithPattern(const glm::dvec3& d, const glm::dvec3& up) const {
+  // The reference sky seen through the same pattern: the atmosphere at the perturbed
+  // direction without its disk, the disk at d itself, then the cloud layer at d.
+  const dbl::PatternParams& q = *pattern_;
+  dbl::SkyParams noDisk = params_;
+  noDisk.sunDiskRadiance = glm::dvec3(0.0);
+  const glm::dvec3 sky = q.ambiguityRadius > 0.0
+                             ? referenceRadiance(noDisk, dbl::ambiguousDirection(q, d), up, referenceOptions_)
+                             : referenceRadiance(noDisk, d, up, referenceOptions_);
+  glm::dvec3 L = sky + dbl::unperturbedSunDisk(params_, d, up);
+  const dbl::CloudLayer c = dbl::cloudLayer(params_, q, d, up);
+  if (c.alpha > 0.0) L = dbl::compositeCloudLayer(L, c);
+  return glm::max(L, glm::dvec3(0.0));
 }
 
 glm::dvec3 SkyEvaluator::radianceWithUp(const glm::dvec3& d, const glm::dvec3& up) const {
-  if (tier_ == ModelTier::Reference) return referenceRadiance(params_, d, up, referenceOptions_);
+  if (tier_ == ModelTier::Reference)
+    return pattern_ ? referenceWithPattern(d, up) : referenceRadiance(params_, d, up, referenceOptions_);
+  if (floatPattern_)
+    return glm::dvec3(gpu::patternedSkyRadiance(floatParams_, *floatPattern_, glm::vec3(d), glm::vec3(up)));
   return glm::dvec3(gpu::skyRadiance(floatParams_, glm::vec3(d), glm::vec3(up)));
 }
 
@@ -33,22 +57,18 @@ glm::dvec3 SkyEvaluator::radiance(const glm::dvec3& direction) const {
 }
 
 glm::vec3 SkyEvaluator::radianceFloat(const glm::vec3& unitDirection) const {
-  if (tier_ == ModelTier::Reference)
-    return glm::vec3(referenceRadiance(params_, glm::dvec3(unitDirection), glm::dvec3(0.0, 1.0, 0.0), referenceOptions_));
-  return gpu::skyRadiance(floatParams_, unitDirection, glm::vec3(0.0f, 1.0f, 0.0f));
+  if (tier_ == ModelTier::Reference) return glm::vec3(radianceWithUp(glm::dvec3(unitDirection), {0.0, 1.0, 0.0}));
+  const glm::vec3 up(0.0f, 1.0f, 0.0f);
+  if (floatPattern_) return gpu::patternedSkyRadiance(floatParams_, *floatPattern_, unitDirection, up);
+  return gpu::skyRadiance(floatParams_, unitDirection, up);
 }
 
 glm::dvec3 SkyEvaluator::radianceDome(const glm::dvec3& viewerDome, const glm::dvec3& fragmentDome,
                                       const glm::dvec3& domeCentre, const glm::dvec3& domeUp) const {
-  if (tier_ == ModelTier::Reference) {
-    const glm::dvec3 apex = dbl::domeApex(viewerDome, domeCentre, domeUp);
-    return referenceRadiance(params_, dbl::domeViewDirection(viewerDome, fragmentDome, apex), apex, referenceOptions_);
-  }
   // Dome positions are taken in double and differenced before going to float, so a dome
   // far from the origin loses no precision in the direction.
   const glm::dvec3 apex = dbl::domeApex(viewerDome, domeCentre, domeUp);
-  const glm::dvec3 d = dbl::domeViewDirection(viewerDome, fragmentDome, apex);
-  return glm::dvec3(gpu::skyRadiance(floatParams_, glm::vec3(d), glm::vec3(apex)));
+  return radianceWithUp(dbl::domeViewDirection(viewerDome, fragmentDome, apex), apex);
 }
 
 }  // namespace sky

@@ -60,7 +60,7 @@ class GpuSkyRenderer final : public SkyRenderer {
   Tonemap tonemap_;
   ShaderFeatures features_;
   std::string contextDescription_;
-  unsigned program_ = 0, vao_ = 0, texture_ = 0, fbo_ = 0;
+  unsigned program_ = 0, vao_ = 0, texture_ = 0, fbo_ = 0, patternUbo_ = 0;
   int glslVersion_ = 450;
   int maxSize_ = 0;
 };

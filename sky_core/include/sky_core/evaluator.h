@@ -1,13 +1,16 @@
 // The CPU evaluator: a style, a tier, and radiance for any direction. The oneil and
 // integrated tiers run the shared model in float (what the GPU computes); the reference
-// tier runs the double-precision quadrature.
+// tier runs the double-precision quadrature. The pattern layer (ambiguity, clouds) runs
+// only when the style uses it (patternEnabled), so a clear sky pays nothing for it.
 #pragma once
 
+#include <memory>
 #include <optional>
 
 #include <glm/glm.hpp>
 
 #include "sky_core/model.h"
+#include "sky_core/pattern.h"
 #include "sky_core/reference.h"
 #include "sky_core/style.h"
 
@@ -21,6 +24,8 @@ class SkyEvaluator {
   ModelTier tier() const { return tier_; }
   const dbl::SkyParams& params() const { return params_; }
   const gpu::SkyParams& floatParams() const { return floatParams_; }
+  // The packed pattern layer, or null when the style uses none.
+  const gpu::PatternParams* floatPattern() const { return floatPattern_.get(); }
 
   // Linear radiance along a unit direction in the style frame (+Y up), the viewer at the
   // dome centre (apex = +Y).
@@ -36,11 +41,14 @@ class SkyEvaluator {
 
  private:
   glm::dvec3 radianceWithUp(const glm::dvec3& d, const glm::dvec3& up) const;
+  glm::dvec3 referenceWithPattern(const glm::dvec3& d, const glm::dvec3& up) const;
 
   ModelTier tier_;
   ReferenceOptions referenceOptions_;
   dbl::SkyParams params_;
   gpu::SkyParams floatParams_;
+  std::shared_ptr<const dbl::PatternParams> pattern_;       // null: no pattern layer
+  std::shared_ptr<const gpu::PatternParams> floatPattern_;  // shared: copies stay cheap (14 KB)
 };
 
 }  // namespace sky

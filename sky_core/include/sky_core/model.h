@@ -13,6 +13,7 @@
   Real radiusSquaredExcess(Real R, Real h);                                                 \
   Real altitudeAlongRay(Real R, Real h, Real mu, Real t);                                   \
   Real cosineAlongRay(Real R, Real h, Real mu, Real mu0, Real nu0, Real t);                 \
+  RayPoint rayPointAt(Real R, Real h, Real mu, Real mu_s, Real nu, Real t);                \
   Real sphereExitDistance(Real b, Real c);                                                  \
   Real sphereEntryDistance(Real b, Real c);                                                 \
   bool rayHitsGround(Real R, Real h, Real mu);                                              \

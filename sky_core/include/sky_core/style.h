@@ -100,7 +100,7 @@ struct Clouds {
 
 struct Ground {
   GroundMode mode = GroundMode::Lit;
-  Rgb color{0.25, 0.24, 0.22};  // albedo (lit) or flat colour
+  Rgb color{0.12, 0.11, 0.10};  // albedo (lit) or flat colour
 };
 
 struct RenderSettings {

@@ -1,0 +1,112 @@
+// The pattern layer (shaders/pattern_types.glsl, pattern.glsl) seen from C++, in sky::gpu
+// (float, what the GPU computes) and sky::dbl (double), like the model in model.h; plus
+// the host side: Style -> PatternParams, spline tessellation and the feature test.
+//
+// Use: if patternEnabled(style), radiance = patternedSkyRadiance(skyParams, patternParams,
+// d, up); otherwise skyRadiance(skyParams, d, up) (the two agree bit for bit then).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "sky_core/model.h"
+#include "sky_core/style.h"
+
+#define AOAS_DECLARE_PATTERN_API                                                                     \
+  Uint pcgHash(Uint v);                                                                              \
+  Real perlinFade(Real t);                                                                           \
+  Real perlinGradient(Uint hash, Real x, Real y, Real z);                                            \
+  Real improvedPerlinNoise(IN(Real3) x, Uint seed);                                                  \
+  Real fbmNoise(IN(Real3) x, int octaves, Uint seed);                                                \
+  Real uniformizeNoise(Real z);                                                                      \
+  Real3 ambiguousDirection(IN(PatternParams) q, IN(Real3) d);                                        \
+  Real angleFromChord(Real chord);                                                                   \
+  Real cloudFalloff(Real x);                                                                         \
+  Real chordSquaredToArc(IN(Real3) d, IN(Real3) a, IN(Real3) b, IN(Real3) abNormal, Real inverseSine); \
+  bool arcsCross(IN(Real3) d, IN(Real3) m, IN(Real3) dmNormal, IN(Real3) a, IN(Real3) b,            \
+                 IN(Real3) abNormal);                                                                \
+  Real cloudBlobMask(IN(PatternParams) q, IN(Real3) d);                                              \
+  Real cloudSplineMask(IN(PatternParams) q, IN(Real3) d);                                            \
+  Real cloudShapeMask(IN(PatternParams) q, IN(Real3) d);                                             \
+  Real cloudNoiseField(IN(PatternParams) q, IN(Real3) d);                                            \
+  Real cloudCoverageMask(IN(PatternParams) q, Real u);                                               \
+  Real cloudDensity(IN(PatternParams) q, IN(Real3) d);                                               \
+  Real cloudPhase(Real nu);                                                                          \
+  Real3 cloudSunTransmittance(IN(SkyParams) p, Real h, Real mu_s);                                   \
+  CloudLayer cloudLayer(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) d, IN(Real3) up);           \
+  Real3 compositeCloudLayer(IN(Real3) behind, IN(CloudLayer) c);                                     \
+  Real3 unperturbedSunDisk(IN(SkyParams) p, IN(Real3) d, IN(Real3) up);                              \
+  Real3 ambiguousSkyRadiance(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) d, IN(Real3) up);       \
+  Real3 patternedSkyRadiance(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) d, IN(Real3) up);
+
+namespace sky::gpu {
+using Uint = std::uint32_t;
+#include "pattern_types.glsl"
+AOAS_DECLARE_PATTERN_API
+}  // namespace sky::gpu
+
+namespace sky::dbl {
+using Uint = std::uint32_t;
+#undef AOAS_PATTERN_TYPES_GLSL
+#include "pattern_types.glsl"
+AOAS_DECLARE_PATTERN_API
+}  // namespace sky::dbl
+
+// The float struct is byte for byte the std140 layout of the GLSL struct (only 4-byte
+// scalars in groups of four, then vec4 arrays), so a renderer can upload it as it is:
+//   layout(std140, binding = N) uniform PatternBlock { PatternParams uPattern; };
+static_assert(sizeof(float) == 4 && sizeof(int) == 4 && sizeof(sky::gpu::Uint) == 4);
+static_assert(sizeof(glm::vec4) == 16);
+static_assert(offsetof(sky::gpu::PatternParams, cloudCoverage) == 16);
+static_assert(offsetof(sky::gpu::PatternParams, cloudSeed) == 32);
+static_assert(offsetof(sky::gpu::PatternParams, cloudTint) == 48);
+static_assert(offsetof(sky::gpu::PatternParams, cloudBlobs) == 64);
+static_assert(offsetof(sky::gpu::PatternParams, cloudBlobStrengths) == 64 + 16 * sky::gpu::kMaxCloudBlobs);
+static_assert(offsetof(sky::gpu::PatternParams, cloudVertices) == 64 + 16 * (sky::gpu::kMaxCloudBlobs * 5 / 4));
+static_assert(offsetof(sky::gpu::PatternParams, cloudSplineFill) + 16 * sky::gpu::kMaxCloudSplines ==
+              sizeof(sky::gpu::PatternParams));
+static_assert(sizeof(sky::gpu::PatternParams) == 13888 && sizeof(sky::gpu::PatternParams) <= 16384,
+              "PatternParams must fit the smallest uniform block OpenGL 4.5 guarantees");
+
+namespace sky {
+
+// What makePatternParams could not pack as given (all 0 for anything the style loader
+// accepts with up to kMaxCloudBlobs points in "points" shapes and kMaxCloudVertices
+// tessellated spline vertices).
+struct PatternPackingReport {
+  int blobsPacked = 0;
+  int blobsDropped = 0;        // points beyond kMaxCloudBlobs, in shape order
+  int splinesPacked = 0;
+  int splinesDropped = 0;      // splines beyond kMaxCloudSplines
+  int splinesThinned = 0;      // splines whose control points were subsampled to fit
+  int segmentsPerSpan = 0;     // tessellation density used for every spline (1..16)
+  int verticesPacked = 0;
+};
+
+// Limits the host applies (documented in pattern_types.glsl's capacities).
+inline constexpr int kSplineSegmentsPerSpan = 16;   // the most; fewer when vertices run short
+inline constexpr double kMinPatternAngleDeg = 1e-3; // grain, radii and widths are at least this
+
+// Does the style use the pattern layer at all? False when the ambiguity radius is 0 and
+// there is no visible cloud (density 0, or coverage 0 and no shape with a point and a
+// strength > 0). The evaluator then calls skyRadiance.
+bool ambiguityEnabled(const Style& style);
+bool cloudsEnabled(const Style& style);
+bool patternEnabled(const Style& style);
+
+// The pattern layer's parameters for a style (double; toFloat for the GPU / CPU evaluator).
+dbl::PatternParams makePatternParams(const Style& style, PatternPackingReport* report = nullptr);
+gpu::PatternParams toFloat(const dbl::PatternParams& q);
+
+// A centripetal (alpha = 0.5) Catmull-Rom curve through unit vectors, evaluated in 3-D
+// (Barry-Goldman pyramid) and projected back onto the sphere, sampled segmentsPerSpan
+// times per span. Consecutive repeated points are merged first; open ends use mirrored
+// phantom points (2 P0 - P1); a closed curve repeats its first vertex at the end. One
+// distinct point gives that point twice (a dot); none gives nothing.
+std::vector<glm::dvec3> tessellateCloudSpline(const std::vector<glm::dvec3>& points, bool closed,
+                                              int segmentsPerSpan);
+
+}  // namespace sky
