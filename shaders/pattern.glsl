@@ -360,6 +360,13 @@ Real3 ambiguousSkyRadiance(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) d, IN
   Real3 perturbed = ambiguousDirection(q, d);
   Real h = max(p.viewerAltitude, Real(0));
   Real mu_s = clamp(dot(p.sunDirection, up), Real(-1), Real(1));
+  // Keep the horizon a clean line: a perturbation that crosses it is mirrored back to d's
+  // side (the mirror image is nearer d, so the radius still holds), so sky never speckles
+  // the ground and ground never the sky.
+  Real muHorizon = horizonCosine(tierPlanetRadius(p), h);
+  Real sideD = dot(d, up) - muHorizon;
+  Real sideP = dot(perturbed, up) - muHorizon;
+  if (sideD * sideP < Real(0)) perturbed = normalize(perturbed - up * (Real(2) * sideP));
   SkySample s = skySample(p, h, clamp(dot(perturbed, up), Real(-1), Real(1)), mu_s,
                           clamp(dot(perturbed, p.sunDirection), Real(-1), Real(1)));
   Real3 horizonInscatter = Real3(0);

@@ -156,4 +156,61 @@ std::string formatBenchReport(const BenchReport& report) {
   return out.str();
 }
 
+std::vector<PatternBenchRow> runPatternBench(const Style& base, const BenchOptions& optionsIn) {
+  BenchOptions options = optionsIn;
+  if (options.quick) {
+    options.timingDirections = 256;
+    options.repeats = 3;
+  }
+  const auto dirs = skyDirections(options.timingDirections);
+  Style clear = base;
+  clear.ambiguity.radiusDeg = 0.0;
+  clear.clouds.coverage = 0.0;
+  clear.clouds.shapes.clear();
+  std::vector<std::pair<std::string, Style>> cases;
+  cases.emplace_back("clear sky (pattern compiled out)", clear);
+  Style ambiguity = clear;
+  ambiguity.ambiguity.radiusDeg = 4.0;
+  cases.emplace_back("ambiguity 4°", ambiguity);
+  for (int octaves : {1, 2, 4, 8}) {
+    Style clouds = clear;
+    clouds.clouds.coverage = 0.5;
+    clouds.clouds.complexity = octaves;
+    cases.emplace_back("clouds, coverage 0.5, " + std::to_string(octaves) + " octave" + (octaves > 1 ? "s" : ""), clouds);
+  }
+  for (int points : {3, 16, 64, 256}) {
+    Style shape = clear;
+    CloudShape spline;
+    spline.kind = points == 3 ? CloudShapeKind::Points : CloudShapeKind::Spline;
+    spline.closed = spline.fill = points > 3;
+    for (int i = 0; i < points; ++i)  // a ring of points 25° around the view axis
+      spline.points.push_back({25.0 * std::cos(6.283185307179586 * i / points), 40.0 + 25.0 * std::sin(6.283185307179586 * i / points)});
+    shape.clouds.shapes.push_back(spline);
+    cases.emplace_back(points == 3 ? "3 cloud points (a smiley)" : "filled spline, " + std::to_string(points) + " points", shape);
+  }
+  std::vector<PatternBenchRow> rows;
+  for (const auto& [name, style] : cases) {
+    PatternBenchRow row{name, 0.0, 0.0};
+    for (ModelTier tier : {ModelTier::ONeil, ModelTier::Integrated}) {
+      Style s = style;
+      s.render.model = tier;
+      const double ns = timePerDirection(SkyEvaluator(s), dirs, options.repeats);
+      (tier == ModelTier::ONeil ? row.oneilNs : row.integratedNs) = ns;
+    }
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+std::string formatPatternBench(const std::vector<PatternBenchRow>& rows) {
+  std::ostringstream out;
+  out << "| pattern feature | oneil ns/direction | integrated ns/direction |\n|---|---:|---:|\n";
+  char line[256];
+  for (const PatternBenchRow& r : rows) {
+    std::snprintf(line, sizeof line, "| %s | %.0f | %.0f |\n", r.feature.c_str(), r.oneilNs, r.integratedNs);
+    out << line;
+  }
+  return out.str();
+}
+
 }  // namespace sky

@@ -58,4 +58,14 @@ BenchReport runModelBench(const Style& base, const BenchOptions& options,
 // A Markdown table (the README shows it as printed).
 std::string formatBenchReport(const BenchReport& report);
 
+// What the pattern layer costs: per-direction CPU time (median, one thread) of the oneil
+// and integrated tiers with each feature off and on.
+struct PatternBenchRow {
+  std::string feature;        // "clear sky", "ambiguity 4°", "clouds, 4 octaves", "spline, 64 points"
+  double oneilNs = 0.0;
+  double integratedNs = 0.0;
+};
+std::vector<PatternBenchRow> runPatternBench(const Style& base, const BenchOptions& options);
+std::string formatPatternBench(const std::vector<PatternBenchRow>& rows);
+
 }  // namespace sky
