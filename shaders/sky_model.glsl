@@ -184,9 +184,18 @@ Real3 extinctionAt(IN(SkyParams) p, Real h) {
 // ---------------------------------------------------------------------------------------
 // Sun disk (seen through the atmosphere's transmittance along the view ray)
 
+// Could the sun disk (with its soft edge, 1.05 of the radius) be seen along a direction
+// at cosine nu from the sun? A cheap test that keeps the disk's asin and the tiers'
+// view transmittance off every other pixel.
+bool sunDiskReaches(IN(SkyParams) p, Real nu) {
+  return p.sunDiskRadiance != Real3(0) && p.sunAngularRadius > Real(0) &&
+         nu >= cos(min(Real(1.05) * p.sunAngularRadius, kPi));
+}
+
 Real3 sunDisk(IN(SkyParams) p, IN(Real3) viewDir, IN(Real3) transmittance) {
   Real alpha = p.sunAngularRadius;
   if (alpha <= Real(0)) return Real3(0);
+  if (!sunDiskReaches(p, dot(viewDir, p.sunDirection))) return Real3(0);  // the usual case: cheap
   // The angle from the chord |d - s| = 2 sin(theta/2): acos(nu) is too coarse in float
   // for a half-degree disk.
   Real chord = length(viewDir - p.sunDirection);
@@ -388,9 +397,16 @@ SkySample oneilSky(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
   s.inscatter = p.sunIlluminance * (p.oneilRayleigh * rayleighPhase(nu) +
                                     p.oneilMieScattering * cornetteShanksPhase(p.mieG, nu)) * sum;
 
-  Real hEnd = altitudeAlongRay(R, h, mu, seg.tEnd);
-  Real muEnd = cosineAlongRay(R, h, mu, mu, Real(1), seg.tEnd);
-  s.transmittance = exp(-p.oneilExtinction * oneilDepthBetween(T, mu0, depth0, depthPerigee2, oneilDensity(T, hEnd), muEnd));
+  // The view transmittance is only read for the ground and the sun disk; elsewhere it
+  // would cost five exponentials a pixel for nothing (SkySample documents the 0).
+  if (seg.hitsGround || sunDiskReaches(p, nu)) {
+    Real hEnd = altitudeAlongRay(R, h, mu, seg.tEnd);
+    Real muEnd = cosineAlongRay(R, h, mu, mu, Real(1), seg.tEnd);
+    s.transmittance =
+        exp(-p.oneilExtinction * oneilDepthBetween(T, mu0, depth0, depthPerigee2, oneilDensity(T, hEnd), muEnd));
+  } else {
+    s.transmittance = Real3(0);
+  }
   if (seg.hitsGround) {
     Real mu_s_g = cosineAlongRay(R, h, mu, mu_s, nu, seg.tEnd);
     Real3 sunT = exp(-p.oneilExtinction * oneilDepthToSpace(T, Real(0), Real(1), mu_s_g));

@@ -62,7 +62,9 @@ struct SkyParams {
 // What a tier computes along one view ray.
 struct SkySample {
   Real3 inscatter;            // single-scattered radiance reaching the viewer
-  Real3 transmittance;        // along the ray through the atmosphere (to the ground if hit)
+  Real3 transmittance;        // along the ray through the atmosphere (to the ground if hit);
+                              // the oneil tier computes it only where it is read (ground
+                              // rays, rays within the sun disk's reach) and leaves 0 elsewhere
   bool hitsGround;
   Real3 groundIrradiance;     // at the ground point (sun through the atmosphere + ambient)
 };

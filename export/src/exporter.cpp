@@ -120,6 +120,11 @@ ExportResult exportSky(const Style& style, const ExportOptions& options,
       if (fs::exists(f, ec)) return fail(f + ": exists (use --force to overwrite)");
     if (fs::exists(sidecar, ec)) return fail(sidecar + ": exists (use --force to overwrite)");
   }
+  // Not even --force replaces a folder: found now, before anything is written, rather than
+  // by the last renames after others have already replaced their files.
+  for (const std::string& f : images)
+    if (fs::is_directory(f, ec)) return fail(f + ": is a folder");
+  if (fs::is_directory(sidecar, ec)) return fail(sidecar + ": is a folder");
 
   // The renderer: the GPU if asked and possible, else the CPU with a warning.
   std::unique_ptr<SkyRenderer> renderer;
@@ -265,13 +270,18 @@ ExportResult exportSky(const Style& style, const ExportOptions& options,
     staged.emplace_back(temp, sidecar);
   }
   if (cancelled()) return cleanup(), fail("cancelled");
+  std::vector<std::string> created;  // renamed into place where no file was before
   for (const auto& [temp, final] : staged) {
+    const bool existed = fs::exists(final, ec);
     fs::rename(temp, final, ec);
     if (ec) {
       const std::string reason = ec.message();
       cleanup();
+      for (const std::string& f : created) fs::remove(f, ec);  // no partial set is left behind
+      result.files.clear();
       return fail(final + ": cannot write: " + reason);
     }
+    if (!existed) created.push_back(final);
     result.files.push_back(final);
   }
   if (progress) progress({1.0, "done"});

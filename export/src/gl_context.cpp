@@ -4,6 +4,8 @@
 #include <epoxy/gl.h>
 
 #include <cstring>
+#include <map>
+#include <mutex>
 #include <vector>
 
 namespace sky {
@@ -22,6 +24,29 @@ EGLContext createCoreContext(EGLDisplay display, EGLConfig config, int major, in
   const EGLint attribs[] = {EGL_CONTEXT_MAJOR_VERSION, major, EGL_CONTEXT_MINOR_VERSION, minor,
                             EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
   return eglCreateContext(display, config, EGL_NO_CONTEXT, attribs);
+}
+
+// EGL hands every caller the same display for the same platform, and eglTerminate ends
+// every context on it: the display is terminated only when its last context goes, so that
+// one renderer's end does not break another that is still alive.
+std::mutex gDisplayMutex;
+std::map<EGLDisplay, int> gDisplayUsers;
+
+void retainDisplay(EGLDisplay display) {
+  std::lock_guard<std::mutex> lock(gDisplayMutex);
+  ++gDisplayUsers[display];
+}
+
+// Releases one context's hold (retained = true) or a failed create's (false).
+void releaseDisplay(EGLDisplay display, bool retained) {
+  std::lock_guard<std::mutex> lock(gDisplayMutex);
+  auto it = gDisplayUsers.find(display);
+  if (it != gDisplayUsers.end()) {
+    if (retained) --it->second;
+    if (it->second > 0) return;  // other contexts still live on it
+    gDisplayUsers.erase(it);
+  }
+  eglTerminate(display);
 }
 
 }  // namespace
@@ -67,16 +92,17 @@ std::unique_ptr<HeadlessGlContext> HeadlessGlContext::create(std::string* error)
   if (!eglChooseConfig(display, configAttribs, &config, 1, &configs) || configs < 1) {
     config = EGL_NO_CONFIG_KHR;
     if (!hasExtension(eglQueryString(display, EGL_EXTENSIONS), "EGL_KHR_no_config_context")) {
-      eglTerminate(display);
+      releaseDisplay(display, false);
       return fail("EGL: no OpenGL-renderable config");
     }
   }
   EGLContext context = createCoreContext(display, config, 4, 5);
   if (context == EGL_NO_CONTEXT) context = createCoreContext(display, config, 3, 3);
   if (context == EGL_NO_CONTEXT) {
-    eglTerminate(display);
+    releaseDisplay(display, false);
     return fail("EGL: could not create an OpenGL 3.3+ core context");
   }
+  retainDisplay(display);
   std::unique_ptr<HeadlessGlContext> ctx(new HeadlessGlContext());
   ctx->display_ = display;
   ctx->context_ = context;
@@ -90,9 +116,11 @@ std::unique_ptr<HeadlessGlContext> HeadlessGlContext::create(std::string* error)
 HeadlessGlContext::~HeadlessGlContext() {
   EGLDisplay display = static_cast<EGLDisplay>(display_);
   if (display != EGL_NO_DISPLAY) {
-    eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+    // Release this thread's current context only if it is ours (another may be in use).
+    if (eglGetCurrentContext() == static_cast<EGLContext>(context_))
+      eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
     if (context_) eglDestroyContext(display, static_cast<EGLContext>(context_));
-    eglTerminate(display);
+    releaseDisplay(display, context_ != nullptr);
   }
 }
 

@@ -28,6 +28,7 @@
   Real mieDensity(IN(SkyParams) p, Real h);                                                 \
   Real ozoneDensity(IN(SkyParams) p, Real h);                                               \
   Real3 extinctionAt(IN(SkyParams) p, Real h);                                              \
+  bool sunDiskReaches(IN(SkyParams) p, Real nu);                                            \
   Real3 sunDisk(IN(SkyParams) p, IN(Real3) viewDir, IN(Real3) transmittance);               \
   Real3 columnsToDepth(IN(SkyParams) p, Real columnR, Real columnM, Real columnO);          \
   Real3 integratedSunTransmittance(IN(SkyParams) p, Real h, Real mu_s);                     \

@@ -1,0 +1,859 @@
+// The GPU renderer and the export (issue 4): the GPU (headless EGL; llvmpipe here) against
+// the CPU evaluator on every preset, each engine target's orientation, seams, every file
+// format read back through OpenImageIO, the sidecar, half-float overflow and the face layouts.
+#include <doctest/doctest.h>
+
+#include <OpenImageIO/imageio.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+#include <nlohmann/json.hpp>
+
+#include "sky_core/camera.h"
+#include "sky_core/model.h"
+#include "sky_core/sky_params.h"
+#include "sky_core/style_json.h"
+#include "sky_export/exporter.h"
+#include "sky_export/image_io.h"
+#include "sky_export/renderer.h"
+#include "sky_export/shader_assembly.h"
+#include "sky_export/targets.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace sky;
+
+constexpr double kPi = 3.14159265358979323846;
+
+// A fresh folder under the system's temporary folder, removed with everything in it.
+struct TempDir {
+  fs::path path;
+  TempDir() {
+    static std::atomic<int> counter{0};
+    path = fs::temp_directory_path() /
+           ("aoas-export-test-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
+    fs::remove_all(path);
+    fs::create_directories(path);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+  std::string str() const { return path.string(); }
+};
+
+std::vector<fs::path> presetFiles() {
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::directory_iterator(fs::path(AOAS_SOURCE_DIR) / "styles")) {
+    const std::string name = entry.path().filename().string();
+    if (entry.path().extension() == ".json" && name.find(".schema.") == std::string::npos) files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+Style loadPreset(const fs::path& path) {
+  StyleLoadResult r = loadStyleFile(path.string());
+  std::string errors;
+  for (const auto& e : r.errors) errors += e + "\n";
+  REQUIRE_MESSAGE(r.ok(), errors);
+  return *r.style;
+}
+
+// The default style with the sun where a test wants it and a disk wide enough for a coarse
+// image's texel centres to fall inside it.
+Style sunStyle(double azimuthDeg, double elevationDeg, double diskRadiusDeg = 2.0) {
+  Style s = defaultStyle();
+  s.sun.azimuthDeg = azimuthDeg;
+  s.sun.elevationDeg = elevationDeg;
+  s.sun.disk.angularRadiusDeg = diskRadiusDeg;
+  return s;
+}
+
+glm::dvec3 texel(const RgbImage& img, int x, int y) {
+  const size_t i = (size_t(y) * size_t(img.width) + size_t(x)) * 3;
+  return {img.pixels[i], img.pixels[i + 1], img.pixels[i + 2]};
+}
+
+double luminance(const glm::dvec3& c) { return 0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z; }
+
+double maxAbs(const glm::dvec3& v) { return std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)}); }
+
+// Direction through texel centre (s, t) of a square view, in double (projection.glsl's formula).
+glm::dvec3 faceDir(const ViewBasis& b, double s, double t) {
+  return glm::normalize(b.forward + b.right * (2.0 * s - 1.0) + b.down * (2.0 * t - 1.0));
+}
+
+RgbImage readBack(const std::string& path, std::string* styleJson = nullptr) {
+  RgbImage img;
+  const std::string error = readImage(path, img, styleJson);
+  REQUIRE_MESSAGE(error.empty(), error);
+  return img;
+}
+
+struct Brightest {
+  int file = -1, x = -1, y = -1;
+  double value = -1;
+};
+
+Brightest brightest(const std::vector<RgbImage>& images) {
+  Brightest b;
+  for (size_t f = 0; f < images.size(); ++f)
+    for (int y = 0; y < images[f].height; ++y)
+      for (int x = 0; x < images[f].width; ++x) {
+        const double l = luminance(texel(images[f], x, y));
+        if (l > b.value) b = {int(f), x, y, l};
+      }
+  return b;
+}
+
+std::vector<std::string> filesIn(const fs::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+ExportOptions cpuOptions(const TempDir& dir, EngineTarget target, int size) {
+  ExportOptions o;
+  o.outputDir = dir.str();
+  o.size = size;
+  o.target = target;
+  o.backend = Backend::Cpu;
+  o.format = ImageFormat::Exr;
+  o.exrFloat = true;  // exact values: the orientation tests compare texels, not precision
+  return o;
+}
+
+ExportResult exportOk(const Style& style, const ExportOptions& o) {
+  ExportResult r = exportSky(style, o);
+  REQUIRE_MESSAGE(r.ok(), r.error);
+  return r;
+}
+
+// The images an export wrote (the files list less the sidecar), read back.
+std::vector<RgbImage> readImages(const ExportResult& r) {
+  std::vector<RgbImage> images;
+  for (const std::string& f : r.files)
+    if (f.size() < 10 || f.substr(f.size() - 10) != ".aoas.json") images.push_back(readBack(f));
+  return images;
+}
+
+const EngineTarget kAllTargets[] = {EngineTarget::OpenGL, EngineTarget::Unity,   EngineTarget::Unreal,
+                                    EngineTarget::Godot,  EngineTarget::ThreeJs, EngineTarget::Babylon,
+                                    EngineTarget::Blender};
+
+bool supports(EngineTarget target, CubeLayout layout) {
+  const auto& l = targetConvention(target).layouts;
+  return std::find(l.begin(), l.end(), layout) != l.end();
+}
+
+// Directions all over the sphere (a Fibonacci lattice) plus the axes, the 12 edge midpoints
+// and the 8 corners of the cube, where the face choice is a tie.
+std::vector<glm::dvec3> sphereDirections(int n) {
+  std::vector<glm::dvec3> dirs;
+  const double golden = kPi * (3.0 - std::sqrt(5.0));
+  for (int i = 0; i < n; ++i) {
+    const double y = 1.0 - 2.0 * (i + 0.5) / n, r = std::sqrt(1.0 - y * y);
+    dirs.push_back({r * std::cos(golden * i), y, r * std::sin(golden * i)});
+  }
+  for (int x = -1; x <= 1; ++x)
+    for (int y = -1; y <= 1; ++y)
+      for (int z = -1; z <= 1; ++z)
+        if (x || y || z) dirs.push_back(glm::normalize(glm::dvec3(x, y, z)));
+  return dirs;
+}
+
+}  // namespace
+
+// ------------------------------------------------------------------------------------------
+// 1. GPU against CPU.
+
+// Both backends run the same float code (shaders/*.glsl; the CPU compiled with
+// -ffp-contract=off) along the same texel directions (projection.glsl), but the GPU may fuse
+// multiply-adds and has its own exp/pow/sqrt, so they differ by float rounding, ~1e-7..1e-6
+// relative, amplified where the model subtracts or exponentiates. A texel whose direction
+// straddles a discontinuity (the ground boundary, the planet's shadow edge, the sun disk's
+// edge) may flip sides and differ entirely, so the criterion is robust: at least 99.5% of the
+// values within 1e-4 relative (with an absolute floor of 1e-4 of the view's median value, for
+// near-black texels such as a night ground), and the median within 1e-5.
+// Measured here (Mesa 22.3.6 llvmpipe, LLVM 15), the 7 presets without the pattern layer x 2
+// tiers: median relative difference <= 1.5e-7, 99.5th percentile <= 1.8e-6, every value
+// within 1e-4 (the largest 5.4e-6); the 3 with ambiguity or clouds x 2 tiers: median <= 1.4e-7,
+// 99.5th percentile <= 2.0e-5, the largest 3.8e-4 (the noise fields amplify rounding).
+static void compareBackendsOnPresets(bool patterned) {
+  int compared = 0;
+  double worstMedian = 0, worstP995 = 0, worstMax = 0;
+  for (const fs::path& file : presetFiles()) {
+    const Style style = loadPreset(file);
+    for (ModelTier tier : {ModelTier::ONeil, ModelTier::Integrated}) {
+      const ShaderFeatures features = shaderFeaturesFor(style, tier);
+      if ((features.ambiguity || features.clouds) != patterned) continue;
+      ++compared;
+      const std::string presetName = file.filename().string();
+      CAPTURE(presetName);
+      const std::string tierName = toString(tier);
+      CAPTURE(tierName);
+      std::string error;
+      std::unique_ptr<SkyRenderer> gpu = makeGpuRenderer(style, tier, &error);
+      // No skip: this machine (and CI) has headless EGL; without it the GPU path is untested.
+      REQUIRE_MESSAGE(gpu != nullptr, "cannot create the GPU renderer: " << error
+                                          << " (needs EGL with EGL_MESA_platform_surfaceless or "
+                                             "EGL_EXT_platform_device: Debian libegl1 + libgl1-mesa-dri)");
+      REQUIRE(gpu->backend() == Backend::Gpu);
+      std::unique_ptr<SkyRenderer> cpu = makeCpuRenderer(style, tier, 0);
+
+      // The face holding the sun, the face looking away from it, and a turned panorama.
+      const glm::dvec3 sun = directionFromAzimuthElevation(style.sun.azimuthDeg, style.sun.elevationDeg);
+      const int sunFace = glCubeLookup(sun).face;
+      const int awayFace = glCubeLookup(glm::dvec3(-sun.x, 1e-3, -sun.z)).face;
+      std::vector<std::pair<RgbImage, RgbImage>> views;
+      for (int face : {sunFace, awayFace})
+        views.emplace_back(gpu->renderView(glFaceBasis(face), 24, 24), cpu->renderView(glFaceBasis(face), 24, 24));
+      views.emplace_back(gpu->renderEquirect(48, 24, 0.3), cpu->renderEquirect(48, 24, 0.3));
+
+      std::vector<double> rel;
+      for (const auto& [g, c] : views) {
+        REQUIRE(g.width == c.width);
+        REQUIRE(g.height == c.height);
+        REQUIRE(g.pixels.size() == c.pixels.size());
+        // The absolute floor: 1e-4 of the view's median value.
+        std::vector<float> sorted = c.pixels;
+        std::nth_element(sorted.begin(), sorted.begin() + long(sorted.size() / 2), sorted.end());
+        const double floor = std::max(1e-4 * double(std::abs(sorted[sorted.size() / 2])), 1e-30);
+        for (size_t i = 0; i < c.pixels.size(); ++i) {
+          REQUIRE(std::isfinite(g.pixels[i]));
+          rel.push_back(std::abs(double(g.pixels[i]) - c.pixels[i]) / std::max(std::abs(double(c.pixels[i])), floor));
+        }
+      }
+      std::sort(rel.begin(), rel.end());
+      const double median = rel[rel.size() / 2], p995 = rel[size_t(double(rel.size() - 1) * 0.995)];
+      const double within = double(std::count_if(rel.begin(), rel.end(), [](double e) { return e <= 1e-4; })) /
+                            double(rel.size());
+      CAPTURE(median);
+      CAPTURE(p995);
+      CAPTURE(rel.back());
+      CHECK(within >= 0.995);
+      CHECK(median <= 1e-5);
+      worstMedian = std::max(worstMedian, median);
+      worstP995 = std::max(worstP995, p995);
+      worstMax = std::max(worstMax, rel.back());
+    }
+  }
+  CHECK(compared >= 2);
+  MESSAGE("GPU vs CPU, " << compared << " preset x tier pairs: worst median " << worstMedian
+                         << ", worst 99.5th percentile " << worstP995 << ", worst value " << worstMax);
+}
+
+TEST_CASE("GPU (headless EGL) and CPU backends agree on every preset without ambiguity or clouds, both tiers") {
+  compareBackendsOnPresets(false);
+}
+
+// The pattern layer (ambiguity, clouds): the CPU evaluator applies it, so the GPU must too.
+TEST_CASE("GPU (headless EGL) and CPU backends agree on the presets with ambiguity or clouds, both tiers") {
+  compareBackendsOnPresets(true);
+}
+
+// Two GPU renderers alive at once each keep their own context (and destroying one does not
+// end the other's: EGL gives both the same display).
+TEST_CASE("GPU renderers are independent while several are alive") {
+  Style a = defaultStyle(), b = defaultStyle();
+  b.sun.intensity = 2.0 * a.sun.intensity;  // the sky is linear in it: b renders exactly twice as bright
+  std::string error;
+  auto ga = makeGpuRenderer(a, ModelTier::ONeil, &error);
+  REQUIRE_MESSAGE(ga != nullptr, error);
+  const ViewBasis view = glFaceBasis(4);
+  const RgbImage before = ga->renderView(view, 8, 8);
+  auto gb = makeGpuRenderer(b, ModelTier::Integrated, &error);
+  REQUIRE_MESSAGE(gb != nullptr, error);
+  const RgbImage bImage = gb->renderView(view, 8, 8);
+  const RgbImage whileB = ga->renderView(view, 8, 8);
+  gb.reset();
+  const RgbImage afterB = ga->renderView(view, 8, 8);
+  CHECK(whileB.pixels == before.pixels);
+  CHECK(afterB.pixels == before.pixels);
+  CHECK(bImage.pixels != before.pixels);
+  CHECK(before.pixels[0] > 0.0f);
+}
+
+// The exporter really uses the GPU here (no silent fallback) and its files match a CPU export.
+TEST_CASE("a GPU export matches a CPU export of the same style") {
+  const Style style = sunStyle(60, 20);
+  TempDir gpuDir, cpuDir;
+  ExportOptions o = cpuOptions(gpuDir, EngineTarget::ThreeJs, 16);
+  o.backend = Backend::Gpu;
+  const ExportResult g = exportOk(style, o);
+  std::string warnings;
+  for (const std::string& w : g.warnings) warnings += w + "\n";
+  CHECK_MESSAGE(g.warnings.empty(), warnings);
+  CHECK(g.backendDescription.find("GPU") == 0);
+  o.outputDir = cpuDir.str();
+  o.backend = Backend::Cpu;
+  const ExportResult c = exportOk(style, o);
+  CHECK(c.backendDescription.find("CPU") == 0);
+  const std::vector<RgbImage> gi = readImages(g), ci = readImages(c);
+  REQUIRE(gi.size() == 6);
+  REQUIRE(ci.size() == 6);
+  size_t close = 0, total = 0;
+  for (size_t f = 0; f < 6; ++f)
+    for (size_t i = 0; i < gi[f].pixels.size(); ++i, ++total)
+      close += std::abs(gi[f].pixels[i] - ci[f].pixels[i]) <= 1e-4 * std::abs(ci[f].pixels[i]) + 1e-9;
+  CHECK(double(close) / double(total) >= 0.995);  // the criterion of the test above
+}
+
+// ------------------------------------------------------------------------------------------
+// 2. Orientation.
+
+// direction -> (face, texel) through the OpenGL lookup in the engine's axes -> direction
+// through the target's face basis: the face bases and the engine's lookup describe the same cube.
+TEST_CASE("every target's faces round-trip directions through the engine's cube lookup") {
+  const std::vector<glm::dvec3> dirs = sphereDirections(4000);
+  for (EngineTarget target : kAllTargets) {
+    const TargetConvention& t = targetConvention(target);
+    const std::string targetName = toString(target);
+    CAPTURE(targetName);
+    const glm::dmat3 styleToEngine = glm::inverse(t.engineToStyle);
+    double worst = 0;
+    for (const glm::dvec3& d : dirs) {
+      const FaceCoordinate fc = glCubeLookup(styleToEngine * d);
+      REQUIRE(fc.face >= 0);
+      REQUIRE(fc.face < 6);
+      REQUIRE(fc.s >= 0.0);
+      REQUIRE(fc.s <= 1.0);
+      REQUIRE(fc.t >= 0.0);
+      REQUIRE(fc.t <= 1.0);
+      worst = std::max(worst, glm::length(faceDir(targetFaceBasis(t, fc.face), fc.s, fc.t) - d));
+    }
+    CHECK(worst < 1e-12);
+  }
+}
+
+// texel centre -> direction as the renderers compute it (projection.glsl in float) -> the
+// engine's lookup finds the same face and texel, for every texel of every face.
+TEST_CASE("every texel the renderers draw is the texel the engine samples for its direction") {
+  const int n = 16;
+  for (EngineTarget target : kAllTargets) {
+    const TargetConvention& t = targetConvention(target);
+    const std::string targetName = toString(target);
+    CAPTURE(targetName);
+    const glm::dmat3 styleToEngine = glm::inverse(t.engineToStyle);
+    int mismatches = 0;
+    for (int face = 0; face < 6; ++face) {
+      const ViewBasis b = targetFaceBasis(t, face);
+      const glm::vec3 f(b.forward), r(b.right), dn(b.down);
+      for (int y = 0; y < n; ++y)
+        for (int x = 0; x < n; ++x) {
+          const glm::vec3 d = gpu::faceDirection(f, r, dn, (x + 0.5f) / n, (y + 0.5f) / n);
+          const FaceCoordinate fc = glCubeLookup(styleToEngine * glm::dvec3(d));
+          mismatches += fc.face != face || int(fc.s * n) != x || int(fc.t * n) != y;
+        }
+    }
+    CHECK(mismatches == 0);
+  }
+}
+
+// The sun's brightest texel lands where each engine's own documented convention says it
+// samples the sun's direction (REFERENCE.md §10), stated here independently of targets.cpp:
+//   OpenGL, Godot: the OpenGL cube lookup of the style-frame direction (Godot is right-handed,
+//     +Y up, -Z forward, like the style frame);
+//   three.js: its CubeTexture samples the GL cube with x negated (envMapRotation premultiplied
+//     by diag(-1, 1, 1), "flipEnvMap"), so the lookup of (-x, y, z);
+//   Unity, Babylon.js: left-handed, +Z forward: the GL/D3D lookup of (x, y, -z).
+TEST_CASE("the sun's brightest cube texel is where each engine samples the sun's direction") {
+  const std::map<EngineTarget, glm::dvec3> toEngine = {
+      {EngineTarget::OpenGL, {1, 1, 1}},   {EngineTarget::Godot, {1, 1, 1}},    {EngineTarget::ThreeJs, {-1, 1, 1}},
+      {EngineTarget::Unity, {1, 1, -1}},   {EngineTarget::Babylon, {1, 1, -1}},
+  };
+  const int n = 32;
+  // A side face (+X in OpenGL), and an upper one; neither near a face edge.
+  for (auto [az, el] : {std::pair{60.0, 20.0}, std::pair{-130.0, 50.0}}) {
+    const Style style = sunStyle(az, el);
+    const glm::dvec3 sun = directionFromAzimuthElevation(az, el);
+    for (EngineTarget target : kAllTargets) {
+      if (!supports(target, CubeLayout::Faces)) continue;
+      const std::string targetName = toString(target);
+    CAPTURE(targetName);
+      CAPTURE(az);
+      REQUIRE(toEngine.count(target));
+      TempDir dir;
+      ExportOptions o = cpuOptions(dir, target, n);
+      o.layout = CubeLayout::Faces;
+      const ExportResult r = exportOk(style, o);
+      REQUIRE(r.files.size() == 7);
+      const std::vector<RgbImage> faces = readImages(r);
+      REQUIRE(faces.size() == 6);
+      const FaceCoordinate want = glCubeLookup(sun * toEngine.at(target));
+      const Brightest got = brightest(faces);
+      CHECK(got.file == want.face);
+      CHECK(std::abs(got.x - int(want.s * n)) <= 1);  // the disk spans about a texel
+      CHECK(std::abs(got.y - int(want.t * n)) <= 1);
+      // The file holding it is named for that face.
+      CHECK(fs::path(r.files[size_t(want.face)]).filename().string().find(std::string("_") + kFaceIds[size_t(want.face)]) !=
+            std::string::npos);
+    }
+  }
+}
+
+// Each engine's panorama convention, as its own documentation or source gives it: the
+// direction its centre column (u = 0.5) looks along and the one at u = 0.75 (both at the
+// horizon), in the style frame.
+//   OpenGL: OpenEXR's lat-long: centre +Z, longitude falling to the right, u = 0.25 is +X.
+//   Godot 4: u = atan(x, -z) / 2pi + 0.5: centre -Z, u = 0.75 is +X.
+//   Unity: u = 0.5 - atan2(z, x) / 2pi in its left-handed frame: centre +X, u = 0.75 its -Z (style +Z).
+//   Blender: u = 0.5 - atan2(y, x) / 2pi, Z up, -Y front (style +Z): centre +X, u = 0.75 style +Z.
+//   three.js: equirectUv: u = atan(z, x) / 2pi + 0.5: centre +X, u = 0.75 is +Z.
+//   Unreal: centre -Z (Unreal's forward +X), u = 0.75 +X, as the exporter documents it.
+//   Babylon.js: centre -Z (its +Z), u = 0.75 +X, as the exporter documents it.
+struct PanoramaConvention {
+  glm::dvec3 centre, threeQuarters;
+};
+const std::map<EngineTarget, PanoramaConvention> kPanorama = {
+    {EngineTarget::OpenGL, {{0, 0, 1}, {-1, 0, 0}}},   {EngineTarget::Godot, {{0, 0, -1}, {1, 0, 0}}},
+    {EngineTarget::Unity, {{1, 0, 0}, {0, 0, 1}}},     {EngineTarget::Blender, {{1, 0, 0}, {0, 0, 1}}},
+    {EngineTarget::ThreeJs, {{1, 0, 0}, {0, 0, 1}}},   {EngineTarget::Unreal, {{0, 0, -1}, {1, 0, 0}}},
+    {EngineTarget::Babylon, {{0, 0, -1}, {1, 0, 0}}},
+};
+
+TEST_CASE("each target's panorama yaw gives the engine's documented centre column") {
+  for (EngineTarget target : kAllTargets) {
+    const std::string targetName = toString(target);
+    CAPTURE(targetName);
+    const TargetConvention& t = targetConvention(target);
+    const PanoramaConvention& want = kPanorama.at(target);
+    const float yaw = float(t.equirectYawRadians);
+    CHECK(glm::length(glm::dvec3(gpu::equirectDirection(0.5f, 0.5f, yaw)) - want.centre) < 1e-6);
+    CHECK(glm::length(glm::dvec3(gpu::equirectDirection(0.75f, 0.5f, yaw)) - want.threeQuarters) < 1e-6);
+    CHECK(glm::dvec3(gpu::equirectDirection(0.5f, 0.0f, yaw)).y > 0.999999);  // the top row is the zenith
+  }
+}
+
+TEST_CASE("the sun's brightest panorama texel is at the column and row each engine's convention predicts") {
+  const int h = 32, w = 2 * h;
+  for (auto [az, el] : {std::pair{60.0, 20.0}, std::pair{-130.0, 50.0}}) {
+    const Style style = sunStyle(az, el, 4.5);  // wider than half a 5.6-degree texel's diagonal
+    const glm::dvec3 sun = directionFromAzimuthElevation(az, el);
+    const glm::dvec3 heading = glm::normalize(glm::dvec3(sun.x, 0, sun.z));
+    for (EngineTarget target : kAllTargets) {
+      const std::string targetName = toString(target);
+    CAPTURE(targetName);
+      CAPTURE(az);
+      const PanoramaConvention& c = kPanorama.at(target);
+      double u = 0.5 + std::atan2(glm::dot(heading, c.threeQuarters), glm::dot(heading, c.centre)) / (2 * kPi);
+      u -= std::floor(u);
+      const double v = 0.5 - el / 180.0;
+      TempDir dir;
+      ExportOptions o = cpuOptions(dir, target, h);
+      o.layout = CubeLayout::Equirect;
+      const ExportResult r = exportOk(style, o);
+      REQUIRE(r.files.size() == 2);
+      const std::vector<RgbImage> pano = readImages(r);
+      REQUIRE(pano.size() == 1);
+      REQUIRE(pano[0].width == w);
+      REQUIRE(pano[0].height == h);
+      const Brightest got = brightest(pano);
+      const int dx = std::abs(got.x - int(u * w));
+      CHECK(std::min(dx, w - dx) <= 1);
+      CHECK(std::abs(got.y - int(v * h)) <= 1);
+    }
+  }
+}
+
+// three.js's face set against the OpenGL one (REFERENCE.md §10): GL faces appear mirrored in
+// three; swapping px <-> nx and flipping every face horizontally makes them exact. Both sets
+// come from the same CPU evaluator and, at a power-of-two size, s and 1 - s are exact in
+// float, so the mirrored texels look along bit-identical directions.
+TEST_CASE("three.js faces are the OpenGL faces with px and nx swapped and every face mirrored") {
+  const Style style = sunStyle(60, 20);
+  const int n = 16;
+  TempDir glDir, threeDir;
+  const ExportResult gl = exportOk(style, cpuOptions(glDir, EngineTarget::OpenGL, n));
+  const ExportResult three = exportOk(style, cpuOptions(threeDir, EngineTarget::ThreeJs, n));
+  const std::vector<RgbImage> g = readImages(gl), t = readImages(three);
+  REQUIRE(g.size() == 6);
+  REQUIRE(t.size() == 6);
+  const int glFaceFor[6] = {1, 0, 2, 3, 4, 5};
+  double worst = 0;
+  for (int f = 0; f < 6; ++f)
+    for (int y = 0; y < n; ++y)
+      for (int x = 0; x < n; ++x) {
+        const glm::dvec3 a = texel(t[size_t(f)], x, y), b = texel(g[size_t(glFaceFor[f])], n - 1 - x, y);
+        worst = std::max(worst, maxAbs(a - b) / std::max(maxAbs(b), 1e-30));
+      }
+  CHECK(worst <= 1e-6);
+  MESSAGE("three.js faces vs mirrored OpenGL faces: largest relative difference " << worst);
+}
+
+// The strip and the cross are the six faces pasted where their layouts say.
+TEST_CASE("strip and cross layouts hold the faces in their documented cells") {
+  const Style style = sunStyle(60, 20);
+  const int n = 8;
+  TempDir fDir, sDir, cDir;
+  const std::vector<RgbImage> faces = readImages(exportOk(style, cpuOptions(fDir, EngineTarget::OpenGL, n)));
+  ExportOptions o = cpuOptions(sDir, EngineTarget::OpenGL, n);
+  o.layout = CubeLayout::Strip;
+  const std::vector<RgbImage> strip = readImages(exportOk(style, o));
+  o.outputDir = cDir.str();
+  o.layout = CubeLayout::Cross;
+  const std::vector<RgbImage> cross = readImages(exportOk(style, o));
+  REQUIRE(faces.size() == 6);
+  REQUIRE(strip.size() == 1);
+  REQUIRE(cross.size() == 1);
+  REQUIRE(strip[0].width == 6 * n);
+  REQUIRE(strip[0].height == n);
+  REQUIRE(cross[0].width == 4 * n);
+  REQUIRE(cross[0].height == 3 * n);
+  int bad = 0;
+  for (int f = 0; f < 6; ++f)
+    for (int y = 0; y < n; ++y)
+      for (int x = 0; x < n; ++x) bad += texel(strip[0], f * n + x, y) != texel(faces[size_t(f)], x, y);
+  for (int cy = 0; cy < 3; ++cy)
+    for (int cx = 0; cx < 4; ++cx)
+      for (int y = 0; y < n; ++y)
+        for (int x = 0; x < n; ++x) {
+          const int f = kCrossCells[cy][cx];
+          const glm::dvec3 v = texel(cross[0], cx * n + x, cy * n + y);
+          bad += f < 0 ? v != glm::dvec3(0.0) : v != texel(faces[size_t(f)], x, y);
+        }
+  CHECK(bad == 0);
+}
+
+// ------------------------------------------------------------------------------------------
+// 3. Seams.
+
+// A smooth sky (no disk; ground mode "horizon" continues the sky below the horizon) with a
+// low sun, so that it varies in azimuth as well as elevation and a misplaced face shows.
+Style smoothStyle() {
+  Style s = sunStyle(60, 15);
+  s.sun.disk.visible = false;
+  s.ground.mode = GroundMode::Horizon;
+  return s;
+}
+
+// For every border texel of every face, the texel just across the edge (found through the
+// engine's own cube lookup, in its axes) must be a border texel of the neighbouring face, and
+// the two values must agree to within the sky's own variation over a texel: at most twice the
+// largest difference between either texel and its neighbours inside its face, plus 1e-6
+// relative. A face flipped or rotated wrongly fails this at most of its border.
+TEST_CASE("texels on either side of every cube edge agree, for every target") {
+  const int n = 32;
+  const Style style = smoothStyle();
+  std::unique_ptr<SkyRenderer> cpu = makeCpuRenderer(style, std::nullopt, 0);
+  for (EngineTarget target : kAllTargets) {
+    if (!supports(target, CubeLayout::Faces)) continue;
+    const std::string targetName = toString(target);
+    CAPTURE(targetName);
+    const TargetConvention& t = targetConvention(target);
+    const glm::dmat3 styleToEngine = glm::inverse(t.engineToStyle);
+    std::vector<RgbImage> faces;
+    for (int f = 0; f < 6; ++f) faces.push_back(cpu->renderView(targetFaceBasis(t, f), n, n));
+    auto localVariation = [&](int f, int x, int y) {
+      double g = 0;
+      const glm::dvec3 v = texel(faces[size_t(f)], x, y);
+      for (auto [dx, dy] : {std::pair{1, 0}, std::pair{-1, 0}, std::pair{0, 1}, std::pair{0, -1}}) {
+        const int xx = x + dx, yy = y + dy;
+        if (xx >= 0 && xx < n && yy >= 0 && yy < n) g = std::max(g, maxAbs(texel(faces[size_t(f)], xx, yy) - v));
+      }
+      return g;
+    };
+    std::set<std::pair<int, int>> edges;
+    int notAdjacent = 0, disagree = 0, compared = 0;
+    double worstRatio = 0;
+    for (int f = 0; f < 6; ++f) {
+      const ViewBasis b = targetFaceBasis(t, f);
+      for (int y = 0; y < n; ++y)
+        for (int x = 0; x < n; ++x) {
+          std::vector<std::pair<double, double>> outside;  // (s, t) of the virtual texel across an edge
+          if (x == 0) outside.push_back({-0.5 / n, (y + 0.5) / n});
+          if (x == n - 1) outside.push_back({1 + 0.5 / n, (y + 0.5) / n});
+          if (y == 0) outside.push_back({(x + 0.5) / n, -0.5 / n});
+          if (y == n - 1) outside.push_back({(x + 0.5) / n, 1 + 0.5 / n});
+          for (auto [s, tt] : outside) {
+            const FaceCoordinate fc = glCubeLookup(styleToEngine * faceDir(b, s, tt));
+            const int bx = std::min(n - 1, int(fc.s * n)), by = std::min(n - 1, int(fc.t * n));
+            const bool border = bx == 0 || bx == n - 1 || by == 0 || by == n - 1;
+            if (fc.face == f || fc.face == (f ^ 1) || !border) {
+              ++notAdjacent;
+              continue;
+            }
+            edges.insert({std::min(f, fc.face), std::max(f, fc.face)});
+            const glm::dvec3 va = texel(faces[size_t(f)], x, y), vb = texel(faces[size_t(fc.face)], bx, by);
+            const double allowed =
+                2.0 * std::max(localVariation(f, x, y), localVariation(fc.face, bx, by)) + 1e-6 * maxAbs(va);
+            ++compared;
+            disagree += maxAbs(va - vb) > allowed;
+            worstRatio = std::max(worstRatio, maxAbs(va - vb) / std::max(allowed, 1e-30));
+          }
+        }
+    }
+    CHECK(notAdjacent == 0);
+    CHECK(edges.size() == 12);
+    CHECK(compared == 6 * 4 * n);
+    CHECK(disagree == 0);
+    CAPTURE(worstRatio);
+  }
+}
+
+// The panorama wraps at +-180 degrees: its first and last columns are neighbours.
+TEST_CASE("every target's panorama wraps: first and last columns agree") {
+  const int h = 32, w = 2 * h;
+  const Style style = smoothStyle();
+  std::unique_ptr<SkyRenderer> cpu = makeCpuRenderer(style, std::nullopt, 0);
+  for (EngineTarget target : kAllTargets) {
+    const std::string targetName = toString(target);
+    CAPTURE(targetName);
+    const RgbImage pano = cpu->renderEquirect(w, h, targetConvention(target).equirectYawRadians);
+    int disagree = 0;
+    for (int y = 0; y < h; ++y) {
+      const glm::dvec3 first = texel(pano, 0, y), last = texel(pano, w - 1, y);
+      const double variation = std::max(maxAbs(first - texel(pano, 1, y)), maxAbs(last - texel(pano, w - 2, y)));
+      disagree += maxAbs(first - last) > 2.0 * variation + 1e-6 * maxAbs(first);
+    }
+    CHECK(disagree == 0);
+  }
+}
+
+// ------------------------------------------------------------------------------------------
+// 4. Formats, metadata and the sidecar.
+
+namespace {
+
+// A face with the sun disk in it and sky values from ~0.05 to the disk's ~2e4.
+RgbImage formatTestImage(const Style& style) {
+  std::unique_ptr<SkyRenderer> cpu = makeCpuRenderer(style, std::nullopt, 0);
+  return cpu->renderView(glFaceBasis(glCubeLookup(directionFromAzimuthElevation(60, 20)).face), 32, 32);
+}
+
+}  // namespace
+
+TEST_CASE("each format reads back through OpenImageIO within its precision, with the style in its metadata") {
+  const Style style = sunStyle(60, 20);
+  const std::string styleJson = serializeStyle(style);
+  const RgbImage linear = formatTestImage(style);
+  TempDir dir;
+  auto write = [&](const std::string& name, bool exrHalf, bool png16) {
+    RgbImage copy = linear;  // writeImage sanitises in place
+    ImageWriteOptions o;
+    o.tonemap = style.tonemap;
+    o.exrHalf = exrHalf;
+    o.png16 = png16;
+    o.styleJson = styleJson;
+    const std::string path = (dir.path / name).string();
+    const std::string error = writeImage(path, copy, o);
+    REQUIRE_MESSAGE(error.empty(), error);
+    return path;
+  };
+  std::map<std::string, bool> metadata;
+  auto readChecked = [&](const std::string& path) {
+    std::string json;
+    RgbImage img = readBack(path, &json);
+    REQUIRE(img.width == linear.width);
+    REQUIRE(img.height == linear.height);
+    metadata[fs::path(path).extension().string() + (path.find("16") != std::string::npos ? "16" : "")] =
+        json == styleJson;
+    return img;
+  };
+
+  SUBCASE("EXR float is exact") {
+    const RgbImage back = readChecked(write("float.exr", false, false));
+    CHECK(back.pixels == linear.pixels);
+    CHECK(metadata[".exr"]);
+  }
+  SUBCASE("EXR half is within half's rounding (2^-11 relative; 1e-3 asserted)") {
+    const RgbImage back = readChecked(write("half.exr", true, false));
+    double worst = 0;
+    for (size_t i = 0; i < linear.pixels.size(); ++i) {
+      const double v = linear.pixels[i], e = std::abs(back.pixels[i] - v);
+      CHECK(e <= 1e-3 * v + 6e-8);  // 6e-8: the spacing of half's subnormals
+      worst = std::max(worst, e / std::max(v, 1e-30));
+    }
+    CHECK(metadata[".exr"]);
+    MESSAGE("half EXR: largest relative error " << worst);
+  }
+  SUBCASE("HDR (RGBE) is within 1% of each texel's largest channel") {
+    const RgbImage back = readChecked(write("rgbe.hdr", true, false));
+    double worst = 0;
+    for (int y = 0; y < linear.height; ++y)
+      for (int x = 0; x < linear.width; ++x) {
+        const glm::dvec3 v = texel(linear, x, y), b = texel(back, x, y);
+        const double e = maxAbs(b - v) / maxAbs(v);  // the shared exponent: error relative to the largest
+        CHECK(e <= 0.01);
+        worst = std::max(worst, e);
+      }
+    // OpenImageIO's .hdr writer keeps no text metadata: the sidecar is the only carrier there.
+    MESSAGE("RGBE: largest error relative to the texel's largest channel " << worst
+                                                                              << "; style in metadata: " << metadata[".hdr"]);
+  }
+  for (bool png16 : {false, true}) {
+    SUBCASE(png16 ? "PNG 16-bit is the tone-mapped sRGB value within 1 LSB + dither"
+                  : "PNG 8-bit is the tone-mapped sRGB value within 1 LSB + dither") {
+      const RgbImage back = readChecked(write(png16 ? "ldr16.png" : "ldr8.png", true, png16));
+      // The writer rounds value * scale + a triangular dither in (-1, 1) LSB: at most 1.5 LSB
+      // off, unbiased, and more than half an LSB off somewhere (the dither is there).
+      const double scale = png16 ? 65535.0 : 255.0;
+      double worst = 0, sum = 0;
+      size_t beyondHalf = 0;
+      for (int y = 0; y < linear.height; ++y)
+        for (int x = 0; x < linear.width; ++x) {
+          const glm::vec3 want = gpu::tonemapToSrgb(glm::vec3(texel(linear, x, y)), float(style.tonemap.exposure),
+                                                    toneOperatorId(style.tonemap.op));
+          for (int c = 0; c < 3; ++c) {
+            const double e = (double(texel(back, x, y)[c]) - double(want[c])) * scale;
+            worst = std::max(worst, std::abs(e));
+            sum += e;
+            beyondHalf += std::abs(e) > 0.5;
+          }
+        }
+      CHECK(worst <= 1.5 + 1e-3);
+      CHECK(std::abs(sum / double(linear.pixels.size())) < 0.1);
+      CHECK(beyondHalf > 0);
+      CHECK(metadata[png16 ? ".png16" : ".png"]);
+      MESSAGE(std::string(png16 ? "PNG16" : "PNG8") << ": largest error " << worst << " LSB, mean " << sum / double(linear.pixels.size()));
+    }
+  }
+}
+
+TEST_CASE("an export's images carry the style, and its sidecar describes exactly what was written") {
+  const Style style = sunStyle(60, 20);
+  for (ImageFormat format : {ImageFormat::Exr, ImageFormat::Hdr, ImageFormat::Png}) {
+    for (CubeLayout layout : {CubeLayout::Faces, CubeLayout::Equirect}) {
+      const std::string formatName = toString(format);
+      CAPTURE(formatName);
+      const std::string layoutName = toString(layout);
+      CAPTURE(layoutName);
+      TempDir dir;
+      ExportOptions o = cpuOptions(dir, EngineTarget::Unity, 8);
+      o.format = format;
+      o.layout = layout;
+      o.exrFloat = false;
+      const ExportResult r = exportOk(style, o);
+      const size_t images = layout == CubeLayout::Faces ? 6 : 1;
+      REQUIRE(r.files.size() == images + 1);
+      // Exactly these files are in the folder: nothing staged or temporary is left.
+      std::vector<std::string> written;
+      for (const std::string& f : r.files) written.push_back(fs::path(f).filename().string());
+      std::vector<std::string> sorted = written;
+      std::sort(sorted.begin(), sorted.end());
+      CHECK(filesIn(dir.path) == sorted);
+      const std::string sidecarPath = r.files.back();
+      REQUIRE(fs::path(sidecarPath).filename().string() == safeFileStem(style.name) + ".aoas.json");
+      for (size_t i = 0; i < images; ++i) {
+        CHECK(fs::path(r.files[i]).extension().string() == fileExtension(format));
+        if (layout == CubeLayout::Faces) CHECK(written[i].find(std::string("_") + kFaceIds[i]) != std::string::npos);
+        std::string json;
+        const RgbImage img = readBack(r.files[i], &json);
+        CHECK(img.width == (layout == CubeLayout::Faces ? 8 : 16));
+        CHECK(img.height == 8);
+        // .hdr cannot keep it (OpenImageIO writes no text into RGBE headers): the sidecar has it.
+        if (format != ImageFormat::Hdr) CHECK(json == serializeStyle(style));
+      }
+
+      std::ifstream in(sidecarPath);
+      const nlohmann::json side = nlohmann::json::parse(in);
+      CHECK(side.at("format") == "aoas-export");
+      CHECK(side.at("target") == "unity");
+      CHECK(side.at("layout") == toString(layout));
+      CHECK(side.at("imageFormat") == toString(format));
+      CHECK(side.at("faceSize") == 8);
+      REQUIRE(side.at("files").size() == images);
+      for (size_t i = 0; i < images; ++i) {
+        CHECK(side["files"][i].at("file") == written[i]);
+        if (layout == CubeLayout::Faces) CHECK(side["files"][i].at("face") == kFaceAxes[i]);
+      }
+      const auto& sun = side.at("sun");
+      glm::dvec3 direction, colour;
+      for (int c = 0; c < 3; ++c) {
+        direction[c] = sun.at("direction").at(c).get<double>();
+        colour[c] = sun.at("color").at(c).get<double>();
+        CHECK(std::isfinite(sun.at("directionEngine").at(c).get<double>()));
+      }
+      const double intensity = sun.at("intensity").get<double>();
+      CHECK(std::isfinite(intensity));
+      CHECK(intensity > 0);
+      CHECK(glm::length(direction - directionFromAzimuthElevation(60, 20)) < 1e-9);
+      CHECK(std::isfinite(colour.x + colour.y + colour.z));
+      CHECK(maxAbs(colour) == doctest::Approx(1.0));
+      CHECK(std::min({colour.x, colour.y, colour.z}) > 0);
+      // The style in the sidecar loads back to the same style.
+      const StyleLoadResult back = parseStyle(side.at("style").dump(), "sidecar");
+      REQUIRE(back.ok());
+      CHECK(serializeStyle(*back.style) == serializeStyle(style));
+    }
+  }
+}
+
+// ------------------------------------------------------------------------------------------
+// 5. Half overflow.
+
+TEST_CASE("a sun disk brighter than half float's 65504 is clamped with a warning, and --exr-float keeps it") {
+  Style style = sunStyle(0, 30, 6.0);  // covers texel centres of a 16-texel face
+  style.sun.intensity = 20;
+  style.sun.disk.intensity = 1e4;  // disk radiance ~20 * 1e4 * transmittance ~ 1.6e5
+  const int n = 16;
+  const int sunFace = glCubeLookup(directionFromAzimuthElevation(0, 30)).face;
+  const RgbImage truth = makeCpuRenderer(style, std::nullopt, 0)->renderView(glFaceBasis(sunFace), n, n);
+  const float peak = *std::max_element(truth.pixels.begin(), truth.pixels.end());
+  REQUIRE(peak > 65504.0f);
+
+  TempDir halfDir, floatDir;
+  ExportOptions o = cpuOptions(halfDir, EngineTarget::OpenGL, n);
+  o.exrFloat = false;
+  const ExportResult half = exportOk(style, o);
+  REQUIRE(half.warnings.size() == 1);
+  CHECK(half.warnings[0].find("above 65504 were clamped") != std::string::npos);
+  CHECK(half.warnings[0].find("--exr-float") != std::string::npos);
+  const RgbImage halfFace = readBack(half.files[size_t(sunFace)]);
+  CHECK(*std::max_element(halfFace.pixels.begin(), halfFace.pixels.end()) == 65504.0f);
+
+  o.outputDir = floatDir.str();
+  o.exrFloat = true;
+  const ExportResult full = exportOk(style, o);
+  CHECK(full.warnings.empty());
+  const RgbImage floatFace = readBack(full.files[size_t(sunFace)]);
+  CHECK(floatFace.pixels == truth.pixels);
+}
+
+// ------------------------------------------------------------------------------------------
+// Failures leave nothing behind.
+
+TEST_CASE("a cancelled or refused export writes nothing") {
+  const Style style = defaultStyle();
+  TempDir dir;
+  SUBCASE("cancelled") {
+    std::atomic<bool> cancel{true};
+    const ExportResult r = exportSky(style, cpuOptions(dir, EngineTarget::OpenGL, 8), {}, &cancel);
+    CHECK(r.error == "cancelled");
+    CHECK(r.files.empty());
+  }
+  SUBCASE("an existing file without force is untouched") {
+    const ExportOptions o = cpuOptions(dir, EngineTarget::OpenGL, 8);
+    const std::string existing = plannedImageFiles(o, safeFileStem(style.name), CubeLayout::Faces, ImageFormat::Exr)[3];
+    std::ofstream(existing) << "precious";
+    const ExportResult r = exportSky(style, o);
+    CHECK(r.error.find("exists (use --force to overwrite)") != std::string::npos);
+    std::ifstream in(existing);
+    std::string content;
+    in >> content;
+    CHECK(content == "precious");
+    CHECK(filesIn(dir.path) == std::vector<std::string>{fs::path(existing).filename().string()});
+    return;
+  }
+  SUBCASE("a layout the target does not load") {
+    ExportOptions o = cpuOptions(dir, EngineTarget::Unreal, 8);
+    o.layout = CubeLayout::Faces;
+    CHECK(exportSky(style, o).error == "--layout faces: Unreal Engine loads equirect");
+  }
+  CHECK(filesIn(dir.path).empty());
+}
