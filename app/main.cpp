@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "editor/editor_app.h"
 #include "sky_core/bench.h"
 #include "sky_core/camera.h"
 #include "sky_core/evaluator.h"
@@ -158,6 +159,8 @@ int runBench(const BenchArgs& a) {
     sky::BenchOptions options;
     options.quick = a.quick;
     std::cout << sky::formatBenchReport(sky::runModelBench(style, options, log)) << "\n";
+    log("pattern layer costs");
+    std::cout << sky::formatPatternBench(sky::runPatternBench(style, options)) << "\n";
   }
   if (!a.modelOnly) {
     std::string why, gpu = "none";
@@ -313,6 +316,17 @@ int main(int argc, char** argv) {
       "validate", "Check style files; exit 0 when all are valid, else 1 with one line per problem.");
   validateCmd->add_option("files", validateFiles, "Style files")->required();
 
+  sky::editor::EditorOptions edit;
+  CLI::App* editCmd = app.add_subcommand(
+      "edit", "Open the live sky editor (a window: preview, panels, undo, export). Without a display it exports the "
+              "style headlessly instead, to --output.");
+  editCmd->add_option("style", edit.stylePath, "Style file to edit (a missing file is created on save)");
+  editCmd->add_option("--script", edit.scriptPath,
+                      "Run editor commands from FILE, one per frame (set POINTER VALUE, undo, redo, save PATH, "
+                      "screenshot PATH, frames N, view, camera, quit)");
+  editCmd->add_option("-o,--output", edit.fallbackOutputDir, "Output folder of the no-display export")
+      ->capture_default_str();
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (*renderCmd) return runRender(render);
@@ -320,6 +334,11 @@ int main(int argc, char** argv) {
     if (*benchCmd) return runBench(bench);
     if (*validateCmd) return runValidate(validateFiles);
     if (*exportCmd) return runExport(exportArgs);
+    if (*editCmd) {
+      const sky::editor::EditorExit result = sky::editor::runEditor(edit);
+      if (!result.error.empty()) throw CommandError{result.error};
+      return result.code;
+    }
   } catch (const CommandError& e) {
     std::cerr << "aoas: " << e.message << "\n";
     return 1;

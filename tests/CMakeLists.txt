@@ -9,6 +9,7 @@ add_executable(aoas_core_tests
   test_extremes.cpp
   test_dome.cpp
   test_tonemap.cpp
+  test_pattern.cpp
   test_style_json.cpp
 )
 target_link_libraries(aoas_core_tests PRIVATE sky::core doctest::doctest sky::warnings)
@@ -21,3 +22,52 @@ add_test(NAME cli COMMAND ${CMAKE_COMMAND} -E env AOAS=$<TARGET_FILE:aoas> SRC=$
 
 # The shared model is valid GLSL 4.50 (glslang-tools).
 add_test(NAME glsl_compiles COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/glsl_compile_test.sh ${PROJECT_SOURCE_DIR}/shaders)
+
+# The style schema: every preset validates with ajv (Node; ajv is installed into the build tree
+# on first use); exits 77, reported as skipped, when node or npm is missing.
+add_test(NAME style_schema
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/schema_test.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/node)
+set_tests_properties(style_schema PROPERTIES SKIP_RETURN_CODE 77)
+
+# The pattern layer (ambiguity + clouds) is valid GLSL 4.50 after the model, in every variant.
+add_test(NAME glsl_pattern_compiles
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/glsl_pattern_compile_test.sh ${PROJECT_SOURCE_DIR}/shaders)
+
+# The GPU renderer (headless EGL) against the CPU, each engine target's orientation, seams,
+# every file format read back, the sidecar and half overflow (issue 4). Needs EGL: fails, with
+# a message, where no context can be made.
+add_executable(aoas_export_tests test_main.cpp test_export.cpp)
+target_link_libraries(aoas_export_tests PRIVATE sky::export sky::core doctest::doctest PkgConfig::OpenImageIO
+                      sky::warnings)
+target_compile_definitions(aoas_export_tests PRIVATE AOAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+doctest_discover_tests(aoas_export_tests)
+
+# The editor's window-less logic (document, undo, picking, scripts, recovery, jobs).
+add_executable(aoas_editor_tests
+  test_main.cpp
+  test_editor.cpp
+)
+target_link_libraries(aoas_editor_tests PRIVATE sky::editor_model doctest::doctest sky::warnings)
+target_compile_definitions(aoas_editor_tests PRIVATE AOAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+doctest_discover_tests(aoas_editor_tests)
+
+# `aoas edit` end to end under a virtual X display (the script runs xvfb-run -a itself, so that
+# it can also run the editor without any display): a scripted session (screenshots, edit, undo,
+# redo, save, quit), a failing script, and the no-display fallback export. Skipped (77) without
+# xvfb-run.
+add_test(NAME editor_e2e
+         COMMAND ${CMAKE_COMMAND} -E env AOAS=$<TARGET_FILE:aoas> SRC=${PROJECT_SOURCE_DIR}
+                 bash ${CMAKE_CURRENT_SOURCE_DIR}/editor_e2e_test.sh)
+set_tests_properties(editor_e2e PROPERTIES SKIP_RETURN_CODE 77)
+
+# `aoas export` end to end: names, summary, every error message and what a failure leaves
+# behind; `aoas render` / `aoas sample` on the GPU against the CPU (issue 4).
+add_test(NAME export_cli COMMAND ${CMAKE_COMMAND} -E env AOAS=$<TARGET_FILE:aoas> SRC=${PROJECT_SOURCE_DIR}
+         bash ${CMAKE_CURRENT_SOURCE_DIR}/export_cli_test.sh)
+
+# A real consumer: three.js's HDRLoader, EXRLoader and HDRCubeTextureLoader parse our exports in
+# Node (three pinned in tests/threejs/package.json, installed into the build tree on first use
+# from the npm registry). Fails, with a message, without node/npm.
+add_test(NAME threejs_loaders
+         COMMAND ${CMAKE_COMMAND} -E env AOAS=$<TARGET_FILE:aoas>
+                 bash ${CMAKE_CURRENT_SOURCE_DIR}/threejs/run.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/node-three)

@@ -1,0 +1,62 @@
+// When the preview re-renders, and how: nothing while its inputs stand still (the texture
+// already shows them); a reduced-resolution draft, sized to a time budget, while the artist
+// drags a control or the view; and once the interaction stops, the full resolution, in one
+// go when that fits the budget, else in bands of rows over the next frames (the draft stays
+// on screen until the full image is complete), so the UI never waits on a slow GPU.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+
+#include "editor/picking.h"
+#include "sky_core/camera.h"
+
+namespace sky::editor {
+
+// Everything the preview image depends on.
+struct PreviewKey {
+  std::uint64_t styleRevision = 0;
+  PreviewView view = PreviewView::Camera;
+  Camera camera;
+  int width = 0;  // the view's size in framebuffer pixels
+  int height = 0;
+};
+bool operator==(const PreviewKey& a, const PreviewKey& b);
+
+// The part of a view's image the sky pass shades: the cube cross fills 6 of its 12 cells.
+double shadedFraction(PreviewView view);
+
+struct PreviewWork {
+  std::optional<double> renderScale;  // render the whole image now, at this scale (1 = full)
+  bool refine = false;                // continue the full-resolution image in bands
+};
+
+class PreviewSchedule {
+ public:
+  static constexpr double kMinDraftScale = 0.15;
+  explicit PreviewSchedule(double frameBudgetMs = 25.0) : budgetMs_(frameBudgetMs) {}
+
+  PreviewWork work(const PreviewKey& key, bool interacting) const;
+  // A whole image was rendered at `scale`.
+  void rendered(const PreviewKey& key, double scale);
+  // The banded full-resolution image of `key` is complete and shown.
+  void refined(const PreviewKey& key) { rendered(key, 1.0); }
+  // A measured pass: its time and the pixels it shaded. Kept as a smoothed cost per pixel.
+  void measured(double milliseconds, double pixels);
+
+  // The budget over the estimated full cost, as a scale of width and height.
+  double draftScale(const PreviewKey& key) const;
+  // How many rows of a full-resolution band fit the budget.
+  int refinementRows(const PreviewKey& key) const;
+  // A full-resolution pass of this size, from the measured cost per pixel.
+  std::optional<double> estimatedFullMs(const PreviewKey& key) const;
+  double shownScale() const { return shownScale_; }
+
+ private:
+  double budgetMs_;
+  std::optional<PreviewKey> shown_;
+  double shownScale_ = 0.0;
+  double msPerPixel_ = -1.0;
+};
+
+}  // namespace sky::editor

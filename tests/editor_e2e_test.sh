@@ -1,0 +1,133 @@
+#!/usr/bin/env bash
+# `aoas edit` end to end: a scripted session under a virtual X display (screenshots, an
+# edit, undo, redo, save, a clean quit), a failing script, and the no-display fallback export.
+# Env: AOAS (the binary), SRC (the source tree).
+set -uo pipefail
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+passed=0
+failed=0
+pass() { passed=$((passed + 1)); }
+fail() { echo "FAIL: $*"; failed=$((failed + 1)); }
+
+if ! command -v xvfb-run >/dev/null; then
+  echo "SKIP: xvfb-run is not installed (Debian: xvfb)"
+  exit 77
+fi
+
+# Settings, layout and the recovery file go to a folder of this test's own.
+export XDG_CONFIG_HOME="$work/config"
+xvfb() { timeout 120 xvfb-run -a -s "-screen 0 1280x800x24" "$@"; }
+
+# A PNG's size and how varied its pixels are (8-bit RGB or RGBA, no external modules).
+png_stats() {
+  python3 - "$1" "${2:-0}" "${3:-0}" "${4:-0}" "${5:-0}" <<'PY'
+import struct, sys, zlib
+path, x0, y0, x1, y1 = sys.argv[1], *map(int, sys.argv[2:])
+data = open(path, 'rb').read()
+assert data[:8] == b'\x89PNG\r\n\x1a\n', 'not a PNG'
+pos, idat, width = 8, b'', 0
+while pos < len(data):
+    length, kind = struct.unpack('>I4s', data[pos:pos + 8])
+    body = data[pos + 8:pos + 8 + length]
+    if kind == b'IHDR':
+        width, height, depth, colour = struct.unpack('>IIBB', body[:10])
+        assert depth == 8 and colour in (2, 6), (depth, colour)
+        channels = 3 if colour == 2 else 4
+    elif kind == b'IDAT':
+        idat += body
+    pos += 12 + length
+raw, stride, rows, prev = zlib.decompress(idat), width * channels, [], bytearray(width * channels)
+for y in range(height):
+    f, line = raw[y * (stride + 1)], bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
+    for i in range(stride):
+        a = line[i - channels] if i >= channels else 0
+        b, c = prev[i], prev[i - channels] if i >= channels else 0
+        if f == 1: line[i] = (line[i] + a) & 255
+        elif f == 2: line[i] = (line[i] + b) & 255
+        elif f == 3: line[i] = (line[i] + (a + b) // 2) & 255
+        elif f == 4:
+            p = a + b - c; pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
+            line[i] = (line[i] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
+    rows.append(line); prev = line
+x1, y1 = (x1 or width), (y1 or height)
+pixels = [tuple(rows[y][x * channels:x * channels + 3]) for y in range(y0, y1, 4) for x in range(x0, x1, 4)]
+mean = [sum(p[k] for p in pixels) / len(pixels) for k in range(3)]
+print(width, height, len(set(pixels)), *(round(m) for m in mean))
+PY
+}
+
+pooh="$SRC/styles/winnie-the-pooh.json"
+
+# --- a scripted session: screenshot, edit, undo, redo, save, dome view, clean quit
+cat > "$work/session.txt" <<EOS
+# let the window map and the preview refine
+frames 6
+screenshot $work/camera.png
+set /sun/elevationDeg 12
+frames 2
+undo
+redo
+save $work/saved.json
+view dome
+frames 4
+screenshot $work/dome.png
+quit
+EOS
+start=$(date +%s)
+xvfb "$AOAS" edit "$pooh" --script "$work/session.txt" >"$work/session.log" 2>&1
+rc=$?
+[ "$rc" -eq 0 ] && pass || fail "scripted session exited $rc: $(cat "$work/session.log")"
+echo "scripted session: $(($(date +%s) - start)) s"
+
+for shot in camera dome; do
+  if [ -s "$work/$shot.png" ] && stats=$(png_stats "$work/$shot.png"); then
+    read -r w h colours r g b <<<"$stats"
+    # A whole editor window, and far more than a flat fill: panels, text and a sky gradient.
+    [ "$w" -ge 640 ] && [ "$h" -ge 400 ] && [ "$colours" -gt 200 ] && pass \
+      || fail "$shot.png looks empty: ${w}x${h}, $colours colours, mean ($r, $g, $b)"
+  else
+    fail "$shot.png was not written"
+  fi
+done
+# The preview (right of the style panel) shows a lit sky, not the dark window background.
+if [ -s "$work/camera.png" ]; then
+  read -r _ _ colours r g b <<<"$(png_stats "$work/camera.png" 600 120 1200 400)"
+  [ "$((r + g + b))" -gt 150 ] && [ "$colours" -gt 50 ] && pass \
+    || fail "the camera preview is dark or flat: $colours colours, mean ($r, $g, $b)"
+fi
+
+python3 - "$work/saved.json" <<'PY' && pass || fail "saved file holds the redone sun elevation"
+import json, sys
+style = json.load(open(sys.argv[1]))
+assert style["sun"]["elevationDeg"] == 12, style["sun"]
+assert style["name"] == "Winnie-the-Pooh", style["name"]
+PY
+[ ! -e "$XDG_CONFIG_HOME/aoas/recovery.json" ] && pass || fail "a clean quit leaves no recovery file"
+grep -q "saved.json" "$XDG_CONFIG_HOME/aoas/editor-settings.json" 2>/dev/null && pass \
+  || fail "the saved file is in the recent files"
+[ -s "$XDG_CONFIG_HOME/aoas/imgui.ini" ] && pass || fail "the ImGui layout is remembered"
+
+# --- a script that fails stops the editor with its line and the loader's message
+printf 'frames 1\nset /sun/elevationDeg 120\nquit\n' >"$work/bad.txt"
+if xvfb "$AOAS" edit --script "$work/bad.txt" >"$work/bad.log" 2>&1; then
+  fail "a failing script exits 0"
+else
+  grep -q "bad.txt:2: .*/sun/elevationDeg: expected a number in \[-90, 90\], got 120" "$work/bad.log" && pass \
+    || fail "a failing script names its line and the error: $(cat "$work/bad.log")"
+fi
+
+# --- no display: a headless export of the style, saying so
+mkdir -p "$work/headless"
+start=$(date +%s)
+if env -u DISPLAY "$AOAS" edit "$pooh" --output "$work/headless" >"$work/headless.log" 2>&1; then
+  grep -q "no display" "$work/headless.log" && pass || fail "the fallback says why: $(cat "$work/headless.log")"
+  [ "$(ls "$work/headless" | wc -l)" -ge 2 ] && ls "$work/headless" | grep -q "aoas.json" && pass \
+    || fail "the fallback wrote images and a sidecar: $(ls "$work/headless")"
+else
+  fail "the no-display fallback failed: $(cat "$work/headless.log")"
+fi
+echo "fallback export: $(($(date +%s) - start)) s"
+
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]
