@@ -254,7 +254,9 @@ SkySample integratedSky(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
   if (!seg.valid) return s;
   s.hitsGround = seg.hitsGround;
   Real span = seg.tEnd - seg.tStart;
-  int n = clamp(p.viewSamples, 1, 1024);
+  // A ray that meets the ground at the viewer's feet (from 0 m, half of every panorama)
+  // has nothing to integrate: skip the loop, whose every term would be multiplied by 0.
+  int n = (seg.tEnd > seg.tStart) ? clamp(p.viewSamples, 1, 1024) : 0;
   Real invN = Real(1) / Real(n);
   // Columns (density x length) from the entry point to the current sample's start.
   Real columnR = Real(0);
@@ -375,7 +377,9 @@ SkySample oneilSky(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
     depthPerigee2 = Real(2) * oneilDepthUp(T, oneilDensity(T, hp), Real(0));
   }
 
-  int n = clamp(p.viewSamples, 1, 1024);
+  // A ray that meets the ground at the viewer's feet (from 0 m, half of every panorama)
+  // has nothing to integrate: skip the loop, whose every term would be multiplied by 0.
+  int n = (seg.tEnd > seg.tStart) ? clamp(p.viewSamples, 1, 1024) : 0;
   // Midpoints in u with t = tStart + u^2 span, as in the integrated tier: O'Neil's uniform
   // samples waste most of a near-horizontal ray on thin air (5 samples: 7% -> 2% RMS in
   // his own domain, measured).

@@ -13,6 +13,8 @@ uniform vec3 uDown;
 uniform float uYaw;           // equirect yaw, radians (projection 1)
 uniform vec2 uImageSize;      // the whole image, pixels
 uniform vec2 uTileOffset;     // this draw's tile: its lower-left corner in GL pixels
+uniform int uRowsDown;        // 1: GL row 0 is the image's top row (offscreen renders read
+                              // back in place); 0: the bottom row (drawing on screen)
 uniform vec3 uUp;             // the viewer's apex (local up)
 uniform int uOutputSrgb;      // 0: linear radiance; 1: tone-mapped sRGB (previews)
 uniform float uExposure;
@@ -24,14 +26,19 @@ layout(std140) uniform PatternBlock { PatternParams uPattern; };
 void main() {
   vec2 pixel = gl_FragCoord.xy + uTileOffset;
   float s = pixel.x / uImageSize.x;
-  float t = Real(1) - pixel.y / uImageSize.y;  // t = 0 is the image's top row
-  vec3 d = (uProjection == 1)   ? equirectDirection(s, t, uYaw)
-           : (uProjection == 2) ? domeDirection(s, t)
-                                : faceDirection(uForward, uRight, uDown, s, t);
+  // t = 0 is the image's top row; offscreen, t = (row + 0.5) / height exactly as on the CPU.
+  float t = (uRowsDown == 1) ? pixel.y / uImageSize.y : Real(1) - pixel.y / uImageSize.y;
+  // if/else rather than ?: so a SIMD rasteriser (llvmpipe) runs only the projection in
+  // use: the conditions are uniform, and a flattened select would evaluate all three.
+  vec3 d;
+  if (uProjection == 1) d = equirectDirection(s, t, uYaw);
+  else if (uProjection == 2) d = domeDirection(s, t);
+  else d = faceDirection(uForward, uRight, uDown, s, t);
 #if AOAS_ENABLE_AMBIGUITY || AOAS_ENABLE_CLOUDS
   vec3 L = patternedSkyRadiance(uSky, uPattern, d, uUp);
 #else
   vec3 L = skyRadiance(uSky, d, uUp);
 #endif
-  fragColor = vec4((uOutputSrgb == 1) ? tonemapToSrgb(L, uExposure, uToneOperator) : L, 1.0);
+  if (uOutputSrgb == 1) L = tonemapToSrgb(L, uExposure, uToneOperator);
+  fragColor = vec4(L, 1.0);
 }

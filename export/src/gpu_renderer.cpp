@@ -236,6 +236,7 @@ void GpuSkyRenderer::draw(GpuProjection projection, const ViewBasis& basis, doub
   glUniform1i(uniform("uToneOperator"), toneOperatorId(tonemap_.op));
   glUniform2f(uniform("uImageSize"), float(width), float(height));
   glUniform2f(uniform("uTileOffset"), float(-x), float(-y));
+  glUniform1i(uniform("uRowsDown"), 0);
   glViewport(x, y, width, height);
   glBindVertexArray(vao_);
   glDrawArrays(GL_TRIANGLES, 0, 3);
@@ -252,28 +253,30 @@ RgbImage GpuSkyRenderer::renderOffscreen(int width, int height, const ProgressFn
   glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
   glBindVertexArray(vao_);
   glUniform1i(uniform("uOutputSrgb"), 0);
+  glUniform1i(uniform("uRowsDown"), 1);
   glUniform2f(uniform("uImageSize"), float(width), float(height));
-  std::vector<float> tile(size_t(kTileSize) * kTileSize * 4);
+  // Each tile is read straight into its place in the image (rows already top first, RGB
+  // packed): no staging copy of the 100+ MB a large panorama holds.
+  GLint previousRowLength = 0, previousAlignment = 4;
+  glGetIntegerv(GL_PACK_ROW_LENGTH, &previousRowLength);
+  glGetIntegerv(GL_PACK_ALIGNMENT, &previousAlignment);
+  glPixelStorei(GL_PACK_ROW_LENGTH, width);
+  glPixelStorei(GL_PACK_ALIGNMENT, 4);
   const int tilesX = (width + kTileSize - 1) / kTileSize, tilesY = (height + kTileSize - 1) / kTileSize;
   int done = 0;
   for (int ty = 0; ty < tilesY; ++ty) {
     for (int tx = 0; tx < tilesX; ++tx) {
-      // GL pixel rows count from the bottom: tile (tx, ty) covers GL rows [y0, y0 + h).
-      const int x0 = tx * kTileSize, y0 = ty * kTileSize;
+      const int x0 = tx * kTileSize, y0 = ty * kTileSize;  // y0: the tile's first image row
       const int w = std::min(kTileSize, width - x0), h = std::min(kTileSize, height - y0);
       glViewport(0, 0, w, h);
       glUniform2f(uniform("uTileOffset"), float(x0), float(y0));
       glDrawArrays(GL_TRIANGLES, 0, 3);
-      glReadPixels(0, 0, w, h, GL_RGBA, GL_FLOAT, tile.data());
-      for (int j = 0; j < h; ++j) {
-        const int imageRow = height - 1 - (y0 + j);
-        float* dst = &image.pixels[(size_t(imageRow) * width + x0) * 3];
-        const float* src = &tile[size_t(j) * w * 4];
-        for (int i = 0; i < w; ++i) std::memcpy(dst + 3 * i, src + 4 * i, 3 * sizeof(float));
-      }
+      glReadPixels(0, 0, w, h, GL_RGB, GL_FLOAT, &image.pixels[(size_t(y0) * width + x0) * 3]);
       if (progress) progress(double(++done) / (tilesX * tilesY));
     }
   }
+  glPixelStorei(GL_PACK_ROW_LENGTH, previousRowLength);
+  glPixelStorei(GL_PACK_ALIGNMENT, previousAlignment);
   glBindVertexArray(0);
   glBindFramebuffer(GL_FRAMEBUFFER, GLuint(previous));
   glViewport(viewport[0], viewport[1], viewport[2], viewport[3]);
