@@ -1,13 +1,7 @@
 #!/usr/bin/env bash
 # End-to-end tests of the aoas command line: outputs, exit codes and error messages.
 # Env: AOAS (the binary), SRC (the source tree).
-set -uo pipefail
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-passed=0
-failed=0
-pass() { passed=$((passed + 1)); }
-fail() { echo "FAIL: $*"; failed=$((failed + 1)); }
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 
 # expect_fail "description" "expected stderr substring" command...
 expect_fail() {
@@ -96,5 +90,4 @@ bench=$("$AOAS" bench --quick 2>/dev/null)
 echo "$bench" | grep -q "| sky | tier |" && echo "$bench" | grep -q "oneil (default)" \
   && echo "$bench" | grep -q "integrated (default)" && pass || fail "bench --quick table: $bench"
 
-echo "$passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+finish

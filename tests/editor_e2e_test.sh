@@ -2,13 +2,7 @@
 # `aoas edit` end to end: a scripted session under a virtual X display (screenshots, an
 # edit, undo, redo, save, a clean quit), a failing script, and the no-display fallback export.
 # Env: AOAS (the binary), SRC (the source tree).
-set -uo pipefail
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-passed=0
-failed=0
-pass() { passed=$((passed + 1)); }
-fail() { echo "FAIL: $*"; failed=$((failed + 1)); }
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 
 if ! command -v xvfb-run >/dev/null; then
   echo "SKIP: xvfb-run is not installed (Debian: xvfb)"
@@ -129,5 +123,4 @@ else
 fi
 echo "fallback export: $(($(date +%s) - start)) s"
 
-echo "$passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+finish

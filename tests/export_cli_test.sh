@@ -2,13 +2,7 @@
 # End-to-end tests of `aoas export` (files, names, the summary, every error and what it leaves
 # behind), and of `aoas render` / `aoas sample` on the GPU against the CPU.
 # Env: AOAS (the binary), SRC (the source tree).
-set -uo pipefail
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-passed=0
-failed=0
-pass() { passed=$((passed + 1)); }
-fail() { echo "FAIL: $*"; failed=$((failed + 1)); }
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 
 # No staged or temporary file may be left in a folder, ever.
 no_leftovers() {
@@ -214,5 +208,4 @@ PY
   }
 done
 
-echo "$passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+finish
