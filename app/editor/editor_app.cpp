@@ -107,6 +107,10 @@ EditorExit exportWithoutDisplay(const EditorOptions& options, const std::string&
             << " instead\n";
   ExportOptions exportOptions;
   exportOptions.outputDir = options.fallbackOutputDir;
+  // The fallback's files are named after the style: running it again replaces its own
+  // previous export (atomically, as every export writes), so the README's first command
+  // can be run twice.
+  exportOptions.force = true;
   const ExportResult result = exportSky(style, exportOptions);
   for (const std::string& w : result.warnings) std::cerr << "aoas edit: warning: " << w << "\n";
   if (!result.ok()) return {1, result.error};
