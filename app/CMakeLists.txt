@@ -1,7 +1,6 @@
 # The editor's window-less logic (document, undo, picking, scripts, recovery, background
 # jobs): unit-tested by aoas_editor_tests without a display.
 add_library(aoas_editor_model STATIC
-  editor/hue.cpp
   editor/picking.cpp
   editor/shape_editing.cpp
   editor/document.cpp

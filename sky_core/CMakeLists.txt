@@ -9,6 +9,7 @@ add_library(aoas_sky_core
   src/reference.cpp
   src/evaluator.cpp
   src/camera.cpp
+  src/hue.cpp
   src/accuracy.cpp
   src/bench.cpp
   src/style_json.cpp

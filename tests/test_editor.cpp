@@ -13,7 +13,7 @@
 #include "editor/accuracy_monitor.h"
 #include "editor/document.h"
 #include "editor/export_job.h"
-#include "editor/hue.h"
+#include "sky_core/hue.h"
 #include "editor/picking.h"
 #include "editor/preview_schedule.h"
 #include "editor/recovery.h"

@@ -6,7 +6,7 @@
 #include <imgui.h>
 #include <imgui_stdlib.h>
 
-#include "editor/hue.h"
+#include "sky_core/hue.h"
 #include "editor/shape_editing.h"
 #include "editor/widgets.h"
 #include "sky_core/style_json.h"

@@ -34,7 +34,9 @@ struct ImageWriteReport {
 std::string writeImage(const std::string& path, RgbImage& image, const ImageWriteOptions& options,
                        ImageWriteReport* report = nullptr);
 
-// Reads an image back as linear RGB floats (tests, tools). Returns "" on success.
+// Reads an image back as RGB floats (tests, tools): the stored values — linear radiance
+// for .exr/.hdr, the sRGB-encoded, tone-mapped values in [0, 1] for .png. Returns "" on
+// success; styleJson, if given, receives the "aoas:style" metadata (none in .hdr files).
 std::string readImage(const std::string& path, RgbImage& image, std::string* styleJson = nullptr);
 
 }  // namespace sky

@@ -1,8 +1,8 @@
-#include "editor/hue.h"
+#include "sky_core/hue.h"
 
 #include <algorithm>
 
-namespace sky::editor {
+namespace sky {
 
 double largestChannel(const Rgb& c) { return std::max({c[0], c[1], c[2]}); }
 
@@ -19,4 +19,4 @@ Rgb coefficientFromColourStrength(const Rgb& colour, double strength) {
   return {std::max(colour[0], 0.0) * scale, std::max(colour[1], 0.0) * scale, std::max(colour[2], 0.0) * scale};
 }
 
-}  // namespace sky::editor
+}  // namespace sky
