@@ -50,19 +50,4 @@ void parallelRows(int rows, unsigned threads, const std::function<void(int)>& bo
   for (auto& t : pool) t.join();
 }
 
-RgbImage renderCameraCpu(const SkyEvaluator& sky, const Camera& camera, int width, int height, unsigned threads,
-                         const std::function<void(double)>& progress) {
-  RgbImage image{width, height, std::vector<float>(size_t(width) * size_t(height) * 3)};
-  parallelRows(height, threads, [&](int y) {
-    for (int x = 0; x < width; ++x) {
-      const glm::dvec3 L = sky.radiance(cameraRayDirection(camera, x, y, width, height));
-      float* px = &image.pixels[(size_t(y) * width + x) * 3];
-      px[0] = float(L.x);
-      px[1] = float(L.y);
-      px[2] = float(L.z);
-    }
-  }, progress);
-  return image;
-}
-
 }  // namespace sky

@@ -1,4 +1,5 @@
-// A pinhole camera looking at the sky from the dome centre, and CPU rendering of its view.
+// A pinhole camera looking at the sky from the dome centre, the images views are rendered
+// into, and the row-parallel loop the CPU renderers share.
 #pragma once
 
 #include <cstddef>
@@ -6,8 +7,6 @@
 #include <vector>
 
 #include <glm/glm.hpp>
-
-#include "sky_core/evaluator.h"
 
 namespace sky {
 
@@ -41,11 +40,6 @@ struct RgbImage {
   int height = 0;
   std::vector<float> pixels;
 };
-
-// Renders the camera view with the CPU evaluator on `threads` threads (0 = all cores).
-// progress, if set, is called with the fraction done (from one thread at a time).
-RgbImage renderCameraCpu(const SkyEvaluator& sky, const Camera& camera, int width, int height,
-                         unsigned threads = 0, const std::function<void(double)>& progress = {});
 
 // Runs body(row) for every row in [0, rows) on `threads` threads (0 = all cores).
 void parallelRows(int rows, unsigned threads, const std::function<void(int)>& body,
