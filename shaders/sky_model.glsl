@@ -94,6 +94,14 @@ Real horizonCosine(Real R, Real h) {
   return -sqrt(max(radiusSquaredExcess(R, h), Real(0))) / r;
 }
 
+// Altitude of the lowest point (perigee) of the line through altitude h with zenith
+// cosine c: r^2 (1 - c^2) - R^2 over (r_p + R), negative when the line meets the planet.
+Real perigeeAltitude(Real R, Real h, Real c) {
+  Real r = R + h;
+  Real rp = r * safeSqrt(Real(1) - c * c);
+  return (radiusSquaredExcess(R, h) - r * r * c * c) / (rp + R);
+}
+
 RaySegment atmosphereSegment(Real R, Real Htop, Real h, Real mu) {
   RaySegment seg;
   seg.tStart = Real(0);
@@ -334,10 +342,7 @@ Real oneilDepthUp(Real T, Real density, Real c) { return T * oneilScale(c) * den
 // exp(-beta * depth) is already 0 well before it.
 Real oneilDepthToSpace(Real T, Real h, Real density, Real c) {
   if (c >= Real(0)) return oneilDepthUp(T, density, c);
-  Real R = Real(40) * T;
-  Real r = R + h;
-  Real rp = r * safeSqrt(Real(1) - c * c);
-  Real hp = max((radiusSquaredExcess(R, h) - r * r * c * c) / (rp + R), Real(-5) * T);
+  Real hp = max(perigeeAltitude(Real(40) * T, h, c), Real(-5) * T);
   return max(Real(2) * oneilDepthUp(T, oneilDensity(T, hp), Real(0)) - oneilDepthUp(T, density, -c), Real(0));
 }
 
@@ -366,14 +371,13 @@ SkySample oneilSky(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
   s.hitsGround = seg.hitsGround;
 
   // The segment's start (the viewer, or where the ray enters from space).
-  Real h0 = altitudeAlongRay(R, h, mu, seg.tStart);
-  Real mu0 = cosineAlongRay(R, h, mu, mu, Real(1), seg.tStart);
-  Real depth0 = oneilDepthUp(T, oneilDensity(T, h0), abs(mu0));
+  RayPoint start = rayPointAt(R, h, mu, mu_s, nu, seg.tStart);
+  Real mu0 = start.mu;
+  Real depth0 = oneilDepthUp(T, oneilDensity(T, start.h), abs(mu0));
   Real depthPerigee2 = Real(0);
   if (mu0 < Real(0)) {
-    Real r0 = R + h0;
-    Real rp = r0 * safeSqrt(Real(1) - mu0 * mu0);
-    Real hp = max((radiusSquaredExcess(R, h0) - r0 * r0 * mu0 * mu0) / (rp + R), Real(0));
+    // Only read when the ray rises again, so its perigee is above the ground.
+    Real hp = max(perigeeAltitude(R, start.h, mu0), Real(0));
     depthPerigee2 = Real(2) * oneilDepthUp(T, oneilDensity(T, hp), Real(0));
   }
 
@@ -404,17 +408,15 @@ SkySample oneilSky(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
   // The view transmittance is only read for the ground and the sun disk; elsewhere it
   // would cost five exponentials a pixel for nothing (SkySample documents the 0).
   if (seg.hitsGround || sunDiskReaches(p, nu)) {
-    Real hEnd = altitudeAlongRay(R, h, mu, seg.tEnd);
-    Real muEnd = cosineAlongRay(R, h, mu, mu, Real(1), seg.tEnd);
+    RayPoint end = rayPointAt(R, h, mu, mu_s, nu, seg.tEnd);
     s.transmittance =
-        exp(-p.oneilExtinction * oneilDepthBetween(T, mu0, depth0, depthPerigee2, oneilDensity(T, hEnd), muEnd));
+        exp(-p.oneilExtinction * oneilDepthBetween(T, mu0, depth0, depthPerigee2, oneilDensity(T, end.h), end.mu));
+    if (seg.hitsGround) {
+      Real3 sunT = exp(-p.oneilExtinction * oneilDepthToSpace(T, Real(0), Real(1), end.mu_s));
+      s.groundIrradiance = p.sunIlluminance * sunT * max(end.mu_s, Real(0)) + p.groundAmbient;
+    }
   } else {
     s.transmittance = Real3(0);
-  }
-  if (seg.hitsGround) {
-    Real mu_s_g = cosineAlongRay(R, h, mu, mu_s, nu, seg.tEnd);
-    Real3 sunT = exp(-p.oneilExtinction * oneilDepthToSpace(T, Real(0), Real(1), mu_s_g));
-    s.groundIrradiance = p.sunIlluminance * sunT * max(mu_s_g, Real(0)) + p.groundAmbient;
   }
   return s;
 }

@@ -18,6 +18,7 @@
   Real sphereEntryDistance(Real b, Real c);                                                 \
   bool rayHitsGround(Real R, Real h, Real mu);                                              \
   Real horizonCosine(Real R, Real h);                                                       \
+  Real perigeeAltitude(Real R, Real h, Real c);                                                       \
   RaySegment atmosphereSegment(Real R, Real Htop, Real h, Real mu);                         \
   Real distanceToTop(Real R, Real Htop, Real h, Real mu);                                   \
   Real rayleighPhase(Real nu);                                                              \
