@@ -79,7 +79,7 @@ ViewProjection ViewProjection::cubeCross(const ScreenRect& area, EngineTarget ta
   p.cell_ = std::floor(std::min(area.size.x / 4.0, area.size.y / 3.0));
   const glm::dvec2 size(4.0 * p.cell_, 3.0 * p.cell_);
   p.image_ = {glm::floor(area.min + 0.5 * (area.size - size)), size};
-  p.engineToStyle_ = targetConvention(target).engineToStyle;
+  p.cubeToStyle_ = cubeToStyle(targetConvention(target));
   return p;
 }
 
@@ -91,7 +91,7 @@ ScreenRect ViewProjection::crossCell(int face) const {
 
 ViewBasis ViewProjection::crossFaceBasis(int face) const {
   const ViewBasis gl = glFaceBasis(face);
-  return {engineToStyle_ * gl.forward, engineToStyle_ * gl.right, engineToStyle_ * gl.down};
+  return {cubeToStyle_ * gl.forward, cubeToStyle_ * gl.right, cubeToStyle_ * gl.down};
 }
 
 std::optional<glm::dvec3> ViewProjection::directionAt(const glm::dvec2& screen) const {
@@ -126,8 +126,8 @@ std::optional<glm::dvec2> ViewProjection::screenPoint(const glm::dvec3& directio
     }
     case PreviewView::Dome: return screenFromImage(image_, domeCoordinates(direction));
     case PreviewView::CubeCross: {
-      // engineToStyle is orthogonal (axis flips only): its inverse is its transpose.
-      const FaceCoordinate c = glCubeLookup(glm::transpose(engineToStyle_) * direction);
+      // cubeToStyle is orthogonal (rotations and axis flips): its inverse is its transpose.
+      const FaceCoordinate c = glCubeLookup(glm::transpose(cubeToStyle_) * direction);
       const ScreenRect cell = crossCell(c.face);
       if (!(cell.size.x > 0.0)) return std::nullopt;
       return cell.min + glm::dvec2(c.s, c.t) * cell_;

@@ -60,7 +60,7 @@ class ViewProjection {
   ViewBasis cameraBasis_{};
   ScreenRect image_;
   double cell_ = 0.0;
-  glm::dmat3 engineToStyle_{1.0};
+  glm::dmat3 cubeToStyle_{1.0};  // the target's cube-lookup axes -> the style frame
 };
 
 // Azimuth/elevation (degrees, the style's convention) of a unit direction, and back.

@@ -89,8 +89,12 @@ ExportResult exportSky(const Style& style, const ExportOptions& options,
   const TargetConvention& target = targetConvention(options.target);
   const CubeLayout layout = options.layout.value_or(target.defaultLayout);
   const ImageFormat format = options.format.value_or(target.defaultFormat);
+  std::vector<fs::path> madeFolders;  // the folders this export created, deepest last
   auto fail = [&](std::string message) {
     result.error = std::move(message);
+    std::error_code ignored;
+    for (auto it = madeFolders.rbegin(); it != madeFolders.rend(); ++it) fs::remove(*it, ignored);  // only if empty
+    madeFolders.clear();
     return result;
   };
 
@@ -98,7 +102,8 @@ ExportResult exportSky(const Style& style, const ExportOptions& options,
   if (std::find(target.layouts.begin(), target.layouts.end(), layout) == target.layouts.end()) {
     std::string supported;
     for (CubeLayout l : target.layouts) supported += (supported.empty() ? "" : ", ") + std::string(toString(l));
-    return fail(std::string("--layout ") + toString(layout) + ": " + target.displayName + " loads " + supported);
+    return fail(std::string("--layout ") + toString(layout) + ": " + target.displayName + " loads " + supported +
+                (target.layoutsWhy.empty() ? "" : " (" + target.layoutsWhy + ")"));
   }
   if (options.size < 1 || options.size > kMaxExportSize)
     return fail("--size: expected a face size in [1, " + std::to_string(kMaxExportSize) + "], got " +
@@ -108,8 +113,20 @@ ExportResult exportSky(const Style& style, const ExportOptions& options,
                 std::to_string(layoutPixels(layout, options.size) * 12 >> 20) + " MiB (at most " +
                 std::to_string(kMaxExportBytes >> 20) + " MiB)");
   std::error_code ec;
-  const fs::path dir(options.outputDir);
-  if (!fs::is_directory(dir, ec)) return fail(options.outputDir + ": output folder does not exist");
+  const fs::path dir(options.outputDir.empty() ? "." : options.outputDir);
+  // A missing output folder is made, as mkdir -p would; only what cannot be made is refused.
+  // It is made last among the checks below that need nothing on disk, so a refused export
+  // leaves no folder behind either.
+  if (!fs::exists(dir, ec)) {
+    for (fs::path p = fs::absolute(dir, ec); !p.empty() && !fs::exists(p, ec); p = p.parent_path()) {
+      madeFolders.insert(madeFolders.begin(), p);
+      if (p == p.parent_path()) break;
+    }
+    fs::create_directories(dir, ec);
+    if (ec)  // fail() takes back any part of the path that was made
+      return fail(options.outputDir + ": cannot create the output folder: " + ec.message());
+  }
+  if (!fs::is_directory(dir, ec)) return fail(options.outputDir + ": is not a folder");
   if (::access(dir.c_str(), W_OK) != 0) return fail(options.outputDir + ": output folder is not writable: " + std::strerror(errno));
 
   const std::string stem = safeFileStem(options.baseName.empty() ? style.name : options.baseName);
@@ -148,6 +165,12 @@ ExportResult exportSky(const Style& style, const ExportOptions& options,
   writeOptions.png16 = options.png16;
   writeOptions.styleJson = styleJson;
   writeOptions.attributes = {{"aoas:target", toString(options.target)}, {"aoas:layout", toString(layout)}};
+  // OpenEXR's standard envmap attribute (ImfEnvmapAttribute; OpenImageIO writes it from
+  // "textureformat"): only for what matches OpenEXR's own layouts. Our lat-long is
+  // OpenEXR's (centre +Z) after the target's yaw; strips and crosses are not OpenEXR's cube
+  // (N x 6N, its own face orientation), so they carry no envmap claim.
+  if (layout == CubeLayout::Equirect && format == ImageFormat::Exr)
+    writeOptions.attributes.emplace_back("textureformat", "LatLong Environment");
 
   const int renders = layout == CubeLayout::Equirect ? 1 : 6;
   int rendered = 0;
@@ -164,6 +187,7 @@ ExportResult exportSky(const Style& style, const ExportOptions& options,
   };
   auto cleanup = [&] {
     for (const auto& [temp, final] : staged) fs::remove(temp, ec);
+    for (auto it = madeFolders.rbegin(); it != madeFolders.rend(); ++it) fs::remove(*it, ec);  // only if empty
   };
   auto cancelled = [&] { return cancel && cancel->load(); };
   auto write = [&](const std::string& path, RgbImage& image) -> bool {
@@ -181,7 +205,7 @@ ExportResult exportSky(const Style& style, const ExportOptions& options,
   };
 
   if (layout == CubeLayout::Equirect) {
-    RgbImage pano = renderer->renderEquirect(2 * options.size, options.size, target.equirectYawRadians,
+    RgbImage pano = renderer->renderEquirect(2 * options.size, options.size, panoramaYawRadians(target),
                                              [&](double f) { report(f, "rendering the panorama"); });
     rendered = 1;
     if (cancelled()) return fail("cancelled");
@@ -216,7 +240,7 @@ ExportResult exportSky(const Style& style, const ExportOptions& options,
   // The sidecar: the style, the conventions used, and the sun as the ground sees it.
   nlohmann::ordered_json side;
   side["format"] = "aoas-export";
-  side["version"] = 1;
+  side["version"] = 2;  // 2: engineWorld and cubeLookup replace frame.engineToStyle
   side["target"] = toString(options.target);
   side["engine"] = target.displayName;
   side["layout"] = toString(layout);
@@ -224,9 +248,14 @@ ExportResult exportSky(const Style& style, const ExportOptions& options,
   side["encoding"] = format == ImageFormat::Png ? "sRGB, tone-mapped (style.tonemap), dithered" : "linear radiance";
   side["faceSize"] = options.size;
   side["model"] = toString(options.model.value_or(style.render.model));
-  side["frame"] = {{"handedness", "right"}, {"up", "+Y"}, {"forward", "-Z (azimuth 0)"}, {"azimuth90", "+X"},
-                   {"engineToStyle", {vec3Json(target.engineToStyle[0]), vec3Json(target.engineToStyle[1]),
-                                      vec3Json(target.engineToStyle[2])}}};
+  const glm::dmat3 world = target.worldToStyle, cube = cubeToStyle(target);
+  side["frame"] = {{"handedness", "right"}, {"up", "+Y"}, {"forward", "-Z (azimuth 0)"}, {"azimuth90", "+X"}};
+  // The engine's world (where its lights and cameras live) and its cube sampling are two facts.
+  side["engineWorld"] = {{"axes", target.worldAxes},
+                         {"engineAxesInStyle", {{"X", vec3Json(world[0])}, {"Y", vec3Json(world[1])}, {"Z", vec3Json(world[2])}}}};
+  if (layout != CubeLayout::Equirect)
+    side["cubeLookup"] = {{"note", "each face is the OpenGL face (major axis, sc, tc) of these axes, given in the style frame"},
+                          {"lookupAxesInStyle", {{"X", vec3Json(cube[0])}, {"Y", vec3Json(cube[1])}, {"Z", vec3Json(cube[2])}}}};
   nlohmann::ordered_json files = nlohmann::ordered_json::array();
   for (size_t i = 0; i < images.size(); ++i) {
     nlohmann::ordered_json f;
@@ -243,18 +272,19 @@ ExportResult exportSky(const Style& style, const ExportOptions& options,
   }
   side["files"] = files;
   if (layout == CubeLayout::Equirect)
-    side["equirect"] = {{"yawDeg", target.equirectYawRadians * 180.0 / 3.14159265358979323846},
-                        {"centreColumn", target.panoramaCentre},
+    side["equirect"] = {{"yawDeg", panoramaYawRadians(target) * 180.0 / 3.14159265358979323846},
+                        {"centreColumn", panoramaCentreInStyle(target) + " (style frame)"},
                         {"convention", "top row = +90 deg latitude; longitude = pi (1 - 2u) + yaw; "
                                        "direction = (sin lon cos lat, sin lat, cos lon cos lat)"}};
   if (layout == CubeLayout::Cross) side["cross"] = "4x3: row 0 [. +Y . .], row 1 [-X +Z +X -Z], row 2 [. -Y . .]";
   if (layout == CubeLayout::Strip) side["strip"] = "6x1: +X -X +Y -Y +Z -Z";
   const GroundSun sun = groundSun(style);
   side["sun"] = {{"direction", vec3Json(sun.direction)},
-                 {"directionEngine", vec3Json(glm::inverse(target.engineToStyle) * sun.direction)},
+                 {"directionEngine", vec3Json(styleToWorld(target) * sun.direction)},
+                 {"directionEngineAxes", target.worldAxes},
                  {"color", vec3Json(sun.color)},
                  {"intensity", sun.intensity},
-                 {"note", "sunlight reaching the viewer through the atmosphere, linear, in the sky's units"}};
+                 {"note", "towards the sun; sunlight reaching the viewer through the atmosphere, linear, in the sky's units"}};
   side["howToLoad"] = target.howToLoad;
   side["style"] = styleToJson(style);
   {

@@ -1,11 +1,8 @@
 // Engine conventions (REFERENCE.md §10): which layout and format each engine loads, how
 // its cube faces are oriented and named, and how its panoramas are turned.
 //
-// A cube face is always described the OpenGL way in the *engine's* axes (major axis,
-// sc, tc); engineToStyle maps those axes into the style frame (right-handed, +Y up,
-// -Z forward). That one matrix captures each engine: three.js samples its cube with x
-// negated, Unity and Babylon.js are left-handed (z negated), OpenGL and Godot match the
-// style frame.
+// A cube face is always described the OpenGL way (major axis, sc, tc) in the axes the
+// engine's cube lookup receives; cubeToStyle() maps those into the style frame.
 #pragma once
 
 #include <array>
@@ -35,17 +32,29 @@ const char* fileExtension(ImageFormat format);
 inline constexpr std::array<const char*, 6> kFaceIds = {"px", "nx", "py", "ny", "pz", "nz"};
 inline constexpr std::array<const char*, 6> kFaceAxes = {"+X", "-X", "+Y", "-Y", "+Z", "-Z"};
 
+// One row per engine. Three separate facts, each from the engine's own code (REFERENCE.md §10;
+// tests/test_engines.cpp re-derives each from the engine's formula, not from this table):
+//   1. its world: how its axes sit in the style frame (right-handed, +Y up, -Z forward);
+//   2. its cube sampling: the direction it hands the GPU's cube lookup for a world direction
+//      (the world direction itself, except three.js, which samples a CubeTexture with x negated);
+//   3. its panorama: which of its world axes the centre column (u = 0.5) and the column at
+//      u = 0.75 look along, and which is up.
+// Everything else (face bases, the panorama's yaw, the sidecar's engine-axes sun) is derived.
 struct TargetConvention {
   EngineTarget target;
   std::string displayName;
   CubeLayout defaultLayout;
   ImageFormat defaultFormat;
-  std::vector<CubeLayout> layouts;    // what the engine can load
-  glm::dmat3 engineToStyle;           // engine axes -> style frame (columns: images of X, Y, Z)
+  std::vector<CubeLayout> layouts;       // what the engine can load
+  std::string layoutsWhy;                // why not the others, for the refusal ("" when it loads all)
+  glm::dmat3 worldToStyle;               // engine world axes -> style frame (columns: its X, Y, Z)
+  std::string worldAxes;                 // the same in words ("left-handed, Z up, X forward")
+  glm::dmat3 cubeLookupFromWorld;        // engine world direction -> the direction its cube lookup gets
+  glm::dvec3 panoramaCentre;             // engine world axis at u = 0.5 (on the horizon)
+  glm::dvec3 panoramaThreeQuarters;      // engine world axis at u = 0.75
+  glm::dvec3 panoramaUp;                 // engine world axis at the top row
   std::array<std::string, 6> faceSlots;  // an extra name per face (Unity's skybox slots), or ""
-  double equirectYawRadians;          // projection.glsl's yaw for this engine's panoramas
-  std::string panoramaCentre;         // what the centre column looks at, in the style frame
-  std::string howToLoad;              // one line for the README and the sidecar
+  std::string howToLoad;                 // one line for the README and the sidecar
 };
 
 const TargetConvention& targetConvention(EngineTarget target);
@@ -54,6 +63,14 @@ const TargetConvention& targetConvention(EngineTarget target);
 ViewBasis glFaceBasis(int face);
 // The basis of the engine's face f in the style frame.
 ViewBasis targetFaceBasis(const TargetConvention& t, int face);
+// The engine's cube-lookup axes -> the style frame (worldToStyle after undoing the lookup's flip).
+glm::dmat3 cubeToStyle(const TargetConvention& t);
+// The style frame -> the engine's world axes (for the sidecar's sun and lights).
+glm::dmat3 styleToWorld(const TargetConvention& t);
+// projection.glsl's yaw that puts the engine's panorama centre where the engine samples it.
+double panoramaYawRadians(const TargetConvention& t);
+// The panorama centre column's direction in the style frame, in words ("+X", "-Z", ...).
+std::string panoramaCentreInStyle(const TargetConvention& t);
 
 // OpenGL's cube lookup: the face a direction selects and its (s, t) in [0, 1], t = 0 the top
 // row. Written from the specification's major-axis table, independently of glFaceBasis.
