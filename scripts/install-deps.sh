@@ -8,6 +8,7 @@ packages=(
   libopenimageio-dev openimageio-tools
   libegl-dev libgl-dev libepoxy-dev libglfw3-dev libimgui-dev libstb-dev
   glslang-tools xvfb xauth
+  blender python3-numpy
 )
 command -v node >/dev/null && command -v npm >/dev/null || packages+=(nodejs npm)
 missing=()

@@ -36,7 +36,7 @@ add_test(NAME glsl_pattern_compiles
 # The GPU renderer (headless EGL) against the CPU, each engine target's orientation, seams,
 # every file format read back, the sidecar and half overflow (issue 4). Needs EGL: fails, with
 # a message, where no context can be made.
-add_executable(aoas_export_tests test_main.cpp test_export.cpp)
+add_executable(aoas_export_tests test_main.cpp test_export.cpp test_engines.cpp)
 target_link_libraries(aoas_export_tests PRIVATE sky::export sky::core doctest::doctest PkgConfig::OpenImageIO
                       sky::warnings)
 target_compile_definitions(aoas_export_tests PRIVATE AOAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -71,3 +71,18 @@ add_test(NAME export_cli COMMAND ${CMAKE_COMMAND} -E env AOAS=$<TARGET_FILE:aoas
 add_test(NAME threejs_loaders
          COMMAND ${CMAKE_COMMAND} -E env AOAS=$<TARGET_FILE:aoas>
                  bash ${CMAKE_CURRENT_SOURCE_DIR}/threejs/run.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/node-three)
+
+# A real consumer: Babylon.js (@babylonjs/core from npm, pinned by tests/babylon/package-lock.json,
+# installed into the build tree on first use) loads our --target babylon exports in Node through
+# its own CubeTexture face loading and its own panorama-to-cube conversion (issue 9).
+add_test(NAME babylon_loaders
+         COMMAND ${CMAKE_COMMAND} -E env AOAS=$<TARGET_FILE:aoas>
+                 bash ${CMAKE_CURRENT_SOURCE_DIR}/babylon/run.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/node-babylon)
+
+# A real consumer: Blender (Debian's blender, headless) renders a tiny view towards the style's sun
+# with our --target blender EXR as the World's Environment Texture (issue 9). Skipped (77) only
+# where blender is not installed.
+add_test(NAME blender_world
+         COMMAND ${CMAKE_COMMAND} -E env AOAS=$<TARGET_FILE:aoas>
+                 bash ${CMAKE_CURRENT_SOURCE_DIR}/blender/run.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(blender_world PROPERTIES SKIP_RETURN_CODE 77)

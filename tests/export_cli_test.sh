@@ -90,9 +90,15 @@ exp -o "$work/cross" --size 4 --layout cross --format hdr --png16 >/dev/null && 
 
 # --- errors: the documented message, a non-zero exit, no files
 mkdir "$work/err"
-expect_fail "missing output folder" "$work/nope: output folder does not exist" exp -o "$work/nope" --size 4
+# A missing output folder is made, as mkdir -p does; what cannot be made is refused, nothing left.
+exp -o "$work/made/a/b" --size 4 >/dev/null && [ -s "$work/made/a/b/AOAS-default_px.exr" ] && pass \
+  || fail "a missing output folder is made"
 touch "$work/regular-file"
-expect_fail "output folder under a regular file" "output folder does not exist" exp -o "$work/regular-file/sub" --size 4
+expect_fail "output folder under a regular file" "$work/regular-file/sub: cannot create the output folder: Not a directory" \
+  exp -o "$work/regular-file/sub" --size 4
+expect_fail "a refused export into a missing folder" "--layout faces: Unreal Engine loads equirect" \
+  exp -o "$work/never/made" --size 4 --target unreal --layout faces
+[ ! -e "$work/never" ] && pass || fail "a refused export left the folder it would have made"
 # Root may write anywhere a mode allows; /proc takes no new files even from root.
 expect_fail "unwritable output folder (/proc)" "/proc/AOAS-default_px.exr: cannot write" exp -o /proc --size 4
 no_leftovers /proc "an export into /proc"
@@ -118,6 +124,8 @@ expect_fail "bad --backend" '--backend: expected gpu or cpu, got "tpu"' "$AOAS" 
 expect_fail "--model reference" "--model: export renders oneil or integrated" exp -o "$work/err" --size 4 --model reference
 expect_fail "unreal faces" "--layout faces: Unreal Engine loads equirect" exp -o "$work/err" --size 4 --target unreal --layout faces
 expect_fail "blender strip" "--layout strip: Blender loads equirect" exp -o "$work/err" --size 4 --target blender --layout strip
+expect_fail "godot faces" "--layout faces: Godot 4 loads equirect, strip (Godot imports a cubemap only from one image laid out 6x1, 1x6, 2x3 or 3x2: use --layout strip" exp -o "$work/err" --size 4 --target godot --layout faces
+expect_fail "godot cross" "--layout cross: Godot 4 loads equirect, strip (" exp -o "$work/err" --size 4 --target godot --layout cross
 expect_fail "threejs cross" "--layout cross: three.js loads faces, equirect" exp -o "$work/err" --size 4 --target threejs --layout cross
 expect_fail "missing style file" "nope.json" exp "$work/nope.json" -o "$work/err" --size 4
 expect_empty "failed exports" "$work/err"

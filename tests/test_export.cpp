@@ -30,30 +30,14 @@
 #include "sky_export/renderer.h"
 #include "sky_export/shader_assembly.h"
 #include "sky_export/targets.h"
+#include "export_test_support.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 using namespace sky;
 
-constexpr double kPi = 3.14159265358979323846;
-
-// A fresh folder under the system's temporary folder, removed with everything in it.
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    static std::atomic<int> counter{0};
-    path = fs::temp_directory_path() /
-           ("aoas-export-test-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  std::string str() const { return path.string(); }
-};
+using namespace sky::exporttest;
 
 std::vector<fs::path> presetFiles() {
   std::vector<fs::path> files;
@@ -71,94 +55,6 @@ Style loadPreset(const fs::path& path) {
   for (const auto& e : r.errors) errors += e + "\n";
   REQUIRE_MESSAGE(r.ok(), errors);
   return *r.style;
-}
-
-// The default style with the sun where a test wants it and a disk wide enough for a coarse
-// image's texel centres to fall inside it.
-Style sunStyle(double azimuthDeg, double elevationDeg, double diskRadiusDeg = 2.0) {
-  Style s = defaultStyle();
-  s.sun.azimuthDeg = azimuthDeg;
-  s.sun.elevationDeg = elevationDeg;
-  s.sun.disk.angularRadiusDeg = diskRadiusDeg;
-  return s;
-}
-
-glm::dvec3 texel(const RgbImage& img, int x, int y) {
-  const size_t i = (size_t(y) * size_t(img.width) + size_t(x)) * 3;
-  return {img.pixels[i], img.pixels[i + 1], img.pixels[i + 2]};
-}
-
-double luminance(const glm::dvec3& c) { return 0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z; }
-
-double maxAbs(const glm::dvec3& v) { return std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)}); }
-
-// Direction through texel centre (s, t) of a square view, in double (projection.glsl's formula).
-glm::dvec3 faceDir(const ViewBasis& b, double s, double t) {
-  return glm::normalize(b.forward + b.right * (2.0 * s - 1.0) + b.down * (2.0 * t - 1.0));
-}
-
-RgbImage readBack(const std::string& path, std::string* styleJson = nullptr) {
-  RgbImage img;
-  const std::string error = readImage(path, img, styleJson);
-  REQUIRE_MESSAGE(error.empty(), error);
-  return img;
-}
-
-struct Brightest {
-  int file = -1, x = -1, y = -1;
-  double value = -1;
-};
-
-Brightest brightest(const std::vector<RgbImage>& images) {
-  Brightest b;
-  for (size_t f = 0; f < images.size(); ++f)
-    for (int y = 0; y < images[f].height; ++y)
-      for (int x = 0; x < images[f].width; ++x) {
-        const double l = luminance(texel(images[f], x, y));
-        if (l > b.value) b = {int(f), x, y, l};
-      }
-  return b;
-}
-
-std::vector<std::string> filesIn(const fs::path& dir) {
-  std::vector<std::string> names;
-  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
-  std::sort(names.begin(), names.end());
-  return names;
-}
-
-ExportOptions cpuOptions(const TempDir& dir, EngineTarget target, int size) {
-  ExportOptions o;
-  o.outputDir = dir.str();
-  o.size = size;
-  o.target = target;
-  o.backend = Backend::Cpu;
-  o.format = ImageFormat::Exr;
-  o.exrFloat = true;  // exact values: the orientation tests compare texels, not precision
-  return o;
-}
-
-ExportResult exportOk(const Style& style, const ExportOptions& o) {
-  ExportResult r = exportSky(style, o);
-  REQUIRE_MESSAGE(r.ok(), r.error);
-  return r;
-}
-
-// The images an export wrote (the files list less the sidecar), read back.
-std::vector<RgbImage> readImages(const ExportResult& r) {
-  std::vector<RgbImage> images;
-  for (const std::string& f : r.files)
-    if (f.size() < 10 || f.substr(f.size() - 10) != ".aoas.json") images.push_back(readBack(f));
-  return images;
-}
-
-const EngineTarget kAllTargets[] = {EngineTarget::OpenGL, EngineTarget::Unity,   EngineTarget::Unreal,
-                                    EngineTarget::Godot,  EngineTarget::ThreeJs, EngineTarget::Babylon,
-                                    EngineTarget::Blender};
-
-bool supports(EngineTarget target, CubeLayout layout) {
-  const auto& l = targetConvention(target).layouts;
-  return std::find(l.begin(), l.end(), layout) != l.end();
 }
 
 // Directions all over the sphere (a Fibonacci lattice) plus the axes, the 12 edge midpoints
@@ -325,7 +221,7 @@ TEST_CASE("every target's faces round-trip directions through the engine's cube 
     const TargetConvention& t = targetConvention(target);
     const std::string targetName = toString(target);
     CAPTURE(targetName);
-    const glm::dmat3 styleToEngine = glm::inverse(t.engineToStyle);
+    const glm::dmat3 styleToEngine = glm::transpose(cubeToStyle(t));  // orthogonal: its inverse
     double worst = 0;
     for (const glm::dvec3& d : dirs) {
       const FaceCoordinate fc = glCubeLookup(styleToEngine * d);
@@ -349,7 +245,7 @@ TEST_CASE("every texel the renderers draw is the texel the engine samples for it
     const TargetConvention& t = targetConvention(target);
     const std::string targetName = toString(target);
     CAPTURE(targetName);
-    const glm::dmat3 styleToEngine = glm::inverse(t.engineToStyle);
+    const glm::dmat3 styleToEngine = glm::transpose(cubeToStyle(t));  // orthogonal: its inverse
     int mismatches = 0;
     for (int face = 0; face < 6; ++face) {
       const ViewBasis b = targetFaceBasis(t, face);
@@ -365,111 +261,7 @@ TEST_CASE("every texel the renderers draw is the texel the engine samples for it
   }
 }
 
-// The sun's brightest texel lands where each engine's own documented convention says it
-// samples the sun's direction (REFERENCE.md §10), stated here independently of targets.cpp:
-//   OpenGL, Godot: the OpenGL cube lookup of the style-frame direction (Godot is right-handed,
-//     +Y up, -Z forward, like the style frame);
-//   three.js: its CubeTexture samples the GL cube with x negated (envMapRotation premultiplied
-//     by diag(-1, 1, 1), "flipEnvMap"), so the lookup of (-x, y, z);
-//   Unity, Babylon.js: left-handed, +Z forward: the GL/D3D lookup of (x, y, -z).
-TEST_CASE("the sun's brightest cube texel is where each engine samples the sun's direction") {
-  const std::map<EngineTarget, glm::dvec3> toEngine = {
-      {EngineTarget::OpenGL, {1, 1, 1}},   {EngineTarget::Godot, {1, 1, 1}},    {EngineTarget::ThreeJs, {-1, 1, 1}},
-      {EngineTarget::Unity, {1, 1, -1}},   {EngineTarget::Babylon, {1, 1, -1}},
-  };
-  const int n = 32;
-  // A side face (+X in OpenGL), and an upper one; neither near a face edge.
-  for (auto [az, el] : {std::pair{60.0, 20.0}, std::pair{-130.0, 50.0}}) {
-    const Style style = sunStyle(az, el);
-    const glm::dvec3 sun = directionFromAzimuthElevation(az, el);
-    for (EngineTarget target : kAllTargets) {
-      if (!supports(target, CubeLayout::Faces)) continue;
-      const std::string targetName = toString(target);
-    CAPTURE(targetName);
-      CAPTURE(az);
-      REQUIRE(toEngine.count(target));
-      TempDir dir;
-      ExportOptions o = cpuOptions(dir, target, n);
-      o.layout = CubeLayout::Faces;
-      const ExportResult r = exportOk(style, o);
-      REQUIRE(r.files.size() == 7);
-      const std::vector<RgbImage> faces = readImages(r);
-      REQUIRE(faces.size() == 6);
-      const FaceCoordinate want = glCubeLookup(sun * toEngine.at(target));
-      const Brightest got = brightest(faces);
-      CHECK(got.file == want.face);
-      CHECK(std::abs(got.x - int(want.s * n)) <= 1);  // the disk spans about a texel
-      CHECK(std::abs(got.y - int(want.t * n)) <= 1);
-      // The file holding it is named for that face.
-      CHECK(fs::path(r.files[size_t(want.face)]).filename().string().find(std::string("_") + kFaceIds[size_t(want.face)]) !=
-            std::string::npos);
-    }
-  }
-}
-
-// Each engine's panorama convention, as its own documentation or source gives it: the
-// direction its centre column (u = 0.5) looks along and the one at u = 0.75 (both at the
-// horizon), in the style frame.
-//   OpenGL: OpenEXR's lat-long: centre +Z, longitude falling to the right, u = 0.25 is +X.
-//   Godot 4: u = atan(x, -z) / 2pi + 0.5: centre -Z, u = 0.75 is +X.
-//   Unity: u = 0.5 - atan2(z, x) / 2pi in its left-handed frame: centre +X, u = 0.75 its -Z (style +Z).
-//   Blender: u = 0.5 - atan2(y, x) / 2pi, Z up, -Y front (style +Z): centre +X, u = 0.75 style +Z.
-//   three.js: equirectUv: u = atan(z, x) / 2pi + 0.5: centre +X, u = 0.75 is +Z.
-//   Unreal: centre -Z (Unreal's forward +X), u = 0.75 +X, as the exporter documents it.
-//   Babylon.js: centre -Z (its +Z), u = 0.75 +X, as the exporter documents it.
-struct PanoramaConvention {
-  glm::dvec3 centre, threeQuarters;
-};
-const std::map<EngineTarget, PanoramaConvention> kPanorama = {
-    {EngineTarget::OpenGL, {{0, 0, 1}, {-1, 0, 0}}},   {EngineTarget::Godot, {{0, 0, -1}, {1, 0, 0}}},
-    {EngineTarget::Unity, {{1, 0, 0}, {0, 0, 1}}},     {EngineTarget::Blender, {{1, 0, 0}, {0, 0, 1}}},
-    {EngineTarget::ThreeJs, {{1, 0, 0}, {0, 0, 1}}},   {EngineTarget::Unreal, {{0, 0, -1}, {1, 0, 0}}},
-    {EngineTarget::Babylon, {{0, 0, -1}, {1, 0, 0}}},
-};
-
-TEST_CASE("each target's panorama yaw gives the engine's documented centre column") {
-  for (EngineTarget target : kAllTargets) {
-    const std::string targetName = toString(target);
-    CAPTURE(targetName);
-    const TargetConvention& t = targetConvention(target);
-    const PanoramaConvention& want = kPanorama.at(target);
-    const float yaw = float(t.equirectYawRadians);
-    CHECK(glm::length(glm::dvec3(gpu::equirectDirection(0.5f, 0.5f, yaw)) - want.centre) < 1e-6);
-    CHECK(glm::length(glm::dvec3(gpu::equirectDirection(0.75f, 0.5f, yaw)) - want.threeQuarters) < 1e-6);
-    CHECK(glm::dvec3(gpu::equirectDirection(0.5f, 0.0f, yaw)).y > 0.999999);  // the top row is the zenith
-  }
-}
-
-TEST_CASE("the sun's brightest panorama texel is at the column and row each engine's convention predicts") {
-  const int h = 32, w = 2 * h;
-  for (auto [az, el] : {std::pair{60.0, 20.0}, std::pair{-130.0, 50.0}}) {
-    const Style style = sunStyle(az, el, 4.5);  // wider than half a 5.6-degree texel's diagonal
-    const glm::dvec3 sun = directionFromAzimuthElevation(az, el);
-    const glm::dvec3 heading = glm::normalize(glm::dvec3(sun.x, 0, sun.z));
-    for (EngineTarget target : kAllTargets) {
-      const std::string targetName = toString(target);
-    CAPTURE(targetName);
-      CAPTURE(az);
-      const PanoramaConvention& c = kPanorama.at(target);
-      double u = 0.5 + std::atan2(glm::dot(heading, c.threeQuarters), glm::dot(heading, c.centre)) / (2 * kPi);
-      u -= std::floor(u);
-      const double v = 0.5 - el / 180.0;
-      TempDir dir;
-      ExportOptions o = cpuOptions(dir, target, h);
-      o.layout = CubeLayout::Equirect;
-      const ExportResult r = exportOk(style, o);
-      REQUIRE(r.files.size() == 2);
-      const std::vector<RgbImage> pano = readImages(r);
-      REQUIRE(pano.size() == 1);
-      REQUIRE(pano[0].width == w);
-      REQUIRE(pano[0].height == h);
-      const Brightest got = brightest(pano);
-      const int dx = std::abs(got.x - int(u * w));
-      CHECK(std::min(dx, w - dx) <= 1);
-      CHECK(std::abs(got.y - int(v * h)) <= 1);
-    }
-  }
-}
+// Where each engine shows the sun, through the engine's own lookup: tests/test_engines.cpp.
 
 // three.js's face set against the OpenGL one (REFERENCE.md §10): GL faces appear mirrored in
 // three; swapping px <-> nx and flipping every face horizontally makes them exact. Both sets
@@ -556,7 +348,7 @@ TEST_CASE("texels on either side of every cube edge agree, for every target") {
     const std::string targetName = toString(target);
     CAPTURE(targetName);
     const TargetConvention& t = targetConvention(target);
-    const glm::dmat3 styleToEngine = glm::inverse(t.engineToStyle);
+    const glm::dmat3 styleToEngine = glm::transpose(cubeToStyle(t));  // orthogonal: its inverse
     std::vector<RgbImage> faces;
     for (int f = 0; f < 6; ++f) faces.push_back(cpu->renderView(targetFaceBasis(t, f), n, n));
     auto localVariation = [&](int f, int x, int y) {
@@ -614,7 +406,7 @@ TEST_CASE("every target's panorama wraps: first and last columns agree") {
   for (EngineTarget target : kAllTargets) {
     const std::string targetName = toString(target);
     CAPTURE(targetName);
-    const RgbImage pano = cpu->renderEquirect(w, h, targetConvention(target).equirectYawRadians);
+    const RgbImage pano = cpu->renderEquirect(w, h, panoramaYawRadians(targetConvention(target)));
     int disagree = 0;
     for (int y = 0; y < h; ++y) {
       const glm::dvec3 first = texel(pano, 0, y), last = texel(pano, w - 1, y);
@@ -763,6 +555,10 @@ TEST_CASE("an export's images carry the style, and its sidecar describes exactly
       std::ifstream in(sidecarPath);
       const nlohmann::json side = nlohmann::json::parse(in);
       CHECK(side.at("format") == "aoas-export");
+      CHECK(side.at("version") == 2);  // 2: engineWorld and cubeLookup replaced frame.engineToStyle
+      CHECK(side.at("engineWorld").at("axes") == "left-handed, +Y up, +Z forward");
+      CHECK(side.contains("cubeLookup") == (layout != CubeLayout::Equirect));
+      CHECK(side.contains("equirect") == (layout == CubeLayout::Equirect));
       CHECK(side.at("target") == "unity");
       CHECK(side.at("layout") == toString(layout));
       CHECK(side.at("imageFormat") == toString(format));
