@@ -5,3 +5,4 @@
 #define Real4 vec4
 #define IN(T) in T
 #define OUT(T) out T
+#define INOUT(T) inout T

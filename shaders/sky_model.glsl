@@ -229,11 +229,12 @@ Real3 columnsToDepth(IN(SkyParams) p, Real columnR, Real columnM, Real columnO) 
   return p.rayleighScattering * columnR + p.mieExtinction * columnM + p.ozoneAbsorption * columnO;
 }
 
-Real3 integratedSunTransmittance(IN(SkyParams) p, Real h, Real mu_s) {
+// Optical depth from altitude h along zenith cosine mu to the top, with n warped midpoints
+// (the ray is not tested against the ground).
+Real3 opticalDepthToTop(IN(SkyParams) p, Real h, Real mu, int n) {
   Real R = p.planetRadius;
-  if (rayHitsGround(R, h, mu_s)) return Real3(0);
-  Real tTop = distanceToTop(R, p.atmosphereHeight, h, mu_s);
-  int n = clamp(p.lightSamples, 1, 1024);
+  Real tTop = distanceToTop(R, p.atmosphereHeight, h, mu);
+  n = clamp(n, 1, 1024);
   Real invN = Real(1) / Real(n);
   Real columnR = Real(0);
   Real columnM = Real(0);
@@ -243,12 +244,97 @@ Real3 integratedSunTransmittance(IN(SkyParams) p, Real h, Real mu_s) {
     Real u1 = Real(j + 1) * invN;
     Real um = (Real(j) + Real(0.5)) * invN;
     Real dt = (u1 * u1 - u0 * u0) * tTop;
-    Real hj = altitudeAlongRay(R, h, mu_s, um * um * tTop);
+    Real hj = altitudeAlongRay(R, h, mu, um * um * tTop);
     columnR += rayleighDensity(p, hj) * dt;
     columnM += mieDensity(p, hj) * dt;
     columnO += ozoneDensity(p, hj) * dt;
   }
-  return exp(-columnsToDepth(p, columnR, columnM, columnO));
+  return columnsToDepth(p, columnR, columnM, columnO);
+}
+
+Real3 integratedSunTransmittance(IN(SkyParams) p, Real h, Real mu_s) {
+  if (rayHitsGround(p.planetRadius, h, mu_s)) return Real3(0);
+  return exp(-opticalDepthToTop(p, h, mu_s, p.lightSamples));
+}
+
+// ---------------------------------------------------------------------------------------
+// The transmittance table of tier "lut": T(r, mu) to the top of the atmosphere, for rays
+// that do not meet the ground, in Bruneton 2017's parameterisation (his
+// GetTransmittanceTextureUvFromRMu): x_r = rho / H with rho = sqrt(r^2 - R^2) and
+// H = sqrt(top^2 - R^2); x_mu = (d - d_min) / (d_max - d_min) with d the distance to the top,
+// d_min = top - r, d_max = rho + H (the horizon ray). Both are remapped so that 0 and 1 fall
+// on the first and last texel centres (no extrapolation at the ends). Every r^2 - R^2 is
+// formed as h (2R + h) (REFERENCE.md §6).
+//
+// The host provides the texels: Real3 transmittanceTexel(int x, int y), row y along r. The
+// GPU reads its bake with texelFetch, the CPU its own array; the bilinear filter is written
+// here once so both filter identically (hardware filtering weights are 8-bit on some GPUs).
+Real3 transmittanceTexel(int x, int y);
+
+Real tableCoordFromUnit(Real x, int n) { return Real(0.5) / Real(n) + x * (Real(1) - Real(1) / Real(n)); }
+Real tableUnitFromCoord(Real u, int n) { return (u - Real(0.5) / Real(n)) / (Real(1) - Real(1) / Real(n)); }
+
+Real2 transmittanceTableUv(IN(SkyParams) p, Real h, Real mu) {
+  Real R = p.planetRadius;
+  Real top = p.atmosphereHeight;
+  h = clamp(h, Real(0), top);
+  Real H = sqrt(radiusSquaredExcess(R, top));
+  Real rho = sqrt(radiusSquaredExcess(R, h));
+  Real d = distanceToTop(R, top, h, mu);
+  Real dMin = top - h;
+  Real dMax = rho + H;
+  Real xMu = (dMax > dMin) ? clamp((d - dMin) / (dMax - dMin), Real(0), Real(1)) : Real(0);
+  Real xR = (H > Real(0)) ? clamp(rho / H, Real(0), Real(1)) : Real(0);
+  return Real2(tableCoordFromUnit(xMu, p.transmittanceWidth), tableCoordFromUnit(xR, p.transmittanceHeight));
+}
+
+// The ray (h, mu) a table coordinate stands for: the inverse of transmittanceTableUv.
+Real2 transmittanceTableRay(IN(SkyParams) p, Real2 uv) {
+  Real R = p.planetRadius;
+  Real top = p.atmosphereHeight;
+  Real xMu = clamp(tableUnitFromCoord(uv.x, p.transmittanceWidth), Real(0), Real(1));
+  Real xR = clamp(tableUnitFromCoord(uv.y, p.transmittanceHeight), Real(0), Real(1));
+  Real H = sqrt(radiusSquaredExcess(R, top));
+  Real rho = H * xR;
+  Real h = min(rho * rho / (sqrt(rho * rho + R * R) + R), top);  // r - R without cancelling
+  Real r = R + h;
+  Real dMin = top - h;
+  Real dMax = rho + H;
+  Real d = dMin + xMu * (dMax - dMin);
+  // top^2 = r^2 + 2 r mu d + d^2, with top^2 - r^2 = (top - h)(2R + top + h).
+  Real mu = (d > Real(0)) ? ((top - h) * (Real(2) * R + top + h) - d * d) / (Real(2) * r * d) : Real(1);
+  return Real2(h, clampCosine(mu));
+}
+
+// One texel of the bake: the transmittance along the ray its centre stands for.
+Real3 transmittanceTableTexel(IN(SkyParams) p, int x, int y) {
+  Real2 uv = Real2((Real(x) + Real(0.5)) / Real(p.transmittanceWidth), (Real(y) + Real(0.5)) / Real(p.transmittanceHeight));
+  Real2 ray = transmittanceTableRay(p, uv);
+  return exp(-opticalDepthToTop(p, ray.x, ray.y, kTransmittanceBakeSamples));
+}
+
+// Bilinear, clamped to the edge texels, texel centres at (i + 0.5) / n: what GL_LINEAR does.
+Real3 transmittanceTableLookup(IN(SkyParams) p, Real2 uv) {
+  int w = p.transmittanceWidth;
+  int n = p.transmittanceHeight;
+  Real fx = clamp(uv.x * Real(w) - Real(0.5), Real(0), Real(w - 1));
+  Real fy = clamp(uv.y * Real(n) - Real(0.5), Real(0), Real(n - 1));
+  int x0 = min(int(floor(fx)), w - 1);
+  int y0 = min(int(floor(fy)), n - 1);
+  int x1 = min(x0 + 1, w - 1);
+  int y1 = min(y0 + 1, n - 1);
+  Real ax = fx - Real(x0);
+  Real ay = fy - Real(y0);
+  Real3 bottom = mix(transmittanceTexel(x0, y0), transmittanceTexel(x1, y0), ax);
+  Real3 upper = mix(transmittanceTexel(x0, y1), transmittanceTexel(x1, y1), ax);
+  return mix(bottom, upper, ay);
+}
+
+// The sun's transmittance at altitude h from the table, 0 where the planet hides the sun: the
+// same exact ray-sphere test as the integrated tier and the reference (a point sun).
+Real3 lutSunTransmittance(IN(SkyParams) p, Real h, Real mu_s) {
+  if (rayHitsGround(p.planetRadius, h, mu_s)) return Real3(0);
+  return transmittanceTableLookup(p, transmittanceTableUv(p, h, mu_s));
 }
 
 SkySample integratedSky(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
@@ -301,6 +387,148 @@ SkySample integratedSky(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
     Real mu_s_g = cosineAlongRay(R, h, mu, mu_s, nu, seg.tEnd);
     s.groundIrradiance = p.sunIlluminance * integratedSunTransmittance(p, Real(0), mu_s_g) *
                              max(mu_s_g, Real(0)) +
+                         p.groundAmbient;
+  }
+  return s;
+}
+
+// ---------------------------------------------------------------------------------------
+// Tier "lut": single scattering along the view ray, each sample's sun transmittance one
+// bilinear read of the per-style table (no inner light loop), the planet's shadow exact.
+// The view ray is integrated with composite 2-point Gauss-Legendre in u, t = a + u^2 (b - a)
+// (O(h^4): at 16 samples it is as close to the reference as the midpoint rule at 32), and
+// only over its sunlit part: where the viewer stands in the planet's shadow (twilight) the
+// shadowed stretch adds only its optical depth, so every sample lands where there is light.
+
+// The stretch of [a, b] inside the planet's shadow, a cylinder of radius R behind the planet
+// (parallel sunlight: |p - (p.s) s| < R with p.s < 0, p = r up + t d): Real2(lo, hi), empty
+// when lo >= hi. The reference splits its quadrature at the same surfaces.
+Real2 shadowInterval(Real R, Real h, Real mu, Real mu_s, Real nu, Real a, Real b) {
+  Real r = R + h;
+  Real A = Real(1) - nu * nu;
+  Real B = r * (mu - mu_s * nu);
+  Real C = radiusSquaredExcess(R, h) - r * r * mu_s * mu_s;
+  Real lo = a;
+  Real hi = b;
+  if (A < Real(1e-9)) {
+    if (C >= Real(0)) return Real2(b, b);  // along the axis, outside the cylinder
+  } else {
+    Real disc = B * B - A * C;
+    if (disc <= Real(0)) return Real2(b, b);
+    Real q = -(B + ((B >= Real(0)) ? sqrt(disc) : -sqrt(disc)));
+    Real t1 = q / A;
+    Real t2 = (q != Real(0)) ? C / q : t1;
+    lo = max(lo, min(t1, t2));
+    hi = min(hi, max(t1, t2));
+  }
+  if (nu > Real(0)) hi = min(hi, -r * mu_s / nu);
+  else if (nu < Real(0)) lo = max(lo, -r * mu_s / nu);
+  else if (mu_s >= Real(0)) return Real2(b, b);
+  return Real2(lo, hi);
+}
+
+const Real kGauss2 = Real(0.28867513459481287);  // half the node spacing of 2-point GL: 1 / (2 sqrt 3)
+
+// Density columns (Rayleigh, Mie, ozone: density x length) along the view ray over [a, b],
+// n subintervals of 2-point Gauss-Legendre in u.
+Real3 viewColumns(IN(SkyParams) p, Real h, Real mu, Real a, Real b, int n) {
+  Real3 col = Real3(0);
+  if (!(b > a)) return col;
+  Real R = p.planetRadius;
+  Real span = b - a;
+  Real du = Real(1) / Real(n);
+  for (int i = 0; i < n; ++i) {
+    Real um = (Real(i) + Real(0.5)) * du;
+    for (int k = 0; k < 2; ++k) {
+      Real u = um + ((k == 0) ? -kGauss2 : kGauss2) * du;
+      Real w = Real(0.5) * du * Real(2) * u * span;
+      Real hk = altitudeAlongRay(R, h, mu, a + u * u * span);
+      col += Real3(rayleighDensity(p, hk), mieDensity(p, hk), ozoneDensity(p, hk)) * w;
+    }
+  }
+  return col;
+}
+
+// The in-scattering sums over the lit stretch [a, b] with n warped midpoints (as the
+// integrated tier places them); col enters as the column to a and leaves as the column to b.
+void lutInscatterSums(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu, Real a, Real b, int n, INOUT(Real3) col,
+                      OUT(Real3) sumR, OUT(Real3) sumM) {
+  sumR = Real3(0);
+  sumM = Real3(0);
+  Real R = p.planetRadius;
+  Real span = b - a;
+  if (!(span > Real(0))) return;
+  Real du = Real(1) / Real(n);
+  for (int i = 0; i < n; ++i) {
+    Real u0 = Real(i) * du;
+    Real u1 = Real(i + 1) * du;
+    Real um = (Real(i) + Real(0.5)) * du;
+    Real ta = a + u0 * u0 * span;
+    Real t = a + um * um * span;
+    Real dt = (u1 * u1 - u0 * u0) * span;
+    RayPoint q = rayPointAt(R, h, mu, mu_s, nu, t);
+    Real3 rho = Real3(rayleighDensity(p, q.h), mieDensity(p, q.h), ozoneDensity(p, q.h));
+    Real3 toSample = col + rho * (t - ta);  // the column to the sample, as the integrated tier forms it
+    Real3 tr = exp(-columnsToDepth(p, toSample.x, toSample.y, toSample.z)) * lutSunTransmittance(p, q.h, q.mu_s);
+    sumR += tr * (rho.x * dt);
+    sumM += tr * (rho.y * dt);
+    col += rho * dt;
+  }
+}
+
+SkySample lutSky(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
+  SkySample s;
+  s.inscatter = Real3(0);
+  s.transmittance = Real3(1);
+  s.hitsGround = false;
+  s.groundIrradiance = Real3(0);
+  Real R = p.planetRadius;
+  RaySegment seg = atmosphereSegment(R, p.atmosphereHeight, h, mu);
+  if (!seg.valid) return s;
+  s.hitsGround = seg.hitsGround;
+  Real a = seg.tStart;
+  Real b = seg.tEnd;
+  // viewSamples counts every sample: 2n for the fine sum, n for the coarse one.
+  int n = max(clamp(p.viewSamples, 1, 1024) / 3, 1);
+  // The sunlit stretch [litA, litB]. No point of the ray can be in shadow when r mu_s >= b
+  // (p.s >= r mu_s - t > 0): a sun well above the horizon skips the test.
+  Real litA = a;
+  Real litB = b;
+  if ((R + h) * mu_s < b && b > a) {
+    Real2 sh = shadowInterval(R, h, mu, mu_s, nu, a, b);
+    if (sh.x < sh.y) {
+      if (sh.x <= a) litA = min(sh.y, b);       // the viewer is in the shadow
+      else if (sh.y >= b) litB = max(sh.x, a);  // the ray ends in it
+    }
+  }
+  int nShadow = max(n / 2, 1);
+  Real3 col = viewColumns(p, h, mu, a, litA, nShadow);
+  // A viewer in the planet's shadow (twilight) sees light only from far along the ray, lit
+  // at grazing incidence, where the integrand is least smooth: twice the samples there
+  // (measured, Earth, sun -6 degrees: 1.3 % -> 0.2 % RMS in the horizon band).
+  if (litA > a) n *= 2;
+  Real3 sumR = Real3(0);
+  Real3 sumM = Real3(0);
+  Real3 colLit = col;
+  lutInscatterSums(p, h, mu, mu_s, nu, litA, litB, 2 * n, colLit, sumR, sumM);
+  if (n >= 2) {
+    // Richardson: the midpoint rule's error is c h^2 (measured: it falls 4.0-4.2x per
+    // doubling), so (4 L(2n) - L(n)) / 3 cancels it: O(h^4) for 1.5x the samples.
+    Real3 coarseR = Real3(0);
+    Real3 coarseM = Real3(0);
+    Real3 colCoarse = col;
+    lutInscatterSums(p, h, mu, mu_s, nu, litA, litB, n, colCoarse, coarseR, coarseM);
+    sumR = max((Real(4) * sumR - coarseR) / Real(3), Real3(0));
+    sumM = max((Real(4) * sumM - coarseM) / Real(3), Real3(0));
+  }
+  col = colLit;
+  if (litB < b) col += viewColumns(p, h, mu, litB, b, nShadow);
+  s.inscatter = p.sunIlluminance * (p.rayleighScattering * sumR * rayleighPhase(nu) +
+                                    p.mieScattering * sumM * cornetteShanksPhase(p.mieG, nu));
+  s.transmittance = exp(-columnsToDepth(p, col.x, col.y, col.z));
+  if (seg.hitsGround) {
+    Real mu_s_g = cosineAlongRay(R, h, mu, mu_s, nu, seg.tEnd);
+    s.groundIrradiance = p.sunIlluminance * lutSunTransmittance(p, Real(0), mu_s_g) * max(mu_s_g, Real(0)) +
                          p.groundAmbient;
   }
   return s;
@@ -452,8 +680,11 @@ SkySample skySample(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
   return oneilSky(p, h, mu, mu_s, nu);
 #elif defined(AOAS_TIER) && AOAS_TIER == 1
   return integratedSky(p, h, mu, mu_s, nu);
+#elif defined(AOAS_TIER) && AOAS_TIER == 2
+  return lutSky(p, h, mu, mu_s, nu);
 #else
   if (p.model == kModelIntegrated) return integratedSky(p, h, mu, mu_s, nu);
+  if (p.model == kModelLut) return lutSky(p, h, mu, mu_s, nu);
   return oneilSky(p, h, mu, mu_s, nu);
 #endif
 }

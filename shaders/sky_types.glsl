@@ -9,6 +9,11 @@ const Real kPi = Real(3.14159265358979323846);
 // Model tiers (SkyParams.model).
 const int kModelOneil = 0;
 const int kModelIntegrated = 1;
+const int kModelLut = 2;        // single scattering, the sun's transmittance from a table
+
+// Quadrature samples per texel of the lut tier's transmittance bake.
+const int kTransmittanceBakeSamples = 32;
+
 
 // Ground modes (SkyParams.groundMode).
 const int kGroundLit = 0;
@@ -24,10 +29,12 @@ const int kToneLinear = 3;    // clamp(x, 0, 1)
 // Every parameter the sky model reads. Filled by the host (sky_core/src/sky_params.cpp)
 // from a Style; mirrored as a uniform block by the GPU renderer.
 struct SkyParams {
-  int model;                  // kModelOneil | kModelIntegrated
+  int model;                  // kModelOneil | kModelIntegrated | kModelLut
   int viewSamples;            // primary samples along the view ray, [1, 1024]
   int lightSamples;           // samples towards the sun (integrated tier), [1, 1024]
   int groundMode;             // kGround*
+  int transmittanceWidth;     // the lut tier's table T(r, mu): texels along mu, [16, 1024]
+  int transmittanceHeight;    // texels along r, [4, 512]
 
   Real planetRadius;          // R, km, > 0
   Real atmosphereHeight;      // top radius = R + atmosphereHeight, km, > 0

@@ -1,6 +1,8 @@
 add_library(aoas_sky_core
   src/style.cpp
   src/sky_params.cpp
+  src/lut.cpp
+  src/auto_tier.cpp
   src/model_float.cpp
   src/model_double.cpp
   src/pattern.cpp

@@ -11,6 +11,7 @@ add_executable(aoas_core_tests
   test_tonemap.cpp
   test_pattern.cpp
   test_style_json.cpp
+  test_lut.cpp
 )
 target_link_libraries(aoas_core_tests PRIVATE sky::core doctest::doctest sky::warnings)
 target_compile_definitions(aoas_core_tests PRIVATE AOAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -8,7 +8,8 @@ trap 'rm -rf "$work"' EXIT
 {
   echo "#version 450 core"
   echo "#define AOAS_TIER -1"
-  cat "$shaders/glsl_prelude.glsl" "$shaders/sky_types.glsl" "$shaders/sky_model.glsl" "$shaders/tonemap.glsl"
+  cat "$shaders/glsl_prelude.glsl" "$shaders/sky_types.glsl" "$shaders/sky_model.glsl" "$shaders/gpu_tables.glsl" \
+      "$shaders/tonemap.glsl"
   cat <<'GLSL'
 layout(location = 0) in vec3 vDirection;
 layout(location = 0) out vec4 fragColor;
@@ -23,3 +24,12 @@ GLSL
 } > "$work/sky.frag"
 glslangValidator "$work/sky.frag"
 echo "shared model compiles as GLSL 4.50"
+# The lut tier's transmittance bake pass.
+{
+  echo "#version 450 core"
+  echo "#define AOAS_TIER 2"
+  cat "$shaders/glsl_prelude.glsl" "$shaders/sky_types.glsl" "$shaders/sky_model.glsl" "$shaders/gpu_tables.glsl" \
+      "$shaders/transmittance_bake.frag.glsl"
+} > "$work/bake.frag"
+glslangValidator "$work/bake.frag"
+echo "the transmittance bake compiles as GLSL 4.50"

@@ -12,7 +12,8 @@ assemble() {  # $1 = GLSL version, $2 = AOAS_TIER, $3 = extra defines
   echo "#version $1 core"
   echo "#define AOAS_TIER $2"
   printf '%b' "$3"
-  cat "$shaders/glsl_prelude.glsl" "$shaders/sky_types.glsl" "$shaders/sky_model.glsl" "$shaders/tonemap.glsl" \
+  cat "$shaders/glsl_prelude.glsl" "$shaders/sky_types.glsl" "$shaders/sky_model.glsl" "$shaders/gpu_tables.glsl" \
+      "$shaders/tonemap.glsl" \
       "$shaders/pattern_types.glsl" "$shaders/pattern.glsl"
   cat <<'GLSL'
 layout(location = 0) out vec4 fragColor;
@@ -30,7 +31,7 @@ GLSL
 }
 count=0
 for version in 450 330; do
-  for tier in -1 0 1; do
+  for tier in -1 0 1 2; do
     for defines in "" "#define AOAS_ENABLE_AMBIGUITY 0\n" "#define AOAS_ENABLE_CLOUDS 0\n"; do
       file="$work/pattern_${count}.frag"
       assemble "$version" "$tier" "$defines" > "$file"

@@ -26,6 +26,7 @@
 #include "sky_core/sky_params.h"
 #include "sky_core/style_json.h"
 #include "sky_export/exporter.h"
+#include "sky_export/gpu_renderer.h"
 #include "sky_export/image_io.h"
 #include "sky_export/renderer.h"
 #include "sky_export/shader_assembly.h"
@@ -95,7 +96,7 @@ static void compareBackendsOnPresets(bool patterned) {
   double worstMedian = 0, worstP995 = 0, worstMax = 0;
   for (const fs::path& file : presetFiles()) {
     const Style style = loadPreset(file);
-    for (ModelTier tier : {ModelTier::ONeil, ModelTier::Integrated}) {
+    for (ModelTier tier : {ModelTier::ONeil, ModelTier::Integrated, ModelTier::Lut}) {
       const ShaderFeatures features = shaderFeaturesFor(style, tier);
       if ((features.ambiguity || features.clouds) != patterned) continue;
       ++compared;
@@ -154,12 +155,12 @@ static void compareBackendsOnPresets(bool patterned) {
                          << ", worst 99.5th percentile " << worstP995 << ", worst value " << worstMax);
 }
 
-TEST_CASE("GPU (headless EGL) and CPU backends agree on every preset without ambiguity or clouds, both tiers") {
+TEST_CASE("GPU (headless EGL) and CPU backends agree on every preset without ambiguity or clouds, every tier") {
   compareBackendsOnPresets(false);
 }
 
 // The pattern layer (ambiguity, clouds): the CPU evaluator applies it, so the GPU must too.
-TEST_CASE("GPU (headless EGL) and CPU backends agree on the presets with ambiguity or clouds, both tiers") {
+TEST_CASE("GPU (headless EGL) and CPU backends agree on the presets with ambiguity or clouds, every tier") {
   compareBackendsOnPresets(true);
 }
 
@@ -652,4 +653,34 @@ TEST_CASE("a cancelled or refused export writes nothing") {
     CHECK(exportSky(style, o).error == "--layout faces: Unreal Engine loads equirect");
   }
   CHECK(filesIn(dir.path).empty());
+}
+
+// ------------------------------------------------------------------------------------------
+// The lut tier's transmittance table: the GPU bakes it in its own pass from the same model code.
+
+TEST_CASE("the GPU's transmittance bake agrees with the CPU's within 1e-3 relative, every texel") {
+  for (const char* preset : {"default.json", "mars-sunset.json"}) {
+    CAPTURE(preset);
+    const fs::path file = fs::path(AOAS_SOURCE_DIR) / "styles" / preset;
+    Style style = loadPreset(file);
+    style.render.transmittanceWidth = 128;  // not the default: the size reaches the GPU too
+    style.render.transmittanceHeight = 40;
+    std::string error;
+    auto gpu = GpuSkyRenderer::createHeadless(style, ModelTier::Lut, &error);
+    REQUIRE_MESSAGE(gpu != nullptr, error);
+    const TransmittanceTable g = gpu->readTransmittanceTable();
+    const TransmittanceTable* c = gpu->evaluator().transmittanceTable();
+    REQUIRE(c != nullptr);
+    REQUIRE(g.width == 128);
+    REQUIRE(g.height == 40);
+    REQUIRE(g.texels.size() == c->texels.size());
+    double worst = 0;
+    for (size_t i = 0; i < g.texels.size(); ++i)
+      for (int k = 0; k < 3; ++k) {
+        REQUIRE(std::isfinite(g.texels[i][k]));
+        worst = std::max(worst, std::abs(double(g.texels[i][k]) - c->texels[i][k]) / std::max(double(c->texels[i][k]), 1e-6));
+      }
+    CHECK(worst <= 1e-3);
+    MESSAGE(preset << ": GPU vs CPU transmittance bake, largest relative difference " << worst);
+  }
 }

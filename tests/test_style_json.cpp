@@ -253,6 +253,10 @@ TEST_CASE("style: the built-in default is styles/default.json and Style{}") {
   sky::Style plain;
   plain.name = sky::defaultStyle().name;
   plain.description = sky::defaultStyle().description;
+  // New styles choose their tier ("auto"); Style{} is what a file without render.model
+  // means, which stays "oneil" so that version-1 files keep their look.
+  CHECK((plain.render.model == sky::ModelTier::ONeil));
+  plain.render.model = sky::ModelTier::Auto;
   CHECK_SAME_STYLE(plain, sky::defaultStyle());
 }
 

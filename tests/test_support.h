@@ -27,8 +27,8 @@ inline glm::dvec3 azEl(double az, double el) { return directionFromAzimuthElevat
 inline double luminance(const glm::dvec3& c) { return 0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z; }
 
 // The tiers every property test runs on. The reference is slow; tests give it few directions.
-inline const ModelTier kFastTiers[] = {ModelTier::ONeil, ModelTier::Integrated};
-inline const ModelTier kAllTiers[] = {ModelTier::ONeil, ModelTier::Integrated, ModelTier::Reference};
+inline const ModelTier kFastTiers[] = {ModelTier::ONeil, ModelTier::Integrated, ModelTier::Lut};
+inline const ModelTier kAllTiers[] = {ModelTier::ONeil, ModelTier::Integrated, ModelTier::Lut, ModelTier::Reference};
 
 // A reference cheap enough for property tests on a handful of directions (still
 // converged to ~1e-6; the default options are verified separately).

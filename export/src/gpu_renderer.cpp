@@ -12,6 +12,9 @@ namespace {
 
 // Tiles keep each offscreen draw short (GPU watchdogs, llvmpipe latency) and give progress.
 constexpr int kTileSize = 512;
+// The texture unit the transmittance table is bound to: not 0, which a host's own drawing
+// (the editor's ImGui) rebinds between our draws.
+constexpr int kTableUnit = 5;
 
 GLuint compileShader(GLenum type, const std::string& source, std::string* error) {
   GLuint shader = glCreateShader(type);
@@ -30,6 +33,33 @@ GLuint compileShader(GLenum type, const std::string& source, std::string* error)
     return 0;
   }
   return shader;
+}
+
+// Compiles and links a full-screen-triangle program around a fragment shader.
+GLuint linkProgram(int glslVersion, const std::string& fragment, std::string* error) {
+  GLuint vs = compileShader(GL_VERTEX_SHADER, skyVertexShader(glslVersion), error);
+  if (!vs) return 0;
+  GLuint fs = compileShader(GL_FRAGMENT_SHADER, fragment, error);
+  if (!fs) {
+    glDeleteShader(vs);
+    return 0;
+  }
+  GLuint program = glCreateProgram();
+  glAttachShader(program, vs);
+  glAttachShader(program, fs);
+  glLinkProgram(program);
+  glDeleteShader(vs);
+  glDeleteShader(fs);
+  GLint ok = GL_FALSE;
+  glGetProgramiv(program, GL_LINK_STATUS, &ok);
+  if (!ok) {
+    char log[4096] = {};
+    glGetProgramInfoLog(program, sizeof log, nullptr, log);
+    *error = std::string("shader link: ") + log;
+    glDeleteProgram(program);
+    return 0;
+  }
+  return program;
 }
 
 }  // namespace
@@ -67,6 +97,9 @@ GpuSkyRenderer::~GpuSkyRenderer() {
   if (texture_) glDeleteTextures(1, &texture_);
   if (vao_) glDeleteVertexArrays(1, &vao_);
   if (patternUbo_) glDeleteBuffers(1, &patternUbo_);
+  if (bakeProgram_) glDeleteProgram(bakeProgram_);
+  if (tableFbo_) glDeleteFramebuffers(1, &tableFbo_);
+  if (tableTexture_) glDeleteTextures(1, &tableTexture_);
 }
 
 std::string GpuSkyRenderer::description() const {
@@ -74,6 +107,7 @@ std::string GpuSkyRenderer::description() const {
 }
 
 int GpuSkyRenderer::uniform(const char* name) const { return glGetUniformLocation(program_, name); }
+int GpuSkyRenderer::uniformOf(unsigned program, const char* name) const { return glGetUniformLocation(program, name); }
 
 bool GpuSkyRenderer::initialise(const Style& style, std::optional<ModelTier> tier, std::string* error) {
   GLint major = 0, minor = 0;
@@ -121,7 +155,8 @@ bool GpuSkyRenderer::setStyle(const Style& style, std::optional<ModelTier> tier,
   features_ = features;
   tonemap_ = style.tonemap;
   if (rebuild && !buildProgram(error)) return false;
-  uploadSkyParams();
+  uploadSkyParams(program_);
+  if (features_.tier == gpu::kModelLut && !bakeTransmittance(error)) return false;
   if (glGetError() != GL_NO_ERROR) {
     *error = "OpenGL error while setting the style";
     return false;
@@ -130,40 +165,101 @@ bool GpuSkyRenderer::setStyle(const Style& style, std::optional<ModelTier> tier,
 }
 
 bool GpuSkyRenderer::buildProgram(std::string* error) {
-  GLuint vs = compileShader(GL_VERTEX_SHADER, skyVertexShader(glslVersion_), error);
-  if (!vs) return false;
-  GLuint fs = compileShader(GL_FRAGMENT_SHADER, assembleSkyFragmentShader(features_, glslVersion_), error);
-  if (!fs) {
-    glDeleteShader(vs);
-    return false;
-  }
-  GLuint program = glCreateProgram();
-  glAttachShader(program, vs);
-  glAttachShader(program, fs);
-  glLinkProgram(program);
-  glDeleteShader(vs);
-  glDeleteShader(fs);
-  GLint ok = GL_FALSE;
-  glGetProgramiv(program, GL_LINK_STATUS, &ok);
-  if (!ok) {
-    char log[4096] = {};
-    glGetProgramInfoLog(program, sizeof log, nullptr, log);
-    *error = std::string("shader link: ") + log;
-    glDeleteProgram(program);
-    return false;
-  }
+  GLuint program = linkProgram(glslVersion_, assembleSkyFragmentShader(features_, glslVersion_), error);
+  if (!program) return false;
   if (program_) glDeleteProgram(program_);
   program_ = program;
   return true;
 }
 
-void GpuSkyRenderer::uploadSkyParams() {
+// The transmittance table, baked on the GPU into a float texture by the model's own texel
+// function, then bound for the sky pass to fetch.
+bool GpuSkyRenderer::bakeTransmittance(std::string* error) {
+  if (!bakeProgram_) {
+    bakeProgram_ = linkProgram(glslVersion_, assembleTransmittanceBakeShader(glslVersion_), error);
+    if (!bakeProgram_) return false;
+  }
   const gpu::SkyParams& p = sky_->floatParams();
+  if (!tableTexture_ || tableWidth_ != p.transmittanceWidth || tableHeight_ != p.transmittanceHeight) {
+    if (!tableTexture_) glGenTextures(1, &tableTexture_);
+    if (!tableFbo_) glGenFramebuffers(1, &tableFbo_);
+    tableWidth_ = p.transmittanceWidth;
+    tableHeight_ = p.transmittanceHeight;
+    glActiveTexture(GL_TEXTURE0 + kTableUnit);
+    glBindTexture(GL_TEXTURE_2D, tableTexture_);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, tableWidth_, tableHeight_, 0, GL_RGBA, GL_FLOAT, nullptr);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, 0);
+    glActiveTexture(GL_TEXTURE0);
+  }
+  uploadSkyParams(bakeProgram_);
+  GLint previous = 0;
+  glGetIntegerv(GL_FRAMEBUFFER_BINDING, &previous);
+  GLint viewport[4] = {0, 0, 0, 0};
+  glGetIntegerv(GL_VIEWPORT, viewport);
+  glBindFramebuffer(GL_FRAMEBUFFER, tableFbo_);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, tableTexture_, 0);
+  const bool complete = glCheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
+  if (complete) {
+    glViewport(0, 0, tableWidth_, tableHeight_);
+    glBindVertexArray(vao_);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glBindVertexArray(0);
+  }
+  glBindFramebuffer(GL_FRAMEBUFFER, GLuint(previous));
+  glViewport(viewport[0], viewport[1], viewport[2], viewport[3]);
+  if (!complete) {
+    *error = "an RGBA32F framebuffer for the transmittance table is not supported";
+    return false;
+  }
   glUseProgram(program_);
-  auto i1 = [&](const char* n, int v) { glUniform1i(uniform(n), v); };
-  auto f1 = [&](const char* n, float v) { glUniform1f(uniform(n), v); };
-  auto f3 = [&](const char* n, const glm::vec3& v) { glUniform3f(uniform(n), v.x, v.y, v.z); };
+  glUniform1i(uniform("uTransmittance"), kTableUnit);
+  return true;
+}
+
+void GpuSkyRenderer::bindTables() {
+  if (features_.tier != gpu::kModelLut || !tableTexture_) return;
+  GLint active = GL_TEXTURE0;
+  glGetIntegerv(GL_ACTIVE_TEXTURE, &active);
+  glActiveTexture(GL_TEXTURE0 + kTableUnit);
+  glBindTexture(GL_TEXTURE_2D, tableTexture_);
+  glActiveTexture(GLenum(active));
+}
+
+TransmittanceTable GpuSkyRenderer::readTransmittanceTable() {
+  TransmittanceTable t;
+  if (features_.tier != gpu::kModelLut || !tableTexture_) return t;
+  if (ownedContext_) ownedContext_->makeCurrent();
+  t.width = tableWidth_;
+  t.height = tableHeight_;
+  std::vector<float> rgba(size_t(t.width) * size_t(t.height) * 4);
+  GLint active = GL_TEXTURE0;
+  glGetIntegerv(GL_ACTIVE_TEXTURE, &active);
+  glActiveTexture(GL_TEXTURE0 + kTableUnit);
+  glBindTexture(GL_TEXTURE_2D, tableTexture_);
+  GLint previousAlignment = 4;
+  glGetIntegerv(GL_PACK_ALIGNMENT, &previousAlignment);
+  glPixelStorei(GL_PACK_ALIGNMENT, 4);
+  glGetTexImage(GL_TEXTURE_2D, 0, GL_RGBA, GL_FLOAT, rgba.data());
+  glPixelStorei(GL_PACK_ALIGNMENT, previousAlignment);
+  glActiveTexture(GLenum(active));
+  t.texels.resize(size_t(t.width) * size_t(t.height));
+  for (size_t i = 0; i < t.texels.size(); ++i) t.texels[i] = {rgba[4 * i], rgba[4 * i + 1], rgba[4 * i + 2]};
+  return t;
+}
+
+void GpuSkyRenderer::uploadSkyParams(unsigned program) {
+  const gpu::SkyParams& p = sky_->floatParams();
+  glUseProgram(program);
+  auto i1 = [&](const char* n, int v) { glUniform1i(uniformOf(program, n), v); };
+  auto f1 = [&](const char* n, float v) { glUniform1f(uniformOf(program, n), v); };
+  auto f3 = [&](const char* n, const glm::vec3& v) { glUniform3f(uniformOf(program, n), v.x, v.y, v.z); };
   i1("uSky.model", p.model);
+  i1("uSky.transmittanceWidth", p.transmittanceWidth);
+  i1("uSky.transmittanceHeight", p.transmittanceHeight);
   i1("uSky.viewSamples", p.viewSamples);
   i1("uSky.lightSamples", p.lightSamples);
   i1("uSky.groundMode", p.groundMode);
@@ -189,6 +285,7 @@ void GpuSkyRenderer::uploadSkyParams() {
   f3("uSky.sunDiskRadiance", p.sunDiskRadiance);
   f3("uSky.groundColor", p.groundColor);
   f3("uSky.groundAmbient", p.groundAmbient);
+  if (program != program_) return;
   f3("uUp", glm::vec3(0.0f, 1.0f, 0.0f));
   // The pattern layer goes in a uniform buffer (14 KB, std140 == the C++ layout, see
   // pattern.h's static_asserts), bound at point 1.
@@ -238,6 +335,7 @@ void GpuSkyRenderer::draw(GpuProjection projection, const ViewBasis& basis, doub
   glUniform2f(uniform("uTileOffset"), float(-x), float(-y));
   glUniform1i(uniform("uRowsDown"), 0);
   glViewport(x, y, width, height);
+  bindTables();
   glBindVertexArray(vao_);
   glDrawArrays(GL_TRIANGLES, 0, 3);
   glBindVertexArray(0);
@@ -251,6 +349,8 @@ RgbImage GpuSkyRenderer::renderOffscreen(int width, int height, const ProgressFn
   GLint viewport[4] = {0, 0, 0, 0};
   glGetIntegerv(GL_VIEWPORT, viewport);
   glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
+  glUseProgram(program_);
+  bindTables();
   glBindVertexArray(vao_);
   glUniform1i(uniform("uOutputSrgb"), 0);
   glUniform1i(uniform("uRowsDown"), 1);

@@ -8,7 +8,7 @@ namespace sky {
 
 ShaderFeatures shaderFeaturesFor(const Style& style, ModelTier tier) {
   ShaderFeatures f;
-  f.tier = (tier == ModelTier::ONeil) ? gpu::kModelOneil : gpu::kModelIntegrated;
+  f.tier = tier == ModelTier::ONeil ? gpu::kModelOneil : tier == ModelTier::Lut ? gpu::kModelLut : gpu::kModelIntegrated;
   f.ambiguity = ambiguityEnabled(style);
   f.clouds = cloudsEnabled(style);
   return f;
@@ -20,8 +20,19 @@ std::string assembleSkyFragmentShader(const ShaderFeatures& features, int glslVe
   src += std::string("#define AOAS_ENABLE_AMBIGUITY ") + (features.ambiguity ? "1" : "0") + "\n";
   src += std::string("#define AOAS_ENABLE_CLOUDS ") + (features.clouds ? "1" : "0") + "\n";
   for (std::string_view part : {aoas::shaders::kGlslPrelude, aoas::shaders::kSkyTypes, aoas::shaders::kSkyModel,
-                                aoas::shaders::kTonemap, aoas::shaders::kProjection, aoas::shaders::kPatternTypes,
+                                aoas::shaders::kGpuTables, aoas::shaders::kTonemap, aoas::shaders::kProjection, aoas::shaders::kPatternTypes,
                                 aoas::shaders::kPattern, aoas::shaders::kSkyPass}) {
+    src += part;
+    src += "\n";
+  }
+  return src;
+}
+
+std::string assembleTransmittanceBakeShader(int glslVersion) {
+  std::string src = "#version " + std::to_string(glslVersion) + " core\n";
+  src += "#define AOAS_TIER " + std::to_string(gpu::kModelLut) + "\n";
+  for (std::string_view part : {aoas::shaders::kGlslPrelude, aoas::shaders::kSkyTypes, aoas::shaders::kSkyModel,
+                                aoas::shaders::kGpuTables, aoas::shaders::kTransmittanceBake}) {
     src += part;
     src += "\n";
   }

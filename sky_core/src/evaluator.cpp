@@ -1,5 +1,6 @@
 #include "sky_core/evaluator.h"
 
+#include "sky_core/auto_tier.h"
 #include "sky_core/sky_params.h"
 
 namespace sky {
@@ -9,8 +10,20 @@ constexpr double kPi = 3.14159265358979323846;
 }
 
 SkyEvaluator::SkyEvaluator(const Style& style, std::optional<ModelTier> tierOverride, ReferenceOptions referenceOptions)
-    : tier_(tierOverride.value_or(style.render.model)), referenceOptions_(referenceOptions) {
-  params_ = makeSkyParams(style, tier_);
+    : referenceOptions_(referenceOptions) {
+  // "auto" becomes a tier (and its sample counts) for this style first.
+  const ModelTier asked = tierOverride.value_or(style.render.model);
+  Style resolved;
+  if (asked == ModelTier::Auto) {
+    Style s = style;
+    s.render.model = ModelTier::Auto;
+    resolved = resolveAutoStyle(s);
+  }
+  const Style& used = asked == ModelTier::Auto ? resolved : style;
+  tier_ = asked == ModelTier::Auto ? resolved.render.model : asked;
+  params_ = makeSkyParams(used, tier_);
+  if (tier_ == ModelTier::Lut)
+    table_ = std::make_shared<const TransmittanceTable>(bakeTransmittanceTable(toFloat(params_)));
   // Ground ambient: the irradiance of a sky as bright as its zenith everywhere, pi L_zenith
   // (a deliberately simple stand-in for the hemisphere integral). The zenith ray never
   // meets the ground, so it does not depend on the ambient; the sun disk is left out.
@@ -45,6 +58,7 @@ glm::dvec3 SkyEvaluator::referenceWithPattern(const glm::dvec3& d, const glm::dv
 }
 
 glm::dvec3 SkyEvaluator::radianceWithUp(const glm::dvec3& d, const glm::dvec3& up) const {
+  const TransmittanceTableScope scope(table_.get());
   if (tier_ == ModelTier::Reference)
     return pattern_ ? referenceWithPattern(d, up) : referenceRadiance(params_, d, up, referenceOptions_);
   if (floatPattern_)
@@ -59,6 +73,7 @@ glm::dvec3 SkyEvaluator::radiance(const glm::dvec3& direction) const {
 glm::vec3 SkyEvaluator::radianceFloat(const glm::vec3& unitDirection) const {
   if (tier_ == ModelTier::Reference) return glm::vec3(radianceWithUp(glm::dvec3(unitDirection), {0.0, 1.0, 0.0}));
   const glm::vec3 up(0.0f, 1.0f, 0.0f);
+  const TransmittanceTableScope scope(table_.get());
   if (floatPattern_) return gpu::patternedSkyRadiance(floatParams_, *floatPattern_, unitDirection, up);
   return gpu::skyRadiance(floatParams_, unitDirection, up);
 }

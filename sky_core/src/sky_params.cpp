@@ -71,7 +71,9 @@ dbl::SkyParams makeSkyParams(const Style& style, ModelTier tier) {
   const Scattering& s = style.scattering;
   const TierDefaults defaults = tierDefaults(tier);
   dbl::SkyParams p{};
-  p.model = (tier == ModelTier::ONeil) ? dbl::kModelOneil : dbl::kModelIntegrated;
+  p.model = tier == ModelTier::ONeil ? dbl::kModelOneil : tier == ModelTier::Lut ? dbl::kModelLut : dbl::kModelIntegrated;
+  p.transmittanceWidth = style.render.transmittanceWidth;
+  p.transmittanceHeight = style.render.transmittanceHeight;
   p.viewSamples = clampSamples(style.render.viewSamples.value_or(defaults.viewSamples));
   p.lightSamples = clampSamples(style.render.lightSamples.value_or(defaults.lightSamples));
   switch (style.ground.mode) {
@@ -128,6 +130,8 @@ gpu::SkyParams toFloat(const dbl::SkyParams& d) {
   f.viewSamples = d.viewSamples;
   f.lightSamples = d.lightSamples;
   f.groundMode = d.groundMode;
+  f.transmittanceWidth = d.transmittanceWidth;
+  f.transmittanceHeight = d.transmittanceHeight;
   f.planetRadius = float(d.planetRadius);
   f.atmosphereHeight = float(d.atmosphereHeight);
   f.rayleighScaleHeight = float(d.rayleighScaleHeight);

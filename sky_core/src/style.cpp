@@ -7,6 +7,8 @@ TierDefaults tierDefaults(ModelTier tier) {
     case ModelTier::ONeil: return {5, 1};         // light path is analytic in this tier
     case ModelTier::Integrated: return {32, 12};
     case ModelTier::Reference: return {64, 16};   // Gauss-Legendre segments of 8 nodes
+    case ModelTier::Lut: return {18, 1};          // 12 + 6 (Richardson); the light path is a table read
+    case ModelTier::Auto: return {18, 1};         // resolved to a tier before use
   }
   return {5, 1};
 }
@@ -16,6 +18,8 @@ const char* toString(ModelTier tier) {
     case ModelTier::ONeil: return "oneil";
     case ModelTier::Integrated: return "integrated";
     case ModelTier::Reference: return "reference";
+    case ModelTier::Lut: return "lut";
+    case ModelTier::Auto: return "auto";
   }
   return "oneil";
 }
@@ -24,6 +28,8 @@ std::optional<ModelTier> parseModelTier(const std::string& s) {
   if (s == "oneil") return ModelTier::ONeil;
   if (s == "integrated") return ModelTier::Integrated;
   if (s == "reference") return ModelTier::Reference;
+  if (s == "lut") return ModelTier::Lut;
+  if (s == "auto") return ModelTier::Auto;
   return std::nullopt;
 }
 

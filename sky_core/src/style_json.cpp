@@ -1,5 +1,7 @@
 #include "sky_core/style_json.h"
 
+#include "sky_core/lut.h"
+
 #include <array>
 #include <cerrno>
 #include <charconv>
@@ -152,6 +154,7 @@ constexpr Range kCloudDensity = closedRange(0.0, 100.0);
 constexpr Range kCloudScaleDeg = aboveZeroTo(180.0);
 constexpr Range kShapeStrength = closedRange(0.0, 10.0);
 constexpr Range kExposure = closedRange(0.0, 1e6);
+constexpr Range kErrorBudgetPercent = {0.01, 100.0, false, false};
 
 constexpr long long kMaxSeed = 4294967295LL;
 constexpr long long kMinComplexity = 1;
@@ -166,7 +169,7 @@ struct EnumName {
 constexpr EnumName<GroundMode> kGroundModes[] = {
     {"lit", GroundMode::Lit}, {"horizon", GroundMode::Horizon}, {"color", GroundMode::Color}};
 constexpr EnumName<ModelTier> kModelTiers[] = {
-    {"oneil", ModelTier::ONeil}, {"integrated", ModelTier::Integrated}};
+    {"oneil", ModelTier::ONeil}, {"integrated", ModelTier::Integrated}, {"lut", ModelTier::Lut}, {"auto", ModelTier::Auto}};
 constexpr EnumName<ToneOperator> kToneOperators[] = {{"exposure", ToneOperator::Exposure},
                                                       {"reinhard", ToneOperator::Reinhard},
                                                       {"aces", ToneOperator::Aces},
@@ -726,6 +729,9 @@ class StyleReader {
       int samples = 0;
       if (o.take(key) && o.integer(key, samples, kMinSamples, kMaxSamples)) r.*field = samples;
     }
+    o.number("maxErrorPercent", r.maxErrorPercent, kErrorBudgetPercent);
+    o.integer("transmittanceWidth", r.transmittanceWidth, kMinTransmittanceWidth, kMaxTransmittanceWidth);
+    o.integer("transmittanceHeight", r.transmittanceHeight, kMinTransmittanceHeight, kMaxTransmittanceHeight);
     o.keepUnknownKeys();
   }
 
@@ -1105,6 +1111,9 @@ nlohmann::ordered_json styleToJson(const Style& style) {
   render["model"] = enumName<ModelTier>(kModelTiers, tier);
   if (style.render.viewSamples) render["viewSamples"] = *style.render.viewSamples;
   if (style.render.lightSamples) render["lightSamples"] = *style.render.lightSamples;
+  render["maxErrorPercent"] = style.render.maxErrorPercent;
+  render["transmittanceWidth"] = style.render.transmittanceWidth;
+  render["transmittanceHeight"] = style.render.transmittanceHeight;
 
   ordered_json& tonemap = j["tonemap"] = ordered_json::object();
   tonemap["exposure"] = style.tonemap.exposure;
@@ -1181,6 +1190,7 @@ const Style& defaultStyle() {
   static const Style style = [] {
     Style s;
     s.name = "AOAS default";
+    s.render.model = ModelTier::Auto;  // new styles: the cheapest tier within the error budget
     s.description =
         "The built-in default: an Earth-like atmosphere (Bruneton's constants), the sun 30 degrees "
         "high straight ahead. Start here.";

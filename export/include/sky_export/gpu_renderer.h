@@ -32,6 +32,8 @@ class GpuSkyRenderer final : public SkyRenderer {
   // change (tier, ambiguity, clouds). Returns false with *error when the shader fails.
   bool setStyle(const Style& style, std::optional<ModelTier> tier, std::string* error);
   const SkyEvaluator& evaluator() const { return *sky_; }
+  // The lut tier's transmittance table as the GPU baked it (empty for other tiers).
+  TransmittanceTable readTransmittanceTable();
 
   Backend backend() const override { return Backend::Gpu; }
   std::string description() const override;
@@ -50,8 +52,11 @@ class GpuSkyRenderer final : public SkyRenderer {
   GpuSkyRenderer() = default;
   bool initialise(const Style& style, std::optional<ModelTier> tier, std::string* error);
   bool buildProgram(std::string* error);
-  void uploadSkyParams();
+  bool bakeTransmittance(std::string* error);
+  void bindTables();
+  void uploadSkyParams(unsigned program);
   int uniform(const char* name) const;
+  int uniformOf(unsigned program, const char* name) const;
   void setProjection(GpuProjection projection, const ViewBasis& basis, double yawRadians);
   RgbImage renderOffscreen(int width, int height, const ProgressFn& progress);
 
@@ -61,6 +66,8 @@ class GpuSkyRenderer final : public SkyRenderer {
   ShaderFeatures features_;
   std::string contextDescription_;
   unsigned program_ = 0, vao_ = 0, texture_ = 0, fbo_ = 0, patternUbo_ = 0;
+  unsigned bakeProgram_ = 0, tableTexture_ = 0, tableFbo_ = 0;  // the lut tier's transmittance table
+  int tableWidth_ = 0, tableHeight_ = 0;
   int glslVersion_ = 450;
   int maxSize_ = 0;
 };

@@ -9,7 +9,7 @@
 namespace sky {
 
 struct ShaderFeatures {
-  int tier = -1;  // -1: both tiers (uniform switch); otherwise only gpu::kModelOneil or kModelIntegrated
+  int tier = -1;  // -1: every tier (uniform switch); otherwise only gpu::kModelOneil, kModelIntegrated or kModelLut
   bool ambiguity = false;
   bool clouds = false;
 };
@@ -18,6 +18,8 @@ ShaderFeatures shaderFeaturesFor(const Style& style, ModelTier tier);
 
 // The fragment shader of the sky pass for a GLSL version such as 450 or 330.
 std::string assembleSkyFragmentShader(const ShaderFeatures& features, int glslVersion = 450);
+// The lut tier's transmittance bake: one fragment per table texel (draw it over a W x H target).
+std::string assembleTransmittanceBakeShader(int glslVersion = 450);
 // The matching vertex shader (a full-screen triangle from gl_VertexID).
 std::string skyVertexShader(int glslVersion = 450);
 

@@ -9,6 +9,7 @@
 
 #include <glm/glm.hpp>
 
+#include "sky_core/lut.h"
 #include "sky_core/model.h"
 #include "sky_core/pattern.h"
 #include "sky_core/reference.h"
@@ -24,6 +25,8 @@ class SkyEvaluator {
   ModelTier tier() const { return tier_; }
   const dbl::SkyParams& params() const { return params_; }
   const gpu::SkyParams& floatParams() const { return floatParams_; }
+  // The lut tier's transmittance table (baked at construction), or null for other tiers.
+  const TransmittanceTable* transmittanceTable() const { return table_.get(); }
   // The packed pattern layer, or null when the style uses none.
   const gpu::PatternParams* floatPattern() const { return floatPattern_.get(); }
 
@@ -47,6 +50,7 @@ class SkyEvaluator {
   ReferenceOptions referenceOptions_;
   dbl::SkyParams params_;
   gpu::SkyParams floatParams_;
+  std::shared_ptr<const TransmittanceTable> table_;         // lut tier only; shared by copies
   std::shared_ptr<const dbl::PatternParams> pattern_;       // null: no pattern layer
   std::shared_ptr<const gpu::PatternParams> floatPattern_;  // shared: copies stay cheap (14 KB)
 };

@@ -11,3 +11,6 @@
 #ifndef OUT
 #define OUT(T) T&
 #endif
+#ifndef INOUT
+#define INOUT(T) T&
+#endif

@@ -32,8 +32,20 @@
   bool sunDiskReaches(IN(SkyParams) p, Real nu);                                            \
   Real3 sunDisk(IN(SkyParams) p, IN(Real3) viewDir, IN(Real3) transmittance);               \
   Real3 columnsToDepth(IN(SkyParams) p, Real columnR, Real columnM, Real columnO);          \
+  Real3 opticalDepthToTop(IN(SkyParams) p, Real h, Real mu, int n);                         \
   Real3 integratedSunTransmittance(IN(SkyParams) p, Real h, Real mu_s);                     \
+  Real3 transmittanceTexel(int x, int y);                                                   \
+  Real tableCoordFromUnit(Real x, int n);                                                   \
+  Real tableUnitFromCoord(Real u, int n);                                                   \
+  Real2 transmittanceTableUv(IN(SkyParams) p, Real h, Real mu);                             \
+  Real2 transmittanceTableRay(IN(SkyParams) p, Real2 uv);                                   \
+  Real3 transmittanceTableTexel(IN(SkyParams) p, int x, int y);                             \
+  Real3 transmittanceTableLookup(IN(SkyParams) p, Real2 uv);                                \
+  Real3 lutSunTransmittance(IN(SkyParams) p, Real h, Real mu_s);                            \
+  Real2 shadowInterval(Real R, Real h, Real mu, Real mu_s, Real nu, Real a, Real b);        \
+  Real3 viewColumns(IN(SkyParams) p, Real h, Real mu, Real a, Real b, int n);               \
   SkySample integratedSky(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu);            \
+  SkySample lutSky(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu);                   \
   Real oneilScale(Real c);                                                                  \
   Real oneilDensity(Real T, Real h);                                                        \
   Real oneilDepthUp(Real T, Real density, Real c);                                          \

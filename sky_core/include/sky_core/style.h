@@ -15,7 +15,10 @@ namespace sky {
 
 using Rgb = std::array<double, 3>;
 
-enum class ModelTier { ONeil, Integrated, Reference };
+// Lut: single scattering with a transmittance table (per style). Reference: the double
+// quadrature (tests, bench, accuracy). Auto is a style's choice, resolved per style to the
+// cheapest tier predicted to meet render.maxErrorPercent (sky_core/auto_tier.h).
+enum class ModelTier { ONeil, Integrated, Reference, Lut, Auto };
 enum class GroundMode { Lit, Horizon, Color };
 enum class ToneOperator { Exposure, Reinhard, Aces, Linear };
 
@@ -107,6 +110,9 @@ struct RenderSettings {
   ModelTier model = ModelTier::ONeil;
   std::optional<int> viewSamples;   // absent: the tier's default
   std::optional<int> lightSamples;  // absent: the tier's default
+  int transmittanceWidth = 256;     // the lut tier's table (sky_core/lut.h has the limits)
+  int transmittanceHeight = 64;
+  double maxErrorPercent = 1.0;     // the error budget "auto" chooses a tier for
 };
 
 struct Tonemap {
