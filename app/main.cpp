@@ -44,7 +44,7 @@ sky::Style loadStyleOrDefault(const std::string& path) {
 std::optional<sky::ModelTier> tierOption(const std::string& name) {
   if (name.empty()) return std::nullopt;
   auto tier = sky::parseModelTier(name);
-  if (!tier) throw CommandError{"--model: expected oneil, integrated or reference, got \"" + name + "\""};
+  if (!tier) throw CommandError{"--model: expected oneil, lut, integrated, auto or reference, got \"" + name + "\""};
   return tier;
 }
 
@@ -211,7 +211,7 @@ int runExport(const ExportArgs& a) {
   o.exrFloat = a.exrFloat;
   o.png16 = a.png16;
   o.model = tierOption(a.model);
-  if (o.model == sky::ModelTier::Reference) throw CommandError{"--model: export renders oneil or integrated"};
+  if (o.model == sky::ModelTier::Reference) throw CommandError{"--model: export renders oneil, lut, integrated or auto"};
   auto target = sky::parseTarget(a.target);
   if (!target)
     throw CommandError{"--target: expected opengl, unity, unreal, godot, threejs, babylon or blender, got \"" + a.target + "\""};
@@ -268,7 +268,7 @@ int main(int argc, char** argv) {
   renderCmd->add_option("--yaw", render.yaw, "View azimuth in degrees (0 = -Z, 90 = +X)")->capture_default_str();
   renderCmd->add_option("--pitch", render.pitch, "View elevation in degrees")->capture_default_str();
   renderCmd->add_option("--fov", render.fov, "Vertical field of view in degrees")->capture_default_str();
-  renderCmd->add_option("--model", render.model, "Model tier: oneil, integrated or reference (default: the style's)");
+  renderCmd->add_option("--model", render.model, "Model tier: oneil, lut, integrated, auto or reference (default: the style's)");
   renderCmd->add_option("--backend", render.backend, "gpu (headless EGL) or cpu")->capture_default_str();
   renderCmd->add_option("--threads", render.threads, "CPU worker threads (0 = all cores)")->capture_default_str();
 
@@ -277,7 +277,7 @@ int main(int argc, char** argv) {
       "sample", "Print a JSON array with the linear [r, g, b] radiance seen along each --dir (style frame, +Y up, "
                 "-Z forward), for scripts and engine integrators.");
   sampleCmd->add_option("style", sample.style, "Style file (default: the built-in default style)");
-  sampleCmd->add_option("--model", sample.model, "Model tier: oneil, integrated or reference (default: the style's)");
+  sampleCmd->add_option("--model", sample.model, "Model tier: oneil, lut, integrated, auto or reference (default: the style's)");
   sampleCmd->add_option("--backend", sample.backend, "gpu (headless EGL) or cpu")->capture_default_str();
   sampleCmd->add_option("--dir", sample.dirs, "A direction x,y,z (normalised for you); repeat for more")
       ->required()
@@ -305,7 +305,7 @@ int main(int argc, char** argv) {
   exportCmd->add_option("--target", exportArgs.target, "opengl, unity, unreal, godot, threejs, babylon or blender")
       ->capture_default_str();
   exportCmd->add_option("--backend", exportArgs.backend, "gpu (headless EGL; falls back to cpu) or cpu")->capture_default_str();
-  exportCmd->add_option("--model", exportArgs.model, "oneil or integrated (default: the style's)");
+  exportCmd->add_option("--model", exportArgs.model, "oneil, lut, integrated or auto (default: the style's)");
   exportCmd->add_flag("--force", exportArgs.force, "Overwrite existing files");
   exportCmd->add_flag("--exr-float", exportArgs.exrFloat, "Write 32-bit float EXR instead of half");
   exportCmd->add_flag("--png16", exportArgs.png16, "Write 16-bit PNG instead of 8-bit");

@@ -70,7 +70,7 @@ PY
 expect_fail "sample bad direction" '--dir: expected three numbers x,y,z, got "1,2"' "$AOAS" sample --dir 1,2
 expect_fail "sample NaN direction" '--dir: expected three finite numbers' "$AOAS" sample --dir nan,1,0
 expect_fail "sample zero direction" 'has zero length' "$AOAS" sample --dir 0,0,0
-expect_fail "sample bad model" '--model: expected oneil, integrated or reference, got "fast"' "$AOAS" sample --model fast --dir 0,1,0
+expect_fail "sample bad model" '--model: expected oneil, lut, integrated, auto or reference, got "fast"' "$AOAS" sample --model fast --dir 0,1,0
 expect_fail "sample without --dir" "--dir is required" "$AOAS" sample
 expect_fail "missing style file" "nope.json" "$AOAS" sample "$work/nope.json" --dir 0,1,0
 

@@ -121,7 +121,7 @@ expect_fail "bad --layout" '--layout: expected faces, strip, cross or equirect, 
   exp -o "$work/err" --size 4 --layout sphere
 expect_fail "bad --format" '--format: expected exr, hdr or png, got "jpg"' exp -o "$work/err" --size 4 --format jpg
 expect_fail "bad --backend" '--backend: expected gpu or cpu, got "tpu"' "$AOAS" export -q -o "$work/err" --size 4 --backend tpu
-expect_fail "--model reference" "--model: export renders oneil or integrated" exp -o "$work/err" --size 4 --model reference
+expect_fail "--model reference" "--model: export renders oneil, lut, integrated or auto" exp -o "$work/err" --size 4 --model reference
 expect_fail "unreal faces" "--layout faces: Unreal Engine loads equirect" exp -o "$work/err" --size 4 --target unreal --layout faces
 expect_fail "blender strip" "--layout strip: Blender loads equirect" exp -o "$work/err" --size 4 --target blender --layout strip
 expect_fail "godot faces" "--layout faces: Godot 4 loads equirect, strip (Godot imports a cubemap only from one image laid out 6x1, 1x6, 2x3 or 3x2: use --layout strip" exp -o "$work/err" --size 4 --target godot --layout faces

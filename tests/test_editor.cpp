@@ -664,11 +664,16 @@ TEST_CASE("preview schedule: full when affordable, drafts while interacting, ref
 }
 
 // ---------------------------------------------------------------------------------------
-TEST_CASE("accuracy: both tiers against the reference, on a background thread") {
+TEST_CASE("accuracy: every tier against the reference, and auto's choice, on a background thread") {
   const AccuracyReport direct = measureAccuracy(defaultStyle(), 7, 48);
-  REQUIRE(direct.tiers.size() == 2);
+  REQUIRE(direct.tiers.size() == 3);
   CHECK((direct.tiers[0].tier == ModelTier::ONeil));
-  CHECK((direct.tiers[1].tier == ModelTier::Integrated));
+  CHECK((direct.tiers[1].tier == ModelTier::Lut));
+  CHECK((direct.tiers[2].tier == ModelTier::Integrated));
+  // The default style is auto with a 1 % budget: lut, whose measured error is within it.
+  CHECK((direct.autoChoice.tier == ModelTier::Lut));
+  CHECK(direct.tiers[1].error.rms < 0.01);
+  CHECK(direct.autoChoice.reason.rfind("lut", 0) == 0);
   for (const TierAccuracy& t : direct.tiers) {
     CHECK(t.error.count > 40);  // 48 sky directions, a few near the sun skipped at most
     CHECK(std::isfinite(t.error.rms));
@@ -676,7 +681,7 @@ TEST_CASE("accuracy: both tiers against the reference, on a background thread") 
     CHECK(t.cpuMicrosecondsPerDirection > 0.0);
   }
   // The integrated tier is the accurate one (REFERENCE.md: within 1% on the default sky).
-  CHECK(direct.tiers[1].error.max < 0.01);
+  CHECK(direct.tiers[2].error.max < 0.01);
   CHECK(direct.referenceMillisecondsPerDirection > 0.0);
 
   AccuracyMonitor monitor(16);

@@ -659,7 +659,7 @@ TEST_CASE("a cancelled or refused export writes nothing") {
 // The lut tier's transmittance table: the GPU bakes it in its own pass from the same model code.
 
 TEST_CASE("the GPU's transmittance bake agrees with the CPU's within 1e-3 relative, every texel") {
-  for (const char* preset : {"default.json", "mars-sunset.json"}) {
+  for (const std::string preset : {"default.json", "mars-sunset.json"}) {
     CAPTURE(preset);
     const fs::path file = fs::path(AOAS_SOURCE_DIR) / "styles" / preset;
     Style style = loadPreset(file);

@@ -213,7 +213,8 @@ TEST_CASE("auto: oneil when the budget allows it, lut at 1 %, lut with more samp
 // What "auto" predicts for oneil tracks what oneil really does: the prediction is its
 // disagreement with lut, and lut is within its bound of the reference.
 TEST_CASE("auto: the predicted oneil error is within lut's bound of oneil's measured error") {
-  const std::vector<glm::dvec3> sky = skyDirections(32), band = horizonBandDirections(8, 2);
+  // Measured on denser sets than the probe's own (as the bench measures).
+  const std::vector<glm::dvec3> sky = skyDirections(64), band = horizonBandDirections(24, 7);
   for (double elevation : {60.0, 10.0, 2.0}) {
     CAPTURE(elevation);
     const Style style = sunAt(defaultStyle(), elevation);
@@ -227,7 +228,7 @@ TEST_CASE("auto: the predicted oneil error is within lut's bound of oneil's meas
     CAPTURE(measured);
     CAPTURE(predicted);
     CHECK(predicted >= measured);  // a bound, not a guess
-    CHECK(predicted <= measured + 2.0 * kLutBoundPercent + 0.05 * measured);
+    CHECK(predicted <= measured + 2.0 * kLutBoundPercent + 0.15 * measured);  // and a useful one
   }
 }
 

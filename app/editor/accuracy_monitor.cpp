@@ -30,7 +30,8 @@ AccuracyReport measureAccuracy(const Style& style, std::uint64_t styleRevision, 
   report.referenceMillisecondsPerDirection = millisecondsSince(start) / std::max<std::size_t>(set.size(), 1);
   const glm::dvec3 sun = reference.params().sunDirection;
   const double sunRadius = reference.params().sunAngularRadius;
-  for (ModelTier tier : {ModelTier::ONeil, ModelTier::Integrated}) {
+  report.autoChoice = chooseAutoTier(style);
+  for (ModelTier tier : {ModelTier::ONeil, ModelTier::Lut, ModelTier::Integrated}) {
     const SkyEvaluator sky(style, tier);
     start = Clock::now();
     std::vector<glm::dvec3> approx;

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "sky_core/accuracy.h"
+#include "sky_core/auto_tier.h"
 #include "sky_core/style.h"
 
 namespace sky::editor {
@@ -26,7 +27,8 @@ struct TierAccuracy {
 struct AccuracyReport {
   std::uint64_t styleRevision = 0;
   int directions = 0;
-  std::vector<TierAccuracy> tiers;  // oneil, integrated
+  std::vector<TierAccuracy> tiers;  // oneil, lut, integrated
+  AutoChoice autoChoice;            // what "auto" picks for this style (shown when the style uses it)
   double referenceMillisecondsPerDirection = 0.0;
 };
 

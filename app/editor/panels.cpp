@@ -225,13 +225,27 @@ bool tonemapSection(Tonemap& t) {
 
 bool renderSection(RenderSettings& r, const RenderReadout& readout) {
   ModelTier tier = r.model == ModelTier::Reference ? ModelTier::Integrated : r.model;
-  bool changed = ui::enumCombo(
-      "model tier", tier,
-      {{ModelTier::ONeil, "oneil (fast, approximate)"}, {ModelTier::Integrated, "integrated (ray-marched)"}});
+  bool changed = ui::enumCombo("model tier", tier,
+                               {{ModelTier::Auto, "auto (cheapest within the error budget)"},
+                                {ModelTier::ONeil, "oneil (fast, wrong at low sun)"},
+                                {ModelTier::Lut, "lut (table: fast and close)"},
+                                {ModelTier::Integrated, "integrated (ray-marched)"}});
   if (changed) r.model = tier;
-  const TierDefaults defaults = tierDefaults(tier);
-  changed |= sampleCountControl("view samples", r.viewSamples, defaults.viewSamples);
-  changed |= sampleCountControl("light samples", r.lightSamples, defaults.lightSamples);
+  // The tier whose pixels the preview shows: auto's choice, once measured.
+  ModelTier shown = tier;
+  if (tier == ModelTier::Auto) {
+    changed |= ui::sliderDouble("error budget", r.maxErrorPercent, 0.01, 100.0, "%.2f %%", Scale::Logarithmic);
+    if (readout.accuracy) {
+      shown = readout.accuracy->autoChoice.tier;
+      ImGui::Text("auto chose %s", readout.accuracy->autoChoice.reason.c_str());
+    } else {
+      ImGui::TextDisabled("auto: choosing...");
+    }
+  } else {
+    const TierDefaults defaults = tierDefaults(tier);
+    changed |= sampleCountControl("view samples", r.viewSamples, defaults.viewSamples);
+    if (tier == ModelTier::Integrated) changed |= sampleCountControl("light samples", r.lightSamples, defaults.lightSamples);
+  }
 
   ImGui::Separator();
   if (readout.skyPassMs)
@@ -257,7 +271,7 @@ bool renderSection(RenderSettings& r, const RenderReadout& readout) {
     for (const TierAccuracy& t : report.tiers) {
       ImGui::TableNextRow();
       ImGui::TableNextColumn();
-      ImGui::Text("%s%s", toString(t.tier), t.tier == tier ? " (shown)" : "");
+      ImGui::Text("%s%s", toString(t.tier), t.tier == shown ? " (shown)" : "");
       ImGui::TableNextColumn();
       ImGui::Text("%.2f", t.cpuMicrosecondsPerDirection);
       ImGui::TableNextColumn();

@@ -39,7 +39,7 @@ AutoChoice chooseAutoTier(const Style& style) {
   const SkyEvaluator oneil(oneilStyle, ModelTier::ONeil);
   const SkyEvaluator lut(lutStyle, ModelTier::Lut);
   static const std::vector<glm::dvec3> sky = skyDirections(32);
-  static const std::vector<glm::dvec3> band = horizonBandDirections(8, 2);
+  static const std::vector<glm::dvec3> band = horizonBandDirections(12, 5);
   // Against the proxy, then widened by the proxy's own error: |o - r| / r <= e (1 + d) + d
   // for a proxy within d of the reference, with d = lut's RMS bound added and its p99 bound
   // (2 %) scaling the measured part.

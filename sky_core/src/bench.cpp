@@ -31,9 +31,11 @@ std::vector<BenchSky> canonicalBenchSkies(const Style& base) {
 
 std::vector<BenchConfig> benchConfigs(bool quick) {
   if (quick)
-    return {{ModelTier::ONeil, 5, 1}, {ModelTier::Integrated, 32, 12}};
+    return {{ModelTier::ONeil, 5, 1}, {ModelTier::Lut, 18, 1}, {ModelTier::Integrated, 32, 12}};
   return {{ModelTier::ONeil, 2, 1},      {ModelTier::ONeil, 3, 1},       {ModelTier::ONeil, 5, 1},
           {ModelTier::ONeil, 10, 1},     {ModelTier::ONeil, 32, 1},      {ModelTier::Integrated, 8, 4},
+          {ModelTier::Lut, 9, 1},        {ModelTier::Lut, 12, 1},        {ModelTier::Lut, 18, 1},
+          {ModelTier::Lut, 30, 1},       {ModelTier::Lut, 48, 1},
           {ModelTier::Integrated, 16, 8}, {ModelTier::Integrated, 32, 12}, {ModelTier::Integrated, 64, 24},
           {ModelTier::Integrated, 128, 48}};
 }
@@ -145,7 +147,7 @@ std::string formatBenchReport(const BenchReport& report) {
   out << "|---|---|---|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const BenchRow& r : report.rows) {
     char samples[64];
-    if (r.config.tier == ModelTier::ONeil) std::snprintf(samples, sizeof samples, "%d", r.config.viewSamples);
+    if (r.config.tier != ModelTier::Integrated) std::snprintf(samples, sizeof samples, "%d", r.config.viewSamples);
     else std::snprintf(samples, sizeof samples, "%d×%d", r.config.viewSamples, r.config.lightSamples);
     std::snprintf(line, sizeof line, "| %s | %s%s | %s | %.0f | %.2f%% | %.2f%% | %.2f%% | %.2f%% | %.2f%% | %.2f%% |\n",
                   r.sky.c_str(), toString(r.config.tier), r.isDefault ? " (default)" : "", samples, r.nsPerDirection,

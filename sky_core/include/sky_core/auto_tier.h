@@ -3,8 +3,8 @@
 //
 // The rule (docs/model.md): the candidates, cheapest first, are oneil, lut at its default
 // samples and lut at 30 samples, each with an error bound:
-//   - oneil: its measured disagreement with the lut tier on 48 probe directions (32 over the
-//     sky, 16 in the horizon band; the larger RMS of the two, relative), plus lut's own bound;
+//   - oneil: its measured disagreement with the lut tier on 92 probe directions (32 over the
+//     sky, 60 in the horizon band; the larger RMS of the two, relative), plus lut's own bound;
 //   - lut: the bound the test suite and the bench hold it to at those samples (kLutBound*).
 // The first whose bound is within the budget is chosen; with none, the last (the most exact).
 #pragma once
