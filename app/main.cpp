@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <algorithm>
+#include <filesystem>
 #include <iostream>
 #include <optional>
 #include <sstream>
@@ -147,6 +149,9 @@ int runSample(const SampleArgs& a) {
 
 struct BenchArgs {
   std::string style;
+  std::string plot;
+  std::string presets = "styles";
+  int autoStyles = -1;  // -1: no auto check
   bool quick = false;
   bool exportOnly = false;
   bool modelOnly = false;
@@ -158,9 +163,33 @@ int runBench(const BenchArgs& a) {
   if (!a.exportOnly) {
     sky::BenchOptions options;
     options.quick = a.quick;
-    std::cout << sky::formatBenchReport(sky::runModelBench(style, options, log)) << "\n";
+    const sky::BenchReport report = sky::runModelBench(style, options, log);
+    std::cout << sky::formatBenchReport(report) << "\n";
+    if (!a.plot.empty()) {
+      if (const std::string error = sky::writeFileAtomically(a.plot, sky::benchPlotSvg(report)); !error.empty())
+        throw CommandError{error};
+      log("wrote the speed/accuracy chart to " + a.plot);
+    }
+    if (a.autoStyles >= 0) {
+      std::vector<std::pair<std::string, sky::Style>> presets;
+      std::error_code ec;
+      std::vector<std::filesystem::path> files;
+      for (const auto& e : std::filesystem::directory_iterator(a.presets, ec))
+        if (e.path().extension() == ".json" && e.path().filename().string().find(".schema.") == std::string::npos)
+          files.push_back(e.path());
+      std::sort(files.begin(), files.end());
+      for (const auto& f : files) {
+        sky::StyleLoadResult r = sky::loadStyleFile(f.string());
+        if (r.ok()) presets.emplace_back(f.filename().string(), *r.style);
+      }
+      log("auto: " + std::to_string(presets.size()) + " presets from " + a.presets + " and " +
+          std::to_string(a.autoStyles) + " random styles against the reference");
+      std::cout << sky::formatAutoBench(sky::runAutoBench(presets, a.autoStyles, log)) << "\n";
+    }
     log("pattern layer costs");
     std::cout << sky::formatPatternBench(sky::runPatternBench(style, options)) << "\n";
+    log("atmosphere features skipped");
+    std::cout << sky::formatFeatureBench(sky::runFeatureBench(style, options)) << "\n";
   }
   if (!a.modelOnly) {
     std::string why, gpu = "none";
@@ -289,6 +318,11 @@ int main(int argc, char** argv) {
                "reference, on canonical skies derived from the style; prints a Markdown table.");
   benchCmd->add_option("style", bench.style, "Style file the canonical skies start from (default: built-in)");
   benchCmd->add_flag("--quick", bench.quick, "Few directions, sizes and runs (a smoke test, not for figures)");
+  benchCmd->add_option("--plot", bench.plot, "Also write the speed/accuracy chart (SVG) of the model table");
+  benchCmd->add_option("--auto", bench.autoStyles,
+                       "Check auto's choice against the reference on the presets and N seeded random styles")
+      ->check(CLI::Range(0, 100000));
+  benchCmd->add_option("--presets", bench.presets, "Folder of presets for --auto (default: styles)");
   benchCmd->add_flag("--model-only", bench.modelOnly, "Only the model table (tiers: cost per direction vs error)");
   benchCmd->add_flag("--export-only", bench.exportOnly, "Only the export timings (GPU vs CPU, per tier)");
 

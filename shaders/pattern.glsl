@@ -265,21 +265,9 @@ Real cloudPhase(Real nu) {
   return mix(henyeyGreensteinPhase(kCloudForwardG, nu), henyeyGreensteinPhase(kCloudBackwardG, nu), kCloudBackwardWeight);
 }
 
-// Sun transmittance from altitude h with sun zenith cosine mu_s, computed as the tier in
-// use computes it (0, or smoothly towards 0, in the planet's shadow): sunset clouds turn
-// orange because the sunlight that reaches them does.
-Real3 cloudSunTransmittance(IN(SkyParams) p, Real h, Real mu_s) {
-#if defined(AOAS_TIER) && AOAS_TIER == 0
-  Real T = p.atmosphereHeight;
-  return exp(-p.oneilExtinction * oneilDepthToSpace(T, h, oneilDensity(T, h), mu_s));
-#elif defined(AOAS_TIER) && AOAS_TIER == 1
-  return integratedSunTransmittance(p, h, mu_s);
-#else
-  if (p.model == kModelIntegrated) return integratedSunTransmittance(p, h, mu_s);
-  Real T = p.atmosphereHeight;
-  return exp(-p.oneilExtinction * oneilDepthToSpace(T, h, oneilDensity(T, h), mu_s));
-#endif
-}
+// Sunset clouds turn orange because the sunlight that reaches them does: the tier's own sun
+// transmittance (sky_model.glsl).
+Real3 cloudSunTransmittance(IN(SkyParams) p, Real h, Real mu_s) { return tierSunTransmittance(p, h, mu_s); }
 
 // The cloud layer along d (unit, style frame) with local up `up`: none below the horizon,
 // fading out over its lowest 5 degrees (where real layers thin into haze). The layer is

@@ -177,8 +177,29 @@ Real henyeyGreensteinPhase(Real g, Real nu) {
 // Densities (integrated tier, reference)
 
 Real rayleighDensity(IN(SkyParams) p, Real h) { return exp(-h / p.rayleighScaleHeight); }
-Real mieDensity(IN(SkyParams) p, Real h) { return exp(-h / p.mieScaleHeight); }
+// A scene pays only for what it uses: a style without Mie or without ozone has them compiled
+// out of its GPU shader (AOAS_ENABLE_MIE / AOAS_ENABLE_OZONE = 0, export/'s shader assembly),
+// and skipped at run time on the CPU on the same condition. Either way the result is
+// bit-identical to the feature present at zero: every term it adds is multiplied by a zero
+// coefficient (tested on the GPU, both builds).
+#ifndef AOAS_ENABLE_MIE
+#define AOAS_ENABLE_MIE 1
+#endif
+#ifndef AOAS_ENABLE_OZONE
+#define AOAS_ENABLE_OZONE 1
+#endif
+Real mieDensity(IN(SkyParams) p, Real h) {
+#if AOAS_ENABLE_MIE
+  if (p.mieExtinction == Real3(0) && p.mieScattering == Real3(0)) return Real(0);
+  return exp(-h / p.mieScaleHeight);
+#else
+  return Real(0);
+#endif
+}
 Real ozoneDensity(IN(SkyParams) p, Real h) {
+#if !AOAS_ENABLE_OZONE
+  return Real(0);
+#endif
   if (p.ozoneHalfWidth <= Real(0)) return Real(0);
   return max(Real(0), Real(1) - abs(h - p.ozoneCenter) / p.ozoneHalfWidth);
 }
@@ -686,6 +707,23 @@ SkySample skySample(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
   if (p.model == kModelIntegrated) return integratedSky(p, h, mu, mu_s, nu);
   if (p.model == kModelLut) return lutSky(p, h, mu, mu_s, nu);
   return oneilSky(p, h, mu, mu_s, nu);
+#endif
+}
+
+// The sun's transmittance from altitude h with sun zenith cosine mu_s, as the tier in use
+// computes it (0, or smoothly towards 0 for oneil, in the planet's shadow). The pattern
+// layer lights its clouds with it.
+Real3 tierSunTransmittance(IN(SkyParams) p, Real h, Real mu_s) {
+#if defined(AOAS_TIER) && AOAS_TIER == 0
+  return exp(-p.oneilExtinction * oneilDepthToSpace(p.atmosphereHeight, h, oneilDensity(p.atmosphereHeight, h), mu_s));
+#elif defined(AOAS_TIER) && AOAS_TIER == 1
+  return integratedSunTransmittance(p, h, mu_s);
+#elif defined(AOAS_TIER) && AOAS_TIER == 2
+  return lutSunTransmittance(p, h, mu_s);
+#else
+  if (p.model == kModelIntegrated) return integratedSunTransmittance(p, h, mu_s);
+  if (p.model == kModelLut) return lutSunTransmittance(p, h, mu_s);
+  return exp(-p.oneilExtinction * oneilDepthToSpace(p.atmosphereHeight, h, oneilDensity(p.atmosphereHeight, h), mu_s));
 #endif
 }
 

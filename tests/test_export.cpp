@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -682,5 +683,38 @@ TEST_CASE("the GPU's transmittance bake agrees with the CPU's within 1e-3 relati
       }
     CHECK(worst <= 1e-3);
     MESSAGE(preset << ": GPU vs CPU transmittance bake, largest relative difference " << worst);
+  }
+}
+
+// A scene pays only for the features it uses: a style without Mie scattering and without ozone
+// gets a shader with both compiled out, whose pixels are bit-identical to the full shader's.
+TEST_CASE("Mie and ozone compiled out of the GPU shader: pixels bit-identical to them present at zero") {
+  Style style = defaultStyle();
+  style.scattering.miePerKm = {0, 0, 0};
+  style.scattering.mieAbsorptionPerKm = {0, 0, 0};
+  style.atmosphere.ozone.enabled = false;
+  for (ModelTier tier : {ModelTier::ONeil, ModelTier::Lut, ModelTier::Integrated}) {
+    const std::string tierName = toString(tier);
+    CAPTURE(tierName);
+    const ShaderFeatures f = shaderFeaturesFor(style, tier);
+    CHECK_FALSE(f.mie);
+    CHECK_FALSE(f.ozone);
+    CHECK(assembleSkyFragmentShader(f).find("#define AOAS_ENABLE_MIE 0") != std::string::npos);
+    std::string error;
+    auto lean = GpuSkyRenderer::createHeadless(style, tier, &error);
+    REQUIRE_MESSAGE(lean != nullptr, error);
+    auto full = GpuSkyRenderer::createHeadless(style, tier, &error);
+    REQUIRE_MESSAGE(full != nullptr, error);
+    full->setCompileAllFeatures(true);
+    REQUIRE_MESSAGE(full->setStyle(style, tier, &error), error);
+    size_t differing = 0, compared = 0;
+    for (int face = 0; face < 6; ++face) {
+      const RgbImage a = lean->renderView(glFaceBasis(face), 16, 16), b = full->renderView(glFaceBasis(face), 16, 16);
+      REQUIRE(a.pixels.size() == b.pixels.size());
+      for (size_t i = 0; i < a.pixels.size(); ++i, ++compared)
+        differing += std::memcmp(&a.pixels[i], &b.pixels[i], sizeof(float)) != 0;
+    }
+    CHECK(compared == 6 * 16 * 16 * 3);
+    CHECK(differing == 0);
   }
 }

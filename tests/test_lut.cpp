@@ -187,7 +187,7 @@ TEST_CASE("twilight: down to -18 degrees the sky darkens monotonically; below it
   }
 }
 
-TEST_CASE("auto: oneil when the budget allows it, lut at 1 %, lut with more samples below lut's bound") {
+TEST_CASE("auto: oneil when the budget allows it, lut at 1 %, lut at the proxy's samples below every prediction") {
   Style style = defaultStyle();
   CHECK((style.render.model == ModelTier::Auto));
   CHECK(style.render.maxErrorPercent == 1.0);
@@ -199,14 +199,14 @@ TEST_CASE("auto: oneil when the budget allows it, lut at 1 %, lut with more samp
   style.render.maxErrorPercent = 100.0;
   c = chooseAutoTier(style);
   CHECK((c.tier == ModelTier::ONeil));
-  style.render.maxErrorPercent = 0.1;
+  style.render.maxErrorPercent = 0.1;  // below the proxy's own bound: the most exact candidate
   c = chooseAutoTier(style);
   CHECK((c.tier == ModelTier::Lut));
-  CHECK(c.viewSamples == kLutPreciseSamples);
+  CHECK(c.viewSamples == kProxySamples);
   // The evaluator takes the choice, samples included.
   const SkyEvaluator e(style);
   CHECK((e.tier() == ModelTier::Lut));
-  CHECK(e.params().viewSamples == kLutPreciseSamples);
+  CHECK(e.params().viewSamples == kProxySamples);
   CHECK(e.transmittanceTable() != nullptr);
 }
 
@@ -250,4 +250,17 @@ TEST_CASE("style: a file without render.model stays oneil; auto and lut round-tr
     CHECK(back.style->render.transmittanceWidth == 128);
     CHECK(back.style->render.transmittanceHeight == 32);
   }
+}
+
+// Clouds are lit by the tier's own sun transmittance: lut's, not oneil's (a third tier that fell
+// into oneil's branch was 54 % off on this preset; measured now 0.17 %).
+TEST_CASE("lut tier: sunset clouds lit through lut's own transmittance, within 1 % RMS of the reference") {
+  Style style = preset("sunset-clouds.json");
+  style.sun.disk.visible = false;
+  const std::vector<glm::dvec3> sky = skyDirections(48);
+  const SkyEvaluator lut(style, ModelTier::Lut);
+  const SkyEvaluator ref(style, ModelTier::Reference, sky::test::fastReference());
+  const ErrorStats e = relativeErrors(evaluateAll(lut, sky), evaluateAll(ref, sky), sky, ref.params().sunDirection, 0.0);
+  CAPTURE(e.rms);
+  CHECK(e.rms <= 0.01);
 }

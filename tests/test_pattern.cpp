@@ -551,6 +551,7 @@ TEST_CASE("lighting: clouds turn orange at sunset") {
       s.clouds.softness = 1.0;
       s.sun.elevationDeg = sunElevation;
       const SkyEvaluator sky(s, tier);
+      const TransmittanceTableScope table(sky.transmittanceTable());  // lut: the model reads its table
       const Pattern q = makePattern(s);
       // Average over a patch of sky so the noise does not decide.
       glm::dvec3 sum(0.0);

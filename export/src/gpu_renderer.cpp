@@ -148,9 +148,9 @@ bool GpuSkyRenderer::setStyle(const Style& style, std::optional<ModelTier> tier,
     *error = "the reference tier runs on the CPU only";
     return false;
   }
-  const ShaderFeatures features = shaderFeaturesFor(style, next->tier());
-  const bool rebuild = program_ == 0 || features.tier != features_.tier || features.ambiguity != features_.ambiguity ||
-                       features.clouds != features_.clouds;
+  ShaderFeatures features = shaderFeaturesFor(style, next->tier());
+  if (compileAllFeatures_) features.mie = features.ozone = true;
+  const bool rebuild = program_ == 0 || !(features == features_);
   sky_ = std::move(next);
   features_ = features;
   tonemap_ = style.tonemap;

@@ -11,6 +11,10 @@ ShaderFeatures shaderFeaturesFor(const Style& style, ModelTier tier) {
   f.tier = tier == ModelTier::ONeil ? gpu::kModelOneil : tier == ModelTier::Lut ? gpu::kModelLut : gpu::kModelIntegrated;
   f.ambiguity = ambiguityEnabled(style);
   f.clouds = cloudsEnabled(style);
+  const Scattering& s = style.scattering;
+  f.mie = false;
+  for (int c = 0; c < 3; ++c) f.mie = f.mie || s.miePerKm[size_t(c)] != 0.0 || s.mieAbsorptionPerKm[size_t(c)] != 0.0;
+  f.ozone = style.atmosphere.ozone.enabled && style.atmosphere.ozone.widthKm > 0.0;
   return f;
 }
 
@@ -19,6 +23,8 @@ std::string assembleSkyFragmentShader(const ShaderFeatures& features, int glslVe
   src += "#define AOAS_TIER " + std::to_string(features.tier) + "\n";
   src += std::string("#define AOAS_ENABLE_AMBIGUITY ") + (features.ambiguity ? "1" : "0") + "\n";
   src += std::string("#define AOAS_ENABLE_CLOUDS ") + (features.clouds ? "1" : "0") + "\n";
+  src += std::string("#define AOAS_ENABLE_MIE ") + (features.mie ? "1" : "0") + "\n";
+  src += std::string("#define AOAS_ENABLE_OZONE ") + (features.ozone ? "1" : "0") + "\n";
   for (std::string_view part : {aoas::shaders::kGlslPrelude, aoas::shaders::kSkyTypes, aoas::shaders::kSkyModel,
                                 aoas::shaders::kGpuTables, aoas::shaders::kTonemap, aoas::shaders::kProjection, aoas::shaders::kPatternTypes,
                                 aoas::shaders::kPattern, aoas::shaders::kSkyPass}) {

@@ -9,18 +9,15 @@
 namespace sky {
 namespace {
 
-// A small table for the probe: oneil's error is several percent, so a proxy good to a few
-// tenths of a percent is enough, and 64 x 16 bakes in about a millisecond.
+// The probe's table: 64 x 16 bakes in about a millisecond. Every candidate is compared with
+// the same proxy (lut at kProxySamples on this table), so the table's own error cancels
+// between the lut candidates; it is covered by kProxyBoundPercent.
 constexpr int kProbeTableWidth = 64;
 constexpr int kProbeTableHeight = 16;
 
-double rmsPercent(const SkyEvaluator& a, const SkyEvaluator& b, const std::vector<glm::dvec3>& dirs) {
-  std::vector<glm::dvec3> va, vb;
-  for (const glm::dvec3& d : dirs) {
-    va.push_back(a.radiance(d));
-    vb.push_back(b.radiance(d));
-  }
-  return 100.0 * relativeErrors(va, vb, dirs, b.params().sunDirection, b.params().sunAngularRadius).rms;
+double rmsPercent(const std::vector<glm::dvec3>& a, const std::vector<glm::dvec3>& b, const std::vector<glm::dvec3>& dirs,
+                  const SkyEvaluator& ref) {
+  return 100.0 * relativeErrors(a, b, dirs, ref.params().sunDirection, ref.params().sunAngularRadius).rms;
 }
 
 }  // namespace
@@ -30,42 +27,67 @@ AutoChoice chooseAutoTier(const Style& style) {
   probe.render.viewSamples.reset();
   probe.render.lightSamples.reset();
   probe.sun.disk.visible = false;
-  Style oneilStyle = probe;
-  oneilStyle.render.model = ModelTier::ONeil;
-  Style lutStyle = probe;
-  lutStyle.render.model = ModelTier::Lut;
-  lutStyle.render.transmittanceWidth = kProbeTableWidth;
-  lutStyle.render.transmittanceHeight = kProbeTableHeight;
-  const SkyEvaluator oneil(oneilStyle, ModelTier::ONeil);
-  const SkyEvaluator lut(lutStyle, ModelTier::Lut);
+  probe.render.transmittanceWidth = kProbeTableWidth;
+  probe.render.transmittanceHeight = kProbeTableHeight;
   static const std::vector<glm::dvec3> sky = skyDirections(32);
   static const std::vector<glm::dvec3> band = horizonBandDirections(12, 5);
-  // Against the proxy, then widened by the proxy's own error: |o - r| / r <= e (1 + d) + d
-  // for a proxy within d of the reference, with d = lut's RMS bound added and its p99 bound
-  // (2 %) scaling the measured part.
-  const double probed = std::max(rmsPercent(oneil, lut, sky), rmsPercent(oneil, lut, band));
-  const double oneilError = probed * 1.02 + kLutBoundPercent;
+  auto evaluate = [&](ModelTier tier, int samples) {
+    Style s = probe;
+    s.render.model = tier;
+    if (samples > 0) s.render.viewSamples = samples;
+    const SkyEvaluator e(s, tier);
+    std::pair<std::vector<glm::dvec3>, std::vector<glm::dvec3>> v;
+    for (const glm::dvec3& d : sky) v.first.push_back(e.radiance(d));
+    for (const glm::dvec3& d : band) v.second.push_back(e.radiance(d));
+    return v;
+  };
+  const SkyEvaluator proxyEval([&] {
+    Style s = probe;
+    s.render.model = ModelTier::Lut;
+    s.render.viewSamples = kProxySamples;
+    return s;
+  }(), ModelTier::Lut);
+  const auto proxy = evaluate(ModelTier::Lut, kProxySamples);
+  // A candidate's predicted error: its disagreement with the proxy, widened by the proxy's
+  // own error (|c - r| / r <= e (1 + d) + d for a proxy within d of the reference; d's p99 of
+  // 2 % scales the measured part).
+  auto predicted = [&](ModelTier tier, int samples) {
+    const auto v = evaluate(tier, samples);
+    const double e = std::max(rmsPercent(v.first, proxy.first, sky, proxyEval), rmsPercent(v.second, proxy.second, band, proxyEval));
+    return e * 1.02 + kProxyBoundPercent;
+  };
 
   const double budget = style.render.maxErrorPercent;
   AutoChoice c;
-  c.oneilPredictedPercent = oneilError;
-  char line[160];
-  if (oneilError <= budget) {
-    c.tier = ModelTier::ONeil;
-    c.predictedErrorPercent = oneilError;
-    std::snprintf(line, sizeof line, "oneil: predicted %.2g%% <= %.3g%%", oneilError, budget);
-  } else if (kLutBoundPercent <= budget) {
-    c.tier = ModelTier::Lut;
-    c.predictedErrorPercent = kLutBoundPercent;
-    std::snprintf(line, sizeof line, "lut: oneil predicted %.2g%% > %.3g%%; lut <= %.2g%%", oneilError, budget,
-                  kLutBoundPercent);
-  } else {
-    c.tier = ModelTier::Lut;
-    c.viewSamples = kLutPreciseSamples;
-    c.predictedErrorPercent = kLutPreciseBoundPercent;
-    std::snprintf(line, sizeof line, "lut (%d samples): budget %.3g%% < %.2g%%; bound %.2g%%", kLutPreciseSamples,
-                  budget, kLutBoundPercent, kLutPreciseBoundPercent);
+  c.oneilPredictedPercent = predicted(ModelTier::ONeil, 0);
+  char line[200];
+  struct Candidate {
+    ModelTier tier;
+    int samples;  // 0: the tier's default
+  };
+  const Candidate candidates[] = {{ModelTier::ONeil, 0}, {ModelTier::Lut, 0}, {ModelTier::Lut, kLutPreciseSamples}};
+  for (const Candidate& k : candidates) {
+    const double e = k.tier == ModelTier::ONeil ? c.oneilPredictedPercent : predicted(k.tier, k.samples);
+    if (e <= budget) {
+      c.tier = k.tier;
+      c.viewSamples = k.samples;
+      c.predictedErrorPercent = e;
+      if (k.tier == ModelTier::ONeil)
+        std::snprintf(line, sizeof line, "oneil: predicted %.2g%% <= %.3g%%", e, budget);
+      else
+        std::snprintf(line, sizeof line, "lut (%d samples): predicted %.2g%% <= %.3g%% (oneil %.2g%%)",
+                      k.samples > 0 ? k.samples : tierDefaults(ModelTier::Lut).viewSamples, e, budget,
+                      c.oneilPredictedPercent);
+      c.reason = line;
+      return c;
+    }
   }
+  // None is predicted to meet the budget: the most exact candidate.
+  c.tier = ModelTier::Lut;
+  c.viewSamples = kProxySamples;
+  c.predictedErrorPercent = kProxyBoundPercent;
+  std::snprintf(line, sizeof line, "lut (%d samples): the most exact; budget %.3g%% below every prediction",
+                kProxySamples, budget);
   c.reason = line;
   return c;
 }

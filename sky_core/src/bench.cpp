@@ -6,7 +6,10 @@
 #include <cstdio>
 #include <sstream>
 
+#include "sky_core/auto_tier.h"
 #include "sky_core/evaluator.h"
+
+#include <random>
 
 namespace sky {
 
@@ -215,4 +218,293 @@ std::string formatPatternBench(const std::vector<PatternBenchRow>& rows) {
   return out.str();
 }
 
+// ---------------------------------------------------------------------------------------------
+// Features skipped.
+
+std::vector<FeatureBenchRow> runFeatureBench(const Style& base, const BenchOptions& options) {
+  const auto dirs = skyDirections(options.quick ? 256 : options.timingDirections);
+  const int repeats = options.quick ? 3 : options.repeats;
+  Style all = base;
+  all.sun.elevationDeg = 30.0;
+  all.sun.disk.visible = false;
+  Style noOzone = all;
+  noOzone.atmosphere.ozone.enabled = false;
+  Style noMie = all;
+  noMie.scattering.miePerKm = {0, 0, 0};
+  noMie.scattering.mieAbsorptionPerKm = {0, 0, 0};
+  Style neither = noMie;
+  neither.atmosphere.ozone.enabled = false;
+  Style low = all;
+  low.sun.elevationDeg = 5.0;  // the planet's shadow can reach the atmosphere: lut tests for it
+  const std::vector<std::pair<std::string, Style>> cases = {
+      {"Earth, sun 30° (every feature)", all}, {"ozone off", noOzone}, {"no Mie", noMie},
+      {"no Mie, no ozone", neither}, {"sun 5° (lut: the shadow test runs)", low}};
+  std::vector<FeatureBenchRow> rows;
+  for (const auto& [name, style] : cases) {
+    FeatureBenchRow r;
+    r.feature = name;
+    r.oneilNs = timePerDirection(SkyEvaluator(style, ModelTier::ONeil), dirs, repeats);
+    r.lutNs = timePerDirection(SkyEvaluator(style, ModelTier::Lut), dirs, repeats);
+    r.integratedNs = timePerDirection(SkyEvaluator(style, ModelTier::Integrated), dirs, repeats);
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+std::string formatFeatureBench(const std::vector<FeatureBenchRow>& rows) {
+  std::ostringstream out;
+  out << "| atmosphere | oneil ns/direction | lut ns/direction | integrated ns/direction |\n|---|---:|---:|---:|\n";
+  char line[256];
+  for (const FeatureBenchRow& r : rows) {
+    std::snprintf(line, sizeof line, "| %s | %.0f | %.0f | %.0f |\n", r.feature.c_str(), r.oneilNs, r.lutNs, r.integratedNs);
+    out << line;
+  }
+  return out.str();
+}
+
+// ---------------------------------------------------------------------------------------------
+// The chart.
+
+namespace {
+
+double rowError(const BenchRow& r) { return std::max(r.skyError.rms, r.horizonError.rms); }
+
+const char* tierColour(ModelTier t) {
+  switch (t) {
+    case ModelTier::ONeil: return "#d95f02";
+    case ModelTier::Lut: return "#1b9e77";
+    case ModelTier::Integrated: return "#7570b3";
+    default: return "#666666";
+  }
+}
+
+}  // namespace
+
+std::string benchPlotSvg(const BenchReport& report) {
+  const double W = 760, H = 520, left = 70, right = 200, top = 30, bottom = 60;
+  std::vector<const BenchRow*> rows;
+  for (const BenchRow& r : report.rows)
+    if (r.nsPerDirection > 0 && std::isfinite(rowError(r))) rows.push_back(&r);
+  double x0 = 1e300, x1 = 0, y0 = 1e300, y1 = 0;
+  for (const BenchRow* r : rows) {
+    x0 = std::min(x0, r->nsPerDirection);
+    x1 = std::max(x1, r->nsPerDirection);
+    const double e = std::max(100.0 * rowError(*r), 1e-3);
+    y0 = std::min(y0, e);
+    y1 = std::max(y1, e);
+  }
+  if (rows.empty()) x0 = 1, x1 = 10, y0 = 0.01, y1 = 1;
+  const double lx0 = std::floor(std::log10(x0)), lx1 = std::ceil(std::log10(x1));
+  const double ly0 = std::floor(std::log10(y0)), ly1 = std::ceil(std::log10(y1));
+  auto px = [&](double ns) { return left + (std::log10(ns) - lx0) / std::max(lx1 - lx0, 1.0) * (W - left - right); };
+  auto py = [&](double e) {
+    return top + (ly1 - std::log10(std::max(e, 1e-3))) / std::max(ly1 - ly0, 1.0) * (H - top - bottom);
+  };
+  std::ostringstream o;
+  char b[512];
+  std::snprintf(b, sizeof b,
+                "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.0f\" height=\"%.0f\" viewBox=\"0 0 %.0f %.0f\" "
+                "font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n",
+                W, H, W, H);
+  o << b;
+  o << "<title>aoas bench: CPU cost per direction against RMS error versus the reference</title>\n";
+  for (double d = lx0; d <= lx1; ++d) {
+    std::snprintf(b, sizeof b,
+                  "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#ddd\"/><text x=\"%.1f\" y=\"%.1f\" "
+                  "text-anchor=\"middle\">%g</text>\n",
+                  px(std::pow(10, d)), top, px(std::pow(10, d)), H - bottom, px(std::pow(10, d)), H - bottom + 16,
+                  std::pow(10, d));
+    o << b;
+  }
+  for (double d = ly0; d <= ly1; ++d) {
+    std::snprintf(b, sizeof b,
+                  "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#ddd\"/><text x=\"%.1f\" y=\"%.1f\" "
+                  "text-anchor=\"end\">%g%%</text>\n",
+                  left, py(std::pow(10, d)), W - right, py(std::pow(10, d)), left - 6, py(std::pow(10, d)) + 4,
+                  std::pow(10, d));
+    o << b;
+  }
+  std::snprintf(b, sizeof b,
+                "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">CPU ns per direction (one thread, log)</text>\n"
+                "<text x=\"16\" y=\"%.1f\" text-anchor=\"middle\" transform=\"rotate(-90 16 %.1f)\">RMS error vs "
+                "reference (larger of sky and ±5° band, log)</text>\n",
+                left + (W - left - right) / 2, H - 16, top + (H - top - bottom) / 2, top + (H - top - bottom) / 2);
+  o << b;
+  // The Pareto front: sorted by cost, each point more exact than every cheaper one.
+  std::vector<const BenchRow*> sorted = rows;
+  std::sort(sorted.begin(), sorted.end(),
+            [](const BenchRow* a, const BenchRow* c) { return a->nsPerDirection < c->nsPerDirection; });
+  std::string front;
+  double best = 1e300;
+  for (const BenchRow* r : sorted)
+    if (rowError(*r) < best) {
+      best = rowError(*r);
+      std::snprintf(b, sizeof b, "%s%.1f,%.1f", front.empty() ? "" : " ", px(r->nsPerDirection), py(100 * best));
+      front += b;
+    }
+  o << "<polyline class=\"pareto\" fill=\"none\" stroke=\"#222\" stroke-width=\"1.5\" stroke-dasharray=\"5 3\" points=\""
+    << front << "\"/>\n";
+  std::vector<std::string> skies;
+  for (const BenchRow* r : rows)
+    if (std::find(skies.begin(), skies.end(), r->sky) == skies.end()) skies.push_back(r->sky);
+  for (const BenchRow* r : rows) {
+    const int shape = int(std::find(skies.begin(), skies.end(), r->sky) - skies.begin());
+    const double x = px(r->nsPerDirection), y = py(100 * rowError(*r));
+    std::string title = r->sky + ", " + toString(r->config.tier) + " " + std::to_string(r->config.viewSamples);
+    if (r->config.tier == ModelTier::Integrated) title += "x" + std::to_string(r->config.lightSamples);
+    std::snprintf(b, sizeof b, "%.0f ns, %.3g%%", r->nsPerDirection, 100 * rowError(*r));
+    title += std::string(": ") + b;
+    if (shape % 2 == 0)
+      std::snprintf(b, sizeof b, "<circle class=\"point\" cx=\"%.1f\" cy=\"%.1f\" r=\"%d\" fill=\"%s\"%s>", x, y,
+                    r->isDefault ? 6 : 4, tierColour(r->config.tier), shape == 2 ? " fill-opacity=\"0.5\"" : "");
+    else
+      std::snprintf(b, sizeof b, "<rect class=\"point\" x=\"%.1f\" y=\"%.1f\" width=\"%d\" height=\"%d\" fill=\"%s\"%s>",
+                    x - (r->isDefault ? 6 : 4), y - (r->isDefault ? 6 : 4), r->isDefault ? 12 : 8, r->isDefault ? 12 : 8,
+                    tierColour(r->config.tier), shape == 3 ? " fill-opacity=\"0.5\"" : "");
+    o << b << "<title>" << title << "</title></" << (shape % 2 == 0 ? "circle" : "rect") << ">\n";
+  }
+  // Legend.
+  double ly = top + 10;
+  for (ModelTier t : {ModelTier::ONeil, ModelTier::Lut, ModelTier::Integrated}) {
+    std::snprintf(b, sizeof b, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"5\" fill=\"%s\"/><text x=\"%.1f\" y=\"%.1f\">%s</text>\n",
+                  W - right + 20, ly, tierColour(t), W - right + 32, ly + 4, toString(t));
+    o << b;
+    ly += 18;
+  }
+  for (size_t i = 0; i < skies.size(); ++i) {
+    const char* mark = i % 2 == 0 ? (i == 2 ? "○ (faint)" : "○") : (i == 3 ? "□ (faint)" : "□");
+    std::snprintf(b, sizeof b, "<text x=\"%.1f\" y=\"%.1f\">%s %s</text>\n", W - right + 14, ly + 4, mark,
+                  skies[i].c_str());
+    o << b;
+    ly += 18;
+  }
+  std::snprintf(b, sizeof b,
+                "<text x=\"%.1f\" y=\"%.1f\">large: the tier's default</text>\n<text x=\"%.1f\" y=\"%.1f\">dashed: "
+                "Pareto front</text>\n",
+                W - right + 14, ly + 4, W - right + 14, ly + 22);
+  o << b << "</svg>\n";
+  return o.str();
+}
+
+// ---------------------------------------------------------------------------------------------
+// auto against the reference.
+
+double AutoBenchReport::hitRate() const {
+  if (rows.empty()) return 0.0;
+  return double(std::count_if(rows.begin(), rows.end(), [](const AutoBenchRow& r) { return r.met; })) /
+         double(rows.size());
+}
+
+double AutoBenchReport::costSaved() const {
+  double chosen = 0, exact = 0;
+  for (const AutoBenchRow& r : rows) {
+    chosen += r.chosenNs;
+    exact += r.exactNs;
+  }
+  return exact > 0 ? 1.0 - chosen / exact : 0.0;
+}
+
+Style randomBenchStyle(std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  auto uni = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); };
+  auto logUni = [&](double a, double b) { return std::exp(uni(std::log(a), std::log(b))); };
+  Style s;
+  s.name = "random " + std::to_string(seed);
+  s.atmosphere.planetRadiusKm = logUni(500.0, 20000.0);
+  s.atmosphere.atmosphereHeightKm = logUni(20.0, 200.0);
+  s.atmosphere.rayleighScaleHeightKm = s.atmosphere.atmosphereHeightKm * uni(0.06, 0.2);
+  s.atmosphere.mieScaleHeightKm = s.atmosphere.rayleighScaleHeightKm * uni(0.08, 0.4);
+  s.atmosphere.ozone.enabled = uni(0, 1) < 0.5;
+  s.atmosphere.ozone.peakAltitudeKm = s.atmosphere.atmosphereHeightKm * uni(0.2, 0.6);
+  s.atmosphere.ozone.widthKm = s.atmosphere.atmosphereHeightKm * uni(0.1, 0.5);
+  const double density = logUni(0.3, 3.0);
+  for (int c = 0; c < 3; ++c) {
+    s.scattering.rayleighPerKm[size_t(c)] = density * logUni(2e-3, 4e-2);
+    s.scattering.miePerKm[size_t(c)] = logUni(5e-4, 2e-2);
+    s.scattering.mieAbsorptionPerKm[size_t(c)] = s.scattering.miePerKm[size_t(c)] * uni(0.0, 0.2);
+  }
+  s.scattering.mieAnisotropy = uni(0.5, 0.95);
+  s.sun.azimuthDeg = uni(-180, 180);
+  s.sun.elevationDeg = uni(0, 1) < 0.4 ? uni(-6, 5) : uni(5, 90);
+  const double budgets[] = {0.5, 1.0, 1.0, 2.0, 5.0, 20.0, 100.0};
+  s.render.maxErrorPercent = budgets[std::uniform_int_distribution<int>(0, 6)(rng)];
+  s.render.model = ModelTier::Auto;
+  return s;
+}
+
+AutoBenchReport runAutoBench(const std::vector<std::pair<std::string, Style>>& presets, int randomStyles,
+                             const std::function<void(const std::string&)>& log) {
+  std::vector<std::pair<std::string, Style>> styles = presets;
+  for (int i = 0; i < randomStyles; ++i) {
+    Style s = randomBenchStyle(std::uint32_t(1000 + i));
+    styles.emplace_back(s.name, s);
+  }
+  const auto skyDirs = skyDirections(48);
+  const auto bandDirs = horizonBandDirections(24, 3);
+  const auto timingDirs = skyDirections(256);
+  AutoBenchReport report;
+  int done = 0;
+  for (auto& [name, style] : styles) {
+    if (log && ++done % 25 == 0) log("auto: " + std::to_string(done) + " of " + std::to_string(styles.size()));
+    style.render.model = ModelTier::Auto;
+    style.sun.disk.visible = false;
+    AutoBenchRow row;
+    row.name = name;
+    row.budgetPercent = style.render.maxErrorPercent;
+    const auto t0 = std::chrono::steady_clock::now();
+    const AutoChoice c = chooseAutoTier(style);
+    row.chooseMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    row.chosen = c.tier;
+    row.viewSamples = c.viewSamples;
+    const SkyEvaluator chosen(style);
+    const SkyEvaluator ref(style, ModelTier::Reference, ReferenceOptions{16, 6});
+    const glm::dvec3 sun = ref.params().sunDirection;
+    const double e = std::max(relativeErrors(evaluateAll(chosen, skyDirs), evaluateAll(ref, skyDirs), skyDirs, sun, 0.0).rms,
+                              relativeErrors(evaluateAll(chosen, bandDirs), evaluateAll(ref, bandDirs), bandDirs, sun, 0.0).rms);
+    row.errorPercent = 100.0 * e;
+    row.met = row.errorPercent <= row.budgetPercent;
+    Style exact = style;
+    exact.render.model = ModelTier::Lut;
+    exact.render.viewSamples = kLutPreciseSamples;
+    const SkyEvaluator exactSky(exact);
+    row.chosenNs = timePerDirection(chosen, timingDirs, 3);
+    row.exactNs = timePerDirection(exactSky, timingDirs, 3);
+    report.rows.push_back(row);
+  }
+  return report;
+}
+
+std::string formatAutoBench(const AutoBenchReport& report) {
+  std::ostringstream out;
+  char line[256];
+  int oneil = 0, lut = 0, precise = 0, most = 0;
+  double worstChooseMs = 0;
+  for (const AutoBenchRow& r : report.rows) {
+    if (r.chosen == ModelTier::ONeil) ++oneil;
+    else if (r.viewSamples == kLutPreciseSamples) ++precise;
+    else if (r.viewSamples > 0) ++most;
+    else ++lut;
+    worstChooseMs = std::max(worstChooseMs, r.chooseMs);
+  }
+  std::snprintf(line, sizeof line,
+                "auto on %zu styles: budget met %.1f %% of the time; chose oneil %d, lut %d, lut (%d samples) %d, "
+                "lut (%d samples) %d; CPU cost %.0f %% below always using lut at %d samples; choosing took at most "
+                "%.1f ms.\n",
+                report.rows.size(), 100.0 * report.hitRate(), oneil, lut, kLutPreciseSamples, precise, kProxySamples,
+                most, 100.0 * report.costSaved(), kLutPreciseSamples, worstChooseMs);
+  out << line;
+  if (report.hitRate() < 1.0) {
+    out << "Misses (error / budget):";
+    for (const AutoBenchRow& r : report.rows)
+      if (!r.met) {
+        std::snprintf(line, sizeof line, " %s %.2f%% of %.2g%% (%s);", r.name.c_str(), r.errorPercent, r.budgetPercent,
+                      toString(r.chosen));
+        out << line;
+      }
+    out << "\n";
+  }
+  return out.str();
+}
+
 }  // namespace sky
+

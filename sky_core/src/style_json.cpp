@@ -1137,7 +1137,10 @@ std::string saveStyleFile(const Style& style, const std::string& path) {
   const std::string text = serializeStyle(style);
   const StyleLoadResult check = parseStyle(text, path);
   if (!check.ok()) return "refusing to save an invalid style: " + check.errors.front();
+  return writeFileAtomically(path, text);
+}
 
+std::string writeFileAtomically(const std::string& path, const std::string& text) {
   // Write through a symbolic link to its target rather than replacing the link.
   std::string target = path;
   struct stat st {};

@@ -32,6 +32,9 @@ class GpuSkyRenderer final : public SkyRenderer {
   // change (tier, ambiguity, clouds). Returns false with *error when the shader fails.
   bool setStyle(const Style& style, std::optional<ModelTier> tier, std::string* error);
   const SkyEvaluator& evaluator() const { return *sky_; }
+  // Keeps Mie and ozone compiled in even when the style does not use them (tests compare the
+  // two builds); takes effect at the next setStyle.
+  void setCompileAllFeatures(bool all) { compileAllFeatures_ = all; }
   // The lut tier's transmittance table as the GPU baked it (empty for other tiers).
   TransmittanceTable readTransmittanceTable();
 
@@ -68,6 +71,7 @@ class GpuSkyRenderer final : public SkyRenderer {
   unsigned program_ = 0, vao_ = 0, texture_ = 0, fbo_ = 0, patternUbo_ = 0;
   unsigned bakeProgram_ = 0, tableTexture_ = 0, tableFbo_ = 0;  // the lut tier's transmittance table
   int tableWidth_ = 0, tableHeight_ = 0;
+  bool compileAllFeatures_ = false;
   int glslVersion_ = 450;
   int maxSize_ = 0;
 };

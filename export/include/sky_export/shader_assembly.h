@@ -12,6 +12,9 @@ struct ShaderFeatures {
   int tier = -1;  // -1: every tier (uniform switch); otherwise only gpu::kModelOneil, kModelIntegrated or kModelLut
   bool ambiguity = false;
   bool clouds = false;
+  bool mie = true;    // false: the style has no Mie scattering or absorption (compiled out)
+  bool ozone = true;  // false: no ozone layer (compiled out)
+  bool operator==(const ShaderFeatures&) const = default;
 };
 
 ShaderFeatures shaderFeaturesFor(const Style& style, ModelTier tier);

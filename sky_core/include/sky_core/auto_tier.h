@@ -2,11 +2,11 @@
 // render.maxErrorPercent, chosen in a few milliseconds without running the reference.
 //
 // The rule (docs/model.md): the candidates, cheapest first, are oneil, lut at its default
-// samples and lut at 30 samples, each with an error bound:
-//   - oneil: its measured disagreement with the lut tier on 92 probe directions (32 over the
-//     sky, 60 in the horizon band; the larger RMS of the two, relative), plus lut's own bound;
-//   - lut: the bound the test suite and the bench hold it to at those samples (kLutBound*).
-// The first whose bound is within the budget is chosen; with none, the last (the most exact).
+// samples and lut at 30 samples. Each is evaluated on 92 probe directions (32 over the sky, 60
+// in the horizon band) with a small transmittance table and compared with a proxy, lut at 48
+// samples on the same table: its predicted error is that disagreement (the larger RMS of sky
+// and band, relative) x 1.02 plus the proxy's own bound. The first within the budget is
+// chosen; with none, lut at 48 samples.
 #pragma once
 
 #include <string>
@@ -15,11 +15,13 @@
 
 namespace sky {
 
-// The lut tier's RMS error bound (percent, relative, sky and horizon band) at its default
-// samples and at 30, for the sun from 90 down to -6 degrees (tests/test_lut.cpp checks it).
+// The lut tier at its default samples is within 0.5 % RMS of the reference on the test
+// skies (tests/test_lut.cpp); at kProxySamples within kProxyBoundPercent (the bench: 0.01-0.1 %
+// RMS, the table's 0.2-0.6 % at grazing suns on top).
 inline constexpr double kLutBoundPercent = 0.5;
 inline constexpr int kLutPreciseSamples = 30;
-inline constexpr double kLutPreciseBoundPercent = 0.25;
+inline constexpr int kProxySamples = 48;
+inline constexpr double kProxyBoundPercent = 0.2;
 
 struct AutoChoice {
   ModelTier tier = ModelTier::Lut;

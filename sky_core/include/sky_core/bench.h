@@ -3,6 +3,7 @@
 // thread) beside the error against the reference (accuracy.h).
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
@@ -67,5 +68,45 @@ struct PatternBenchRow {
 };
 std::vector<PatternBenchRow> runPatternBench(const Style& base, const BenchOptions& options);
 std::string formatPatternBench(const std::vector<PatternBenchRow>& rows);
+
+// What skipping an unused atmosphere feature saves: per-direction CPU time (median, one
+// thread) of each tier with the feature on and off (the GPU compiles the same ones out).
+struct FeatureBenchRow {
+  std::string feature;
+  double oneilNs = 0.0, lutNs = 0.0, integratedNs = 0.0;
+};
+std::vector<FeatureBenchRow> runFeatureBench(const Style& base, const BenchOptions& options);
+std::string formatFeatureBench(const std::vector<FeatureBenchRow>& rows);
+
+// The speed/accuracy chart of a model bench as an SVG: ns/direction (log) against the RMS
+// error (log; the larger of the sky's and the horizon band's), one point per tier x samples x
+// sky, and the Pareto front (no point both cheaper and more exact) drawn through them.
+std::string benchPlotSvg(const BenchReport& report);
+
+// "auto" checked against the reference: for each style (the presets, then seeded random valid
+// styles with random budgets), the tier auto picks, its error against the reference (the
+// larger RMS of sky and band, percent) and whether that met the budget; and the CPU cost of
+// the choice against always using the most exact candidate (lut at 30 samples).
+struct AutoBenchRow {
+  std::string name;
+  double budgetPercent = 0.0;
+  ModelTier chosen = ModelTier::Lut;
+  int viewSamples = 0;
+  double errorPercent = 0.0;
+  bool met = false;
+  double chosenNs = 0.0;
+  double exactNs = 0.0;
+  double chooseMs = 0.0;
+};
+struct AutoBenchReport {
+  std::vector<AutoBenchRow> rows;
+  double hitRate() const;
+  double costSaved() const;  // 1 - sum(chosen ns) / sum(exact ns)
+};
+// A valid style drawn from `seed`: planet, atmosphere, scattering colours, sun and budget.
+Style randomBenchStyle(std::uint32_t seed);
+AutoBenchReport runAutoBench(const std::vector<std::pair<std::string, Style>>& presets, int randomStyles,
+                             const std::function<void(const std::string&)>& log = {});
+std::string formatAutoBench(const AutoBenchReport& report);
 
 }  // namespace sky

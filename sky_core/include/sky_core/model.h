@@ -54,6 +54,7 @@
   Real3 domeApex(IN(Real3) viewerDome, IN(Real3) domeCentre, IN(Real3) domeUp);             \
   Real3 domeViewDirection(IN(Real3) viewerDome, IN(Real3) fragmentDome, IN(Real3) apex);    \
   SkySample skySample(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu);                \
+  Real3 tierSunTransmittance(IN(SkyParams) p, Real h, Real mu_s);                           \
   Real3 horizonDirection(IN(Real3) d, IN(Real3) up, Real muHorizon);                        \
   Real tierPlanetRadius(IN(SkyParams) p);                                                   \
   Real3 composeRadiance(IN(SkyParams) p, IN(Real3) d, IN(SkySample) s, IN(Real3) horizonInscatter); \

@@ -62,6 +62,10 @@ std::string serializeStyle(const Style& style);
 // value set in memory) is refused before anything is written.
 std::string saveStyleFile(const Style& style, const std::string& path);
 
+// The same atomic replacement for any text file ("" on success, else one line naming the
+// file and the step that failed).
+std::string writeFileAtomically(const std::string& path, const std::string& text);
+
 // The built-in default: Style{} named and described as styles/default.json.
 const Style& defaultStyle();
 
