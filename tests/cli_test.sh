@@ -88,6 +88,23 @@ expect_fail "render with a bad style" '/sun/elevationDeg' "$AOAS" render "$work/
 # --- bench (smoke: the table's header and every tier)
 bench=$("$AOAS" bench --quick 2>/dev/null)
 echo "$bench" | grep -q "| sky | tier |" && echo "$bench" | grep -q "oneil (default)" \
-  && echo "$bench" | grep -q "integrated (default)" && pass || fail "bench --quick table: $bench"
+  && echo "$bench" | grep -q "integrated (default)" && echo "$bench" | grep -q "lut (default)" \
+  && pass || fail "bench --quick table: $bench"
+# --plot: a well-formed SVG with one point per table row and the Pareto front; --auto: the
+# hit rate line, on the presets alone (0 random styles).
+plotdir=$(mktemp -d)
+bench=$(cd "$SRC" && "$AOAS" bench --quick --model-only --plot "$plotdir/chart.svg" --auto 0 2>/dev/null)
+rows=$(echo "$bench" | grep -c '^| [a-z].* | \(oneil\|lut\|integrated\)\( (default)\)\? | [0-9]')
+python3 - "$plotdir/chart.svg" "$rows" <<'PY' && pass || fail "bench --plot: the chart"
+import sys, xml.etree.ElementTree as ET
+root = ET.parse(sys.argv[1]).getroot()
+ns = "{http://www.w3.org/2000/svg}"
+points = [e for e in root.iter() if e.get("class") == "point"]
+front = [e for e in root.iter() if e.get("class") == "pareto"]
+assert len(points) == int(sys.argv[2]) > 0, (len(points), sys.argv[2])
+assert len(front) == 1 and len(front[0].get("points").split()) >= 2
+PY
+echo "$bench" | grep -q "^auto on [0-9]* styles: budget met " && pass || fail "bench --auto: $bench"
+rm -rf "$plotdir"
 
 finish

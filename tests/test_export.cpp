@@ -455,7 +455,7 @@ TEST_CASE("each format reads back through OpenImageIO within its precision, with
     RgbImage img = readBack(path, &json);
     REQUIRE(img.width == linear.width);
     REQUIRE(img.height == linear.height);
-    metadata[fs::path(path).extension().string() + (path.find("16") != std::string::npos ? "16" : "")] =
+    metadata[fs::path(path).extension().string() + (fs::path(path).filename().string().find("16") != std::string::npos ? "16" : "")] =
         json == styleJson;
     return img;
   };

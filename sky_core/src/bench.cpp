@@ -281,7 +281,7 @@ const char* tierColour(ModelTier t) {
 }  // namespace
 
 std::string benchPlotSvg(const BenchReport& report) {
-  const double W = 760, H = 520, left = 70, right = 200, top = 30, bottom = 60;
+  const double W = 820, H = 520, left = 90, right = 250, top = 30, bottom = 60;
   std::vector<const BenchRow*> rows;
   for (const BenchRow& r : report.rows)
     if (r.nsPerDirection > 0 && std::isfinite(rowError(r))) rows.push_back(&r);
