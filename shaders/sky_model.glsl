@@ -179,9 +179,9 @@ Real henyeyGreensteinPhase(Real g, Real nu) {
 Real rayleighDensity(IN(SkyParams) p, Real h) { return exp(-h / p.rayleighScaleHeight); }
 // A scene pays only for what it uses: a style without Mie or without ozone has them compiled
 // out of its GPU shader (AOAS_ENABLE_MIE / AOAS_ENABLE_OZONE = 0, export/'s shader assembly),
-// and skipped at run time on the CPU on the same condition. Either way the result is
-// bit-identical to the feature present at zero: every term it adds is multiplied by a zero
-// coefficient (tested on the GPU, both builds).
+// and skipped at run time on the CPU on the same condition. Every term the feature adds is
+// multiplied by a zero coefficient, so the CPU's skip is exact; the GPU's two programs agree
+// to float rounding (<= 4e-7 relative measured; the shader compiler schedules them apart).
 #ifndef AOAS_ENABLE_MIE
 #define AOAS_ENABLE_MIE 1
 #endif
@@ -771,6 +771,65 @@ Real3 skyRadiance(IN(SkyParams) p, IN(Real3) d, IN(Real3) up) {
     horizonInscatter = skySample(p, h, clampCosine(dot(dh, up)), mu_s, clampCosine(dot(dh, p.sunDirection))).inscatter;
   }
   return composeRadiance(p, d, s, horizonInscatter);
+}
+
+// ---------------------------------------------------------------------------------------
+// The sky-view table (Hillaire 2020), for interactive previews of the lut tier: the sky
+// without its sun disk for one style, sun and viewer altitude, indexed by the view's zenith
+// angle (warped towards the horizon, which falls exactly between the two halves of the
+// table so that filtering never blends sky and ground) and its azimuth from the sun (the
+// single-scattered sky is symmetric about the sun's vertical plane). A preview frame is then
+// one texture read per pixel; the disk is composited after it. Exports evaluate every
+// direction instead (a 192 x 108 table has 3.4-degree texels at the zenith).
+
+// (u, v) of a direction: mu = cos(view zenith), cosAz = cos(azimuth from the sun).
+Real2 skyViewUv(Real R, Real h, Real mu, Real cosAz) {
+  Real zenithHorizon = acos(clampCosine(horizonCosine(R, h)));  // the horizon's zenith angle, >= pi/2
+  Real theta = acos(clampCosine(mu));
+  Real v;
+  if (theta < zenithHorizon) {
+    Real c = Real(1) - sqrt(max(Real(1) - theta / zenithHorizon, Real(0)));
+    v = c * Real(0.5);
+  } else {
+    Real c = sqrt(clamp((theta - zenithHorizon) / max(kPi - zenithHorizon, Real(1e-6)), Real(0), Real(1)));
+    v = c * Real(0.5) + Real(0.5);
+  }
+  Real u = sqrt(clamp(-cosAz * Real(0.5) + Real(0.5), Real(0), Real(1)));
+  return Real2(u, v);
+}
+
+// The inverse: the (mu, cosAz) of a table coordinate.
+Real2 skyViewRay(Real R, Real h, Real2 uv) {
+  Real zenithHorizon = acos(clampCosine(horizonCosine(R, h)));
+  Real theta;
+  if (uv.y < Real(0.5)) {
+    Real c = Real(1) - Real(2) * uv.y;
+    theta = (Real(1) - c * c) * zenithHorizon;
+  } else {
+    Real c = Real(2) * uv.y - Real(1);
+    theta = zenithHorizon + c * c * (kPi - zenithHorizon);
+  }
+  Real cosAz = Real(1) - Real(2) * uv.x * uv.x;
+  return Real2(cos(theta), clampCosine(cosAz));
+}
+
+// One texel: the sky (ground included, sun disk excluded) along the direction its centre
+// stands for, the viewer's up +Y and the sun at its azimuth.
+Real3 skyViewTexel(IN(SkyParams) p, int x, int y, int w, int n) {
+  Real2 uv = Real2((Real(x) + Real(0.5)) / Real(w), (Real(y) + Real(0.5)) / Real(n));
+  Real h = max(p.viewerAltitude, Real(0));
+  Real2 ray = skyViewRay(tierPlanetRadius(p), h, uv);
+  Real3 up = Real3(0, 1, 0);
+  Real3 sunFlat = Real3(p.sunDirection.x, Real(0), p.sunDirection.z);
+  Real len = length(sunFlat);
+  Real3 toward = (len > Real(1e-6)) ? sunFlat / len : Real3(0, 0, -1);
+  Real3 side = cross(up, toward);
+  Real sinAz = safeSqrt(Real(1) - ray.y * ray.y);
+  Real sinTheta = safeSqrt(Real(1) - ray.x * ray.x);
+  Real3 d = normalize(up * ray.x + (toward * ray.y + side * sinAz) * sinTheta);
+  SkyParams q = p;
+  q.sunDiskRadiance = Real3(0);
+  return skyRadiance(q, d, up);
 }
 
 #endif  // AOAS_SKY_MODEL_GLSL

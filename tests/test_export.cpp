@@ -687,8 +687,8 @@ TEST_CASE("the GPU's transmittance bake agrees with the CPU's within 1e-3 relati
 }
 
 // A scene pays only for the features it uses: a style without Mie scattering and without ozone
-// gets a shader with both compiled out, whose pixels are bit-identical to the full shader's.
-TEST_CASE("Mie and ozone compiled out of the GPU shader: pixels bit-identical to them present at zero") {
+// gets a shader with both compiled out, whose pixels equal the full shader's.
+TEST_CASE("Mie and ozone compiled out of the GPU shader: pixels equal to them present at zero, to float rounding") {
   Style style = defaultStyle();
   style.scattering.miePerKm = {0, 0, 0};
   style.scattering.mieAbsorptionPerKm = {0, 0, 0};
@@ -708,13 +708,72 @@ TEST_CASE("Mie and ozone compiled out of the GPU shader: pixels bit-identical to
     full->setCompileAllFeatures(true);
     REQUIRE_MESSAGE(full->setStyle(style, tier, &error), error);
     size_t differing = 0, compared = 0;
+    double worst = 0;
     for (int face = 0; face < 6; ++face) {
       const RgbImage a = lean->renderView(glFaceBasis(face), 16, 16), b = full->renderView(glFaceBasis(face), 16, 16);
       REQUIRE(a.pixels.size() == b.pixels.size());
-      for (size_t i = 0; i < a.pixels.size(); ++i, ++compared)
+      for (size_t i = 0; i < a.pixels.size(); ++i, ++compared) {
         differing += std::memcmp(&a.pixels[i], &b.pixels[i], sizeof(float)) != 0;
+        worst = std::max(worst, std::abs(double(a.pixels[i]) - b.pixels[i]) / std::max(std::abs(double(b.pixels[i])), 1e-30));
+      }
     }
     CHECK(compared == 6 * 16 * 16 * 3);
-    CHECK(differing == 0);
+    // Every removed term is multiplied by a zero coefficient, so the two builds compute the same
+    // values; but the shader compiler schedules (and fuses) the remaining arithmetic of two
+    // different programs differently, so on the GPU they agree to float rounding, not to the
+    // bit (measured here: see the MESSAGE). The CPU build is compiled once, with
+    // -ffp-contract=off, and its run-time skip is exact.
+    CHECK(worst <= 1e-6);
+    MESSAGE(tierName << ": compiled out vs present at zero: " << differing << " of " << compared
+                     << " values differ, the largest by " << worst << " relative");
   }
+}
+
+// Interactive previews of a lut style read a per-style sky-view table (one texture read per
+// pixel) instead of evaluating every pixel; it must look the same. Measured here (192 x 108
+// table, camera views of 96 x 54): see the MESSAGE.
+TEST_CASE("a lut preview drawn from the sky-view table matches the per-pixel lut sky") {
+  for (double elevation : {30.0, 4.0, -2.0}) {
+    CAPTURE(elevation);
+    Style style = defaultStyle();
+    style.render.model = ModelTier::Lut;
+    style.sun.elevationDeg = elevation;
+    std::string error;
+    auto exact = GpuSkyRenderer::createHeadless(style, ModelTier::Lut, &error);
+    REQUIRE_MESSAGE(exact != nullptr, error);
+    auto preview = GpuSkyRenderer::createHeadless(style, ModelTier::Lut, &error);
+    REQUIRE_MESSAGE(preview != nullptr, error);
+    preview->setSkyViewPreview(true);
+    REQUIRE_MESSAGE(preview->setStyle(style, ModelTier::Lut, &error), error);
+    CHECK(preview->drawsFromSkyView());
+    CHECK_FALSE(exact->drawsFromSkyView());
+    std::vector<double> rel;
+    for (double yaw : {0.0, 90.0, 180.0}) {
+      Camera camera;
+      camera.yawDeg = yaw;
+      camera.pitchDeg = 10.0;
+      const ViewBasis b = cameraBasis(camera, 96, 54);
+      const RgbImage a = exact->renderView(b, 96, 54), p = preview->renderView(b, 96, 54);
+      REQUIRE(a.pixels.size() == p.pixels.size());
+      for (size_t i = 0; i < a.pixels.size(); ++i) {
+        REQUIRE(std::isfinite(p.pixels[i]));
+        rel.push_back(std::abs(double(p.pixels[i]) - a.pixels[i]) / std::max(double(a.pixels[i]), 1e-4));
+      }
+    }
+    std::sort(rel.begin(), rel.end());
+    const double median = rel[rel.size() / 2], p95 = rel[size_t(0.95 * double(rel.size() - 1))];
+    MESSAGE("sun " << elevation << ": sky-view preview vs per-pixel lut, median " << median << ", p95 " << p95);
+    CHECK(median <= 0.01);
+    CHECK(p95 <= 0.05);
+  }
+  // A style with clouds keeps per-pixel evaluation (the pattern layer is not in the table).
+  Style cloudy = defaultStyle();
+  cloudy.render.model = ModelTier::Lut;
+  cloudy.clouds.coverage = 0.5;
+  std::string error;
+  auto r = GpuSkyRenderer::createHeadless(cloudy, ModelTier::Lut, &error);
+  REQUIRE(r != nullptr);
+  r->setSkyViewPreview(true);
+  REQUIRE(r->setStyle(cloudy, ModelTier::Lut, &error));
+  CHECK_FALSE(r->drawsFromSkyView());
 }

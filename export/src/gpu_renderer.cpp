@@ -15,6 +15,10 @@ constexpr int kTileSize = 512;
 // The texture unit the transmittance table is bound to: not 0, which a host's own drawing
 // (the editor's ImGui) rebinds between our draws.
 constexpr int kTableUnit = 5;
+constexpr int kSkyViewUnit = 6;
+// The sky-view table's size (Hillaire 2020's 192 x 108; even, so the horizon falls between rows).
+constexpr int kSkyViewWidth = 192;
+constexpr int kSkyViewHeight = 108;
 
 GLuint compileShader(GLenum type, const std::string& source, std::string* error) {
   GLuint shader = glCreateShader(type);
@@ -100,10 +104,14 @@ GpuSkyRenderer::~GpuSkyRenderer() {
   if (bakeProgram_) glDeleteProgram(bakeProgram_);
   if (tableFbo_) glDeleteFramebuffers(1, &tableFbo_);
   if (tableTexture_) glDeleteTextures(1, &tableTexture_);
+  if (skyViewProgram_) glDeleteProgram(skyViewProgram_);
+  if (skyViewFbo_) glDeleteFramebuffers(1, &skyViewFbo_);
+  if (skyViewTexture_) glDeleteTextures(1, &skyViewTexture_);
 }
 
 std::string GpuSkyRenderer::description() const {
-  return "GPU (" + std::string(toString(sky_->tier())) + "): " + contextDescription_;
+  return "GPU (" + std::string(toString(sky_->tier())) + (features_.skyView ? ", sky-view preview" : "") +
+         "): " + contextDescription_;
 }
 
 int GpuSkyRenderer::uniform(const char* name) const { return glGetUniformLocation(program_, name); }
@@ -141,6 +149,9 @@ bool GpuSkyRenderer::initialise(const Style& style, std::optional<ModelTier> tie
 }
 
 bool GpuSkyRenderer::setStyle(const Style& style, std::optional<ModelTier> tier, std::string* error) {
+  // Every GL call below goes to this renderer's context (several headless renderers may live
+  // in one process: each call made current before, not only the draws).
+  if (ownedContext_) ownedContext_->makeCurrent();
   std::string local;
   if (!error) error = &local;
   auto next = std::make_unique<SkyEvaluator>(style, tier);
@@ -150,6 +161,7 @@ bool GpuSkyRenderer::setStyle(const Style& style, std::optional<ModelTier> tier,
   }
   ShaderFeatures features = shaderFeaturesFor(style, next->tier());
   if (compileAllFeatures_) features.mie = features.ozone = true;
+  features.skyView = skyViewRequested_ && features.tier == gpu::kModelLut && !features.ambiguity && !features.clouds;
   const bool rebuild = program_ == 0 || !(features == features_);
   sky_ = std::move(next);
   features_ = features;
@@ -157,6 +169,7 @@ bool GpuSkyRenderer::setStyle(const Style& style, std::optional<ModelTier> tier,
   if (rebuild && !buildProgram(error)) return false;
   uploadSkyParams(program_);
   if (features_.tier == gpu::kModelLut && !bakeTransmittance(error)) return false;
+  if (features_.skyView && !bakeSkyView(error)) return false;
   if (glGetError() != GL_NO_ERROR) {
     *error = "OpenGL error while setting the style";
     return false;
@@ -220,12 +233,68 @@ bool GpuSkyRenderer::bakeTransmittance(std::string* error) {
   return true;
 }
 
+// The sky-view table of a lut preview, baked from the model's skyViewTexel (which reads the
+// transmittance table) and bound for the sky pass to filter.
+bool GpuSkyRenderer::bakeSkyView(std::string* error) {
+  if (skyViewProgram_) glDeleteProgram(skyViewProgram_);  // its features follow the style's
+  skyViewProgram_ = linkProgram(glslVersion_, assembleSkyViewBakeShader(features_, glslVersion_), error);
+  if (!skyViewProgram_) return false;
+  if (!skyViewTexture_) {
+    glGenTextures(1, &skyViewTexture_);
+    glGenFramebuffers(1, &skyViewFbo_);
+    glActiveTexture(GL_TEXTURE0 + kSkyViewUnit);
+    glBindTexture(GL_TEXTURE_2D, skyViewTexture_);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, kSkyViewWidth, kSkyViewHeight, 0, GL_RGBA, GL_FLOAT, nullptr);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, 0);
+    glActiveTexture(GL_TEXTURE0);
+  }
+  uploadSkyParams(skyViewProgram_);
+  glUniform1i(uniformOf(skyViewProgram_, "uTransmittance"), kTableUnit);
+  glUniform2f(uniformOf(skyViewProgram_, "uSkyViewSize"), float(kSkyViewWidth), float(kSkyViewHeight));
+  GLint active = GL_TEXTURE0;
+  glGetIntegerv(GL_ACTIVE_TEXTURE, &active);
+  glActiveTexture(GL_TEXTURE0 + kTableUnit);
+  glBindTexture(GL_TEXTURE_2D, tableTexture_);
+  glActiveTexture(GLenum(active));
+  GLint previous = 0;
+  glGetIntegerv(GL_FRAMEBUFFER_BINDING, &previous);
+  GLint viewport[4] = {0, 0, 0, 0};
+  glGetIntegerv(GL_VIEWPORT, viewport);
+  glBindFramebuffer(GL_FRAMEBUFFER, skyViewFbo_);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, skyViewTexture_, 0);
+  const bool complete = glCheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
+  if (complete) {
+    glViewport(0, 0, kSkyViewWidth, kSkyViewHeight);
+    glBindVertexArray(vao_);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glBindVertexArray(0);
+  }
+  glBindFramebuffer(GL_FRAMEBUFFER, GLuint(previous));
+  glViewport(viewport[0], viewport[1], viewport[2], viewport[3]);
+  if (!complete) {
+    *error = "an RGBA32F framebuffer for the sky-view table is not supported";
+    return false;
+  }
+  glUseProgram(program_);
+  glUniform1i(uniform("uSkyView"), kSkyViewUnit);
+  glUniform2f(uniform("uSkyViewSize"), float(kSkyViewWidth), float(kSkyViewHeight));
+  return true;
+}
+
 void GpuSkyRenderer::bindTables() {
   if (features_.tier != gpu::kModelLut || !tableTexture_) return;
   GLint active = GL_TEXTURE0;
   glGetIntegerv(GL_ACTIVE_TEXTURE, &active);
   glActiveTexture(GL_TEXTURE0 + kTableUnit);
   glBindTexture(GL_TEXTURE_2D, tableTexture_);
+  if (features_.skyView && skyViewTexture_) {
+    glActiveTexture(GL_TEXTURE0 + kSkyViewUnit);
+    glBindTexture(GL_TEXTURE_2D, skyViewTexture_);
+  }
   glActiveTexture(GLenum(active));
 }
 
@@ -311,16 +380,19 @@ void GpuSkyRenderer::setProjection(GpuProjection projection, const ViewBasis& b,
 }
 
 RgbImage GpuSkyRenderer::renderView(const ViewBasis& b, int width, int height, const ProgressFn& progress) {
+  if (ownedContext_) ownedContext_->makeCurrent();
   setProjection(GpuProjection::View, b, 0.0);
   return renderOffscreen(width, height, progress);
 }
 
 RgbImage GpuSkyRenderer::renderEquirect(int width, int height, double yawRadians, const ProgressFn& progress) {
+  if (ownedContext_) ownedContext_->makeCurrent();
   setProjection(GpuProjection::Equirect, {}, yawRadians);
   return renderOffscreen(width, height, progress);
 }
 
 RgbImage GpuSkyRenderer::renderDome(int size, const ProgressFn& progress) {
+  if (ownedContext_) ownedContext_->makeCurrent();
   setProjection(GpuProjection::Dome, {}, 0.0);
   return renderOffscreen(size, size, progress);
 }

@@ -25,6 +25,7 @@ std::string assembleSkyFragmentShader(const ShaderFeatures& features, int glslVe
   src += std::string("#define AOAS_ENABLE_CLOUDS ") + (features.clouds ? "1" : "0") + "\n";
   src += std::string("#define AOAS_ENABLE_MIE ") + (features.mie ? "1" : "0") + "\n";
   src += std::string("#define AOAS_ENABLE_OZONE ") + (features.ozone ? "1" : "0") + "\n";
+  src += std::string("#define AOAS_SKY_VIEW ") + (features.skyView ? "1" : "0") + "\n";
   for (std::string_view part : {aoas::shaders::kGlslPrelude, aoas::shaders::kSkyTypes, aoas::shaders::kSkyModel,
                                 aoas::shaders::kGpuTables, aoas::shaders::kTonemap, aoas::shaders::kProjection, aoas::shaders::kPatternTypes,
                                 aoas::shaders::kPattern, aoas::shaders::kSkyPass}) {
@@ -39,6 +40,19 @@ std::string assembleTransmittanceBakeShader(int glslVersion) {
   src += "#define AOAS_TIER " + std::to_string(gpu::kModelLut) + "\n";
   for (std::string_view part : {aoas::shaders::kGlslPrelude, aoas::shaders::kSkyTypes, aoas::shaders::kSkyModel,
                                 aoas::shaders::kGpuTables, aoas::shaders::kTransmittanceBake}) {
+    src += part;
+    src += "\n";
+  }
+  return src;
+}
+
+std::string assembleSkyViewBakeShader(const ShaderFeatures& features, int glslVersion) {
+  std::string src = "#version " + std::to_string(glslVersion) + " core\n";
+  src += "#define AOAS_TIER " + std::to_string(gpu::kModelLut) + "\n";
+  src += std::string("#define AOAS_ENABLE_MIE ") + (features.mie ? "1" : "0") + "\n";
+  src += std::string("#define AOAS_ENABLE_OZONE ") + (features.ozone ? "1" : "0") + "\n";
+  for (std::string_view part : {aoas::shaders::kGlslPrelude, aoas::shaders::kSkyTypes, aoas::shaders::kSkyModel,
+                                aoas::shaders::kGpuTables, aoas::shaders::kSkyViewBake}) {
     src += part;
     src += "\n";
   }

@@ -35,6 +35,11 @@ class GpuSkyRenderer final : public SkyRenderer {
   // Keeps Mie and ozone compiled in even when the style does not use them (tests compare the
   // two builds); takes effect at the next setStyle.
   void setCompileAllFeatures(bool all) { compileAllFeatures_ = all; }
+  // Interactive previews: for a lut style without a pattern layer, draw from a per-style
+  // sky-view table (one read per pixel) instead of evaluating every pixel. Never for
+  // exports. Takes effect at the next setStyle.
+  void setSkyViewPreview(bool on) { skyViewRequested_ = on; }
+  bool drawsFromSkyView() const { return features_.skyView; }
   // The lut tier's transmittance table as the GPU baked it (empty for other tiers).
   TransmittanceTable readTransmittanceTable();
 
@@ -56,6 +61,7 @@ class GpuSkyRenderer final : public SkyRenderer {
   bool initialise(const Style& style, std::optional<ModelTier> tier, std::string* error);
   bool buildProgram(std::string* error);
   bool bakeTransmittance(std::string* error);
+  bool bakeSkyView(std::string* error);
   void bindTables();
   void uploadSkyParams(unsigned program);
   int uniform(const char* name) const;
@@ -72,6 +78,8 @@ class GpuSkyRenderer final : public SkyRenderer {
   unsigned bakeProgram_ = 0, tableTexture_ = 0, tableFbo_ = 0;  // the lut tier's transmittance table
   int tableWidth_ = 0, tableHeight_ = 0;
   bool compileAllFeatures_ = false;
+  bool skyViewRequested_ = false;
+  unsigned skyViewProgram_ = 0, skyViewTexture_ = 0, skyViewFbo_ = 0;
   int glslVersion_ = 450;
   int maxSize_ = 0;
 };
