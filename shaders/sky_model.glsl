@@ -358,12 +358,18 @@ Real3 lutSunTransmittance(IN(SkyParams) p, Real h, Real mu_s) {
   return transmittanceTableLookup(p, transmittanceTableUv(p, h, mu_s));
 }
 
-SkySample integratedSky(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
+// What a tier returns for a ray that sees nothing: no light, full transmittance, no ground.
+SkySample emptySkySample() {
   SkySample s;
   s.inscatter = Real3(0);
   s.transmittance = Real3(1);
   s.hitsGround = false;
   s.groundIrradiance = Real3(0);
+  return s;
+}
+
+SkySample integratedSky(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
+  SkySample s = emptySkySample();
   Real R = p.planetRadius;
   RaySegment seg = atmosphereSegment(R, p.atmosphereHeight, h, mu);
   if (!seg.valid) return s;
@@ -498,11 +504,7 @@ void lutInscatterSums(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu, Real
 }
 
 SkySample lutSky(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
-  SkySample s;
-  s.inscatter = Real3(0);
-  s.transmittance = Real3(1);
-  s.hitsGround = false;
-  s.groundIrradiance = Real3(0);
+  SkySample s = emptySkySample();
   Real R = p.planetRadius;
   RaySegment seg = atmosphereSegment(R, p.atmosphereHeight, h, mu);
   if (!seg.valid) return s;
@@ -608,11 +610,7 @@ Real oneilDepthBetween(Real T, Real mu0, Real depth0, Real depthPerigee2, Real d
 }
 
 SkySample oneilSky(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
-  SkySample s;
-  s.inscatter = Real3(0);
-  s.transmittance = Real3(1);
-  s.hitsGround = false;
-  s.groundIrradiance = Real3(0);
+  SkySample s = emptySkySample();
   Real T = p.atmosphereHeight;
   Real R = Real(40) * T;
   RaySegment seg = atmosphereSegment(R, T, h, mu);

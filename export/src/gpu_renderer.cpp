@@ -66,6 +66,40 @@ GLuint linkProgram(int glslVersion, const std::string& fragment, std::string* er
   return program;
 }
 
+// A w x h RGBA32F texture on `unit`, clamped at the edges, with one level and `filter`.
+void allocateTableTexture(GLuint texture, int unit, int w, int h, GLint filter) {
+  glActiveTexture(GLenum(GL_TEXTURE0 + unit));
+  glBindTexture(GL_TEXTURE_2D, texture);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, w, h, 0, GL_RGBA, GL_FLOAT, nullptr);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, filter);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, filter);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, 0);
+  glActiveTexture(GL_TEXTURE0);
+}
+
+// Draws the current program's full-screen triangle into `texture` (w x h) through `fbo`,
+// restoring the caller's framebuffer and viewport; false when the target is incomplete.
+bool drawIntoTexture(GLuint fbo, GLuint texture, GLuint vao, int w, int h) {
+  GLint previous = 0;
+  glGetIntegerv(GL_FRAMEBUFFER_BINDING, &previous);
+  GLint viewport[4] = {0, 0, 0, 0};
+  glGetIntegerv(GL_VIEWPORT, viewport);
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, texture, 0);
+  const bool complete = glCheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
+  if (complete) {
+    glViewport(0, 0, w, h);
+    glBindVertexArray(vao);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glBindVertexArray(0);
+  }
+  glBindFramebuffer(GL_FRAMEBUFFER, GLuint(previous));
+  glViewport(viewport[0], viewport[1], viewport[2], viewport[3]);
+  return complete;
+}
+
 }  // namespace
 
 std::unique_ptr<GpuSkyRenderer> GpuSkyRenderer::createHeadless(const Style& style, std::optional<ModelTier> tier,
@@ -166,6 +200,10 @@ bool GpuSkyRenderer::setStyle(const Style& style, std::optional<ModelTier> tier,
   sky_ = std::move(next);
   features_ = features;
   tonemap_ = style.tonemap;
+  if (rebuild && skyViewProgram_) {  // the sky-view bake is compiled for the features too
+    glDeleteProgram(skyViewProgram_);
+    skyViewProgram_ = 0;
+  }
   if (rebuild && !buildProgram(error)) return false;
   uploadSkyParams(program_);
   if (features_.tier == gpu::kModelLut && !bakeTransmittance(error)) return false;
@@ -198,33 +236,10 @@ bool GpuSkyRenderer::bakeTransmittance(std::string* error) {
     if (!tableFbo_) glGenFramebuffers(1, &tableFbo_);
     tableWidth_ = p.transmittanceWidth;
     tableHeight_ = p.transmittanceHeight;
-    glActiveTexture(GL_TEXTURE0 + kTableUnit);
-    glBindTexture(GL_TEXTURE_2D, tableTexture_);
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, tableWidth_, tableHeight_, 0, GL_RGBA, GL_FLOAT, nullptr);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, 0);
-    glActiveTexture(GL_TEXTURE0);
+    allocateTableTexture(tableTexture_, kTableUnit, tableWidth_, tableHeight_, GL_NEAREST);
   }
   uploadSkyParams(bakeProgram_);
-  GLint previous = 0;
-  glGetIntegerv(GL_FRAMEBUFFER_BINDING, &previous);
-  GLint viewport[4] = {0, 0, 0, 0};
-  glGetIntegerv(GL_VIEWPORT, viewport);
-  glBindFramebuffer(GL_FRAMEBUFFER, tableFbo_);
-  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, tableTexture_, 0);
-  const bool complete = glCheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
-  if (complete) {
-    glViewport(0, 0, tableWidth_, tableHeight_);
-    glBindVertexArray(vao_);
-    glDrawArrays(GL_TRIANGLES, 0, 3);
-    glBindVertexArray(0);
-  }
-  glBindFramebuffer(GL_FRAMEBUFFER, GLuint(previous));
-  glViewport(viewport[0], viewport[1], viewport[2], viewport[3]);
-  if (!complete) {
+  if (!drawIntoTexture(tableFbo_, tableTexture_, vao_, tableWidth_, tableHeight_)) {
     *error = "an RGBA32F framebuffer for the transmittance table is not supported";
     return false;
   }
@@ -236,21 +251,15 @@ bool GpuSkyRenderer::bakeTransmittance(std::string* error) {
 // The sky-view table of a lut preview, baked from the model's skyViewTexel (which reads the
 // transmittance table) and bound for the sky pass to filter.
 bool GpuSkyRenderer::bakeSkyView(std::string* error) {
-  if (skyViewProgram_) glDeleteProgram(skyViewProgram_);  // its features follow the style's
-  skyViewProgram_ = linkProgram(glslVersion_, assembleSkyViewBakeShader(features_, glslVersion_), error);
-  if (!skyViewProgram_) return false;
+  // Linked once per set of features (setStyle drops it when they change), not per edit.
+  if (!skyViewProgram_) {
+    skyViewProgram_ = linkProgram(glslVersion_, assembleSkyViewBakeShader(features_, glslVersion_), error);
+    if (!skyViewProgram_) return false;
+  }
   if (!skyViewTexture_) {
     glGenTextures(1, &skyViewTexture_);
     glGenFramebuffers(1, &skyViewFbo_);
-    glActiveTexture(GL_TEXTURE0 + kSkyViewUnit);
-    glBindTexture(GL_TEXTURE_2D, skyViewTexture_);
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, kSkyViewWidth, kSkyViewHeight, 0, GL_RGBA, GL_FLOAT, nullptr);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, 0);
-    glActiveTexture(GL_TEXTURE0);
+    allocateTableTexture(skyViewTexture_, kSkyViewUnit, kSkyViewWidth, kSkyViewHeight, GL_LINEAR);
   }
   uploadSkyParams(skyViewProgram_);
   glUniform1i(uniformOf(skyViewProgram_, "uTransmittance"), kTableUnit);
@@ -260,22 +269,7 @@ bool GpuSkyRenderer::bakeSkyView(std::string* error) {
   glActiveTexture(GL_TEXTURE0 + kTableUnit);
   glBindTexture(GL_TEXTURE_2D, tableTexture_);
   glActiveTexture(GLenum(active));
-  GLint previous = 0;
-  glGetIntegerv(GL_FRAMEBUFFER_BINDING, &previous);
-  GLint viewport[4] = {0, 0, 0, 0};
-  glGetIntegerv(GL_VIEWPORT, viewport);
-  glBindFramebuffer(GL_FRAMEBUFFER, skyViewFbo_);
-  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, skyViewTexture_, 0);
-  const bool complete = glCheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
-  if (complete) {
-    glViewport(0, 0, kSkyViewWidth, kSkyViewHeight);
-    glBindVertexArray(vao_);
-    glDrawArrays(GL_TRIANGLES, 0, 3);
-    glBindVertexArray(0);
-  }
-  glBindFramebuffer(GL_FRAMEBUFFER, GLuint(previous));
-  glViewport(viewport[0], viewport[1], viewport[2], viewport[3]);
-  if (!complete) {
+  if (!drawIntoTexture(skyViewFbo_, skyViewTexture_, vao_, kSkyViewWidth, kSkyViewHeight)) {
     *error = "an RGBA32F framebuffer for the sky-view table is not supported";
     return false;
   }

@@ -5,6 +5,7 @@
 
 #include "sky_core/accuracy.h"
 #include "sky_core/evaluator.h"
+#include "sky_core/sky_params.h"
 
 namespace sky {
 namespace {
@@ -16,8 +17,8 @@ constexpr int kProbeTableWidth = 64;
 constexpr int kProbeTableHeight = 16;
 
 double rmsPercent(const std::vector<glm::dvec3>& a, const std::vector<glm::dvec3>& b, const std::vector<glm::dvec3>& dirs,
-                  const SkyEvaluator& ref) {
-  return 100.0 * relativeErrors(a, b, dirs, ref.params().sunDirection, ref.params().sunAngularRadius).rms;
+                  const dbl::SkyParams& p) {
+  return 100.0 * relativeErrors(a, b, dirs, p.sunDirection, p.sunAngularRadius).rms;
 }
 
 }  // namespace
@@ -41,19 +42,14 @@ AutoChoice chooseAutoTier(const Style& style) {
     for (const glm::dvec3& d : band) v.second.push_back(e.radiance(d));
     return v;
   };
-  const SkyEvaluator proxyEval([&] {
-    Style s = probe;
-    s.render.model = ModelTier::Lut;
-    s.render.viewSamples = kProxySamples;
-    return s;
-  }(), ModelTier::Lut);
+  const dbl::SkyParams sunOf = makeSkyParams(probe, ModelTier::Lut);  // the sun the errors skip around
   const auto proxy = evaluate(ModelTier::Lut, kProxySamples);
   // A candidate's predicted error: its disagreement with the proxy, widened by the proxy's
   // own error (|c - r| / r <= e (1 + d) + d for a proxy within d of the reference; d's p99 of
   // 2 % scales the measured part).
   auto predicted = [&](ModelTier tier, int samples) {
     const auto v = evaluate(tier, samples);
-    const double e = std::max(rmsPercent(v.first, proxy.first, sky, proxyEval), rmsPercent(v.second, proxy.second, band, proxyEval));
+    const double e = std::max(rmsPercent(v.first, proxy.first, sky, sunOf), rmsPercent(v.second, proxy.second, band, sunOf));
     return e * 1.02 + kProxyBoundPercent;
   };
 
@@ -102,13 +98,6 @@ Style resolveAutoStyle(const Style& style) {
   s.render.lightSamples.reset();
   if (c.viewSamples > 0) s.render.viewSamples = c.viewSamples;
   return s;
-}
-
-ModelTier resolveTier(const Style& style, ModelTier tier) {
-  if (tier != ModelTier::Auto) return tier;
-  Style s = style;
-  s.render.model = ModelTier::Auto;
-  return resolveAutoStyle(s).render.model;
 }
 
 }  // namespace sky

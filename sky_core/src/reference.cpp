@@ -73,7 +73,7 @@ glm::dvec3 referenceSunTransmittance(const dbl::SkyParams& p, double h, double m
 
 dbl::SkySample referenceSky(const dbl::SkyParams& p, double h, double mu, double mu_s, double nu,
                             const ReferenceOptions& opts) {
-  dbl::SkySample s{glm::dvec3(0.0), glm::dvec3(1.0), false, glm::dvec3(0.0)};
+  dbl::SkySample s = dbl::emptySkySample();
   const double R = p.planetRadius, r = R + h;
   const dbl::RaySegment seg = dbl::atmosphereSegment(R, p.atmosphereHeight, h, mu);
   if (!seg.valid) return s;

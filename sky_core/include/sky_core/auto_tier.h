@@ -38,7 +38,4 @@ AutoChoice chooseAutoTier(const Style& style);
 // sample count written in (render.model and render.viewSamples).
 Style resolveAutoStyle(const Style& style);
 
-// `tier` unless it is Auto; Auto becomes the chosen tier for `style`.
-ModelTier resolveTier(const Style& style, ModelTier tier);
-
 }  // namespace sky

@@ -44,6 +44,7 @@
   Real3 lutSunTransmittance(IN(SkyParams) p, Real h, Real mu_s);                            \
   Real2 shadowInterval(Real R, Real h, Real mu, Real mu_s, Real nu, Real a, Real b);        \
   Real3 viewColumns(IN(SkyParams) p, Real h, Real mu, Real a, Real b, int n);               \
+  SkySample emptySkySample();                                                               \
   SkySample integratedSky(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu);            \
   SkySample lutSky(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu);                   \
   Real oneilScale(Real c);                                                                  \
