@@ -13,17 +13,8 @@ src="$1"
 cache="$2"
 here="$src/tests/babylon"
 : "${AOAS:?set AOAS to the aoas binary}"
-for tool in node npm; do
-  if ! command -v "$tool" >/dev/null; then
-    echo "babylon_loaders: FAIL: $tool is not installed; this test needs Node.js 18+ and npm" \
-         "(Debian: apt-get install nodejs npm; scripts/install-deps.sh installs them)" >&2
-    exit 1
-  fi
-done
-if ! node -e 'process.exit(Number(process.versions.node.split(".")[0]) >= 18 ? 0 : 1)'; then
-  echo "babylon_loaders: FAIL: Node.js $(node --version) is too old (18+ needed)" >&2
-  exit 1
-fi
+source "$src/tests/require_node.sh"
+require_node babylon_loaders
 # The lockfile the cache was last installed from; install again when ours differs or the
 # install is incomplete.
 stamp="$cache/.installed-package-lock.json"

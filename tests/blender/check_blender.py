@@ -237,23 +237,16 @@ for name, az, el in CASES:
     # 3. The sidecar's sun, in the style frame and in Blender's axes.
     with open(sidecar) as f:
         meta = json.load(f)
-    got = meta.get("sun", {}).get("direction")
-    if got is None:
-        check(False, "%s: sidecar: no sun.direction in %s" % (tag, os.path.basename(sidecar)))
-    else:
-        a = angle_deg(got, sun_style)
+    for key, want, frame in (("direction", sun_style, "style frame"),
+                             ("directionEngine", sun_blender, "Blender axes, Z up: style (x, -z, y)")):
+        got = meta.get("sun", {}).get(key)
+        if got is None:
+            check(False, "%s: sidecar: no sun.%s in %s" % (tag, key, os.path.basename(sidecar)))
+            continue
+        a = angle_deg(got, want)
         check(a <= SIDECAR_TOL_DEG,
-              "%s: sidecar sun.direction (style frame): expected %s, got %s: %.3f deg apart "
-              "(tolerance %g deg)" % (tag, fmt(sun_style), fmt(got), a, SIDECAR_TOL_DEG))
-    got = meta.get("sun", {}).get("directionEngine")
-    if got is None:
-        check(False, "%s: sidecar: no sun.directionEngine in %s" % (tag, os.path.basename(sidecar)))
-    else:
-        a = angle_deg(got, sun_blender)
-        check(a <= SIDECAR_TOL_DEG,
-              "%s: sidecar sun.directionEngine (Blender axes, Z up): expected %s = style (x, -z, y), "
-              "got %s: %.3f deg apart (tolerance %g deg)" %
-              (tag, fmt(sun_blender), fmt(got), a, SIDECAR_TOL_DEG))
+              "%s: sidecar sun.%s (%s): expected %s, got %s: %.3f deg apart (tolerance %g deg)" %
+              (tag, key, frame, fmt(want), fmt(got), a, SIDECAR_TOL_DEG))
 
 if failures:
     say("blender_consumer: %d check(s) FAILED" % len(failures))

@@ -10,17 +10,8 @@ src="$1"
 cache="$2"
 here="$src/tests/threejs"
 : "${AOAS:?set AOAS to the aoas binary}"
-for tool in node npm; do
-  if ! command -v "$tool" >/dev/null; then
-    echo "threejs_loaders: FAIL: $tool is not installed; this test needs Node.js 18+ and npm" \
-         "(Debian: apt-get install nodejs npm; scripts/install-deps.sh installs them)" >&2
-    exit 1
-  fi
-done
-if ! node -e 'process.exit(Number(process.versions.node.split(".")[0]) >= 18 ? 0 : 1)'; then
-  echo "threejs_loaders: FAIL: Node.js $(node --version) is too old (18+ needed)" >&2
-  exit 1
-fi
+source "$src/tests/require_node.sh"
+require_node threejs_loaders
 wanted=$(node -p 'require(process.argv[1]).dependencies.three' "$here/package.json")
 installed=$(node -p 'require(process.argv[1]).version' "$cache/node_modules/three/package.json" 2>/dev/null || true)
 if [ "$installed" != "$wanted" ]; then
