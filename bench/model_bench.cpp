@@ -12,13 +12,14 @@ const std::vector<glm::dvec3>& directions() {
   return dirs;
 }
 
-void runTier(benchmark::State& state, sky::ModelTier tier, double sunElevationDeg) {
+void runTier(benchmark::State& state, sky::ModelTier tier, double sunElevationDeg, bool viewTable = false) {
   sky::Style style;
   style.sun.elevationDeg = sunElevationDeg;
   style.render.model = tier;
   if (state.range(0) > 0) style.render.viewSamples = int(state.range(0));
   if (state.range(1) > 0) style.render.lightSamples = int(state.range(1));
-  const sky::SkyEvaluator sky(style);
+  sky::SkyEvaluator sky(style);
+  if (viewTable) sky.enableViewTable();
   const auto& dirs = directions();
   size_t i = 0;
   for (auto _ : state) {
@@ -32,6 +33,13 @@ void BM_Oneil(benchmark::State& state) { runTier(state, sky::ModelTier::ONeil, 3
 void BM_Integrated(benchmark::State& state) { runTier(state, sky::ModelTier::Integrated, 30.0); }
 void BM_OneilLowSun(benchmark::State& state) { runTier(state, sky::ModelTier::ONeil, 4.0); }
 void BM_IntegratedLowSun(benchmark::State& state) { runTier(state, sky::ModelTier::Integrated, 4.0); }
+void BM_Lut(benchmark::State& state) { runTier(state, sky::ModelTier::Lut, 30.0); }
+void BM_LutLowSun(benchmark::State& state) { runTier(state, sky::ModelTier::Lut, 4.0); }
+void BM_LutTwilight(benchmark::State& state) { runTier(state, sky::ModelTier::Lut, -4.0); }
+// The lut tier as renders and exports run it: from its view table (baked before timing).
+void BM_LutTable(benchmark::State& state) { runTier(state, sky::ModelTier::Lut, 30.0, true); }
+void BM_LutTableLowSun(benchmark::State& state) { runTier(state, sky::ModelTier::Lut, 4.0, true); }
+void BM_LutTableTwilight(benchmark::State& state) { runTier(state, sky::ModelTier::Lut, -4.0, true); }
 
 }  // namespace
 
@@ -40,5 +48,11 @@ BENCHMARK(BM_Oneil)->Args({0, 0})->Args({2, 0})->Args({10, 0})->Args({32, 0});
 BENCHMARK(BM_OneilLowSun)->Args({0, 0});
 BENCHMARK(BM_Integrated)->Args({0, 0})->Args({16, 8})->Args({64, 24});
 BENCHMARK(BM_IntegratedLowSun)->Args({0, 0});
+BENCHMARK(BM_Lut)->Args({0, 0});
+BENCHMARK(BM_LutLowSun)->Args({0, 0});
+BENCHMARK(BM_LutTwilight)->Args({0, 0});
+BENCHMARK(BM_LutTable)->Args({0, 0});
+BENCHMARK(BM_LutTableLowSun)->Args({0, 0});
+BENCHMARK(BM_LutTableTwilight)->Args({0, 0});
 
 BENCHMARK_MAIN();

@@ -503,12 +503,16 @@ void lutInscatterSums(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu, Real
   }
 }
 
-SkySample lutSky(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
-  SkySample s = emptySkySample();
+// The phase-less sums along one view ray; the viewer outside the atmosphere looking past it
+// sees nothing (zero sums, full transmittance).
+LutView lutView(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
+  LutView v;
+  v.rayleigh = Real3(0);
+  v.mie = Real3(0);
+  v.transmittance = Real3(1);
   Real R = p.planetRadius;
   RaySegment seg = atmosphereSegment(R, p.atmosphereHeight, h, mu);
-  if (!seg.valid) return s;
-  s.hitsGround = seg.hitsGround;
+  if (!seg.valid) return v;
   Real a = seg.tStart;
   Real b = seg.tEnd;
   // viewSamples counts every sample: 2n for the fine sum, n for the coarse one.
@@ -546,15 +550,44 @@ SkySample lutSky(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
   }
   col = colLit;
   if (litB < b) col += viewColumns(p, h, mu, litB, b, nShadow);
-  s.inscatter = p.sunIlluminance * (p.rayleighScattering * sumR * rayleighPhase(nu) +
-                                    p.mieScattering * sumM * cornetteShanksPhase(p.mieG, nu));
-  s.transmittance = exp(-columnsToDepth(p, col.x, col.y, col.z));
+  v.rayleigh = p.sunIlluminance * p.rayleighScattering * sumR;
+  v.mie = p.sunIlluminance * p.mieScattering * sumM;
+  v.transmittance = exp(-columnsToDepth(p, col.x, col.y, col.z));
+  return v;
+}
+
+// A tier's sample from the lut sums: the phase functions applied, and the ground point's
+// irradiance (the sun through the table, plus the ambient) for a ray that meets it.
+SkySample lutSample(IN(SkyParams) p, IN(LutView) v, Real h, Real mu, Real mu_s, Real nu) {
+  SkySample s = emptySkySample();
+  Real R = p.planetRadius;
+  RaySegment seg = atmosphereSegment(R, p.atmosphereHeight, h, mu);
+  if (!seg.valid) return s;
+  s.inscatter = v.rayleigh * rayleighPhase(nu) + v.mie * cornetteShanksPhase(p.mieG, nu);
+  s.transmittance = v.transmittance;
+  s.hitsGround = seg.hitsGround;
   if (seg.hitsGround) {
     Real mu_s_g = cosineAlongRay(R, h, mu, mu_s, nu, seg.tEnd);
     s.groundIrradiance = p.sunIlluminance * lutSunTransmittance(p, Real(0), mu_s_g) * max(mu_s_g, Real(0)) +
                          p.groundAmbient;
   }
   return s;
+}
+
+LutView viewTableLookup(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu);
+
+// Tier lut: from the style's view table when the host baked one (p.viewTableWidth > 0),
+// else integrated along this ray.
+// GPU builds fix the choice at compile time (AOAS_VIEW_TABLE 0 or 1).
+SkySample lutSky(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
+#if defined(AOAS_VIEW_TABLE) && AOAS_VIEW_TABLE == 1
+  return lutSample(p, viewTableLookup(p, h, mu, mu_s, nu), h, mu, mu_s, nu);
+#elif defined(AOAS_VIEW_TABLE)
+  return lutSample(p, lutView(p, h, mu, mu_s, nu), h, mu, mu_s, nu);
+#else
+  if (p.viewTableWidth > 0) return lutSample(p, viewTableLookup(p, h, mu, mu_s, nu), h, mu, mu_s, nu);
+  return lutSample(p, lutView(p, h, mu, mu_s, nu), h, mu, mu_s, nu);
+#endif
 }
 
 // ---------------------------------------------------------------------------------------
@@ -772,62 +805,139 @@ Real3 skyRadiance(IN(SkyParams) p, IN(Real3) d, IN(Real3) up) {
 }
 
 // ---------------------------------------------------------------------------------------
-// The sky-view table (Hillaire 2020), for interactive previews of the lut tier: the sky
-// without its sun disk for one style, sun and viewer altitude, indexed by the view's zenith
-// angle (warped towards the horizon, which falls exactly between the two halves of the
-// table so that filtering never blends sky and ground) and its azimuth from the sun (the
-// single-scattered sky is symmetric about the sun's vertical plane). A preview frame is then
-// one texture read per pixel; the disk is composited after it. Exports evaluate every
-// direction instead (a 192 x 108 table has 3.4-degree texels at the zenith).
+// The lut tier's view table (after Hillaire 2020's sky-view table): the phase-less sums
+// (LutView) for one style, sun elevation and viewer altitude, indexed by the view's azimuth
+// from the sun (the sky is symmetric about the sun's vertical plane) and its zenith angle,
+// in two halves that meet at the horizon: the sky (rows 0 .. m-1, zenith to horizon) and
+// the ground (rows m .. 2m-1, horizon to nadir), so that filtering never blends the two. The
+// phase functions are applied per direction, so the sun's sharp Mie peak is exact and the
+// table holds only smooth fields.
+//  * Zenith angles are warped towards the horizon (Hillaire: c = 1 - sqrt(1 - theta/theta_h)
+//    in the sky, sqrt((theta - theta_h) / (pi - theta_h)) below). Azimuths are not warped
+//    (u = az / pi): Hillaire's sin(az / 2) crowds texels at the sun, whose peak the phase
+//    functions carry here, and leaves 10-degree texels opposite it, where twilight has the
+//    planet's shadow and the Belt of Venus (measured: 0.8 % -> 0.2 % RMS in the horizon band).
+//  * Texel centres fall on both ends of every axis (the zenith, the horizon, the nadir; the
+//    sun's azimuth and its opposite), so nothing is extrapolated and the zenith is one value.
+//  * Each plane holds the logarithm of its values, filtered bilinearly: twilight's sky varies
+//    by decades per degree inside the planet's shadow, where linear filtering of the values
+//    is off by tens of percent and the logarithm's is exact for the exponential fall-off.
+// A direction is then one filtered read of three planes instead of an integration. The host
+// bakes it (CPU: sky_core/src/lut.cpp; GPU: view_table_bake.frag.glsl), sets p.viewTableWidth,
+// and provides the texels: Real3 viewTableTexel(int plane, int x, int y), plane 0 the
+// Rayleigh sums, 1 the Mie sums, 2 the transmittance.
+Real3 viewTableTexel(int plane, int x, int y);
 
-// (u, v) of a direction: mu = cos(view zenith), cosAz = cos(azimuth from the sun).
-Real2 skyViewUv(Real R, Real h, Real mu, Real cosAz) {
+// Each plane stores log(v + s): the logarithm where v >> s, linear where v << s (near the
+// edge of the planet's shadow, where a single-scattered sky falls to exactly 0 and a
+// logarithm would blend towards minus infinity). s is 1e-7 of the plane's natural scale (a
+// zenith sum at noon: E beta H; 1 for the transmittance), far below what can be seen.
+const Real kViewTableSoftness = Real(1e-9);
+// The largest step in the logarithm of the Rayleigh plane between the texels a direction
+// is filtered from; beyond it the direction is integrated (viewTableLookup).
+const Real kViewTableMaxLogStep = Real(1.0);
+Real3 viewTableSoftening(IN(SkyParams) p, int plane) {
+  if (plane == 0) return kViewTableSoftness * p.sunIlluminance * p.rayleighScattering * p.rayleighScaleHeight;
+  if (plane == 1) return kViewTableSoftness * p.sunIlluminance * p.mieScattering * p.mieScaleHeight;
+  return Real3(kViewTableSoftness);
+}
+Real3 viewTableEncode(IN(SkyParams) p, int plane, IN(Real3) v) {
+  return log(max(v + viewTableSoftening(p, plane), Real3(Real(1e-37))));
+}
+Real3 viewTableDecode(IN(SkyParams) p, int plane, IN(Real3) y) {
+  return max(exp(y) - viewTableSoftening(p, plane), Real3(0));
+}
+
+// The table coordinates (u, c), both in [0, 1], of a direction: mu = cos(view zenith),
+// cosAz = cos(azimuth from the sun), in the sky half or the ground half.
+Real2 viewTableCoord(Real R, Real h, Real mu, Real cosAz, bool ground) {
   Real zenithHorizon = acos(clampCosine(horizonCosine(R, h)));  // the horizon's zenith angle, >= pi/2
   Real theta = acos(clampCosine(mu));
-  Real v;
-  if (theta < zenithHorizon) {
-    Real c = Real(1) - sqrt(max(Real(1) - theta / zenithHorizon, Real(0)));
-    v = c * Real(0.5);
-  } else {
-    Real c = sqrt(clamp((theta - zenithHorizon) / max(kPi - zenithHorizon, Real(1e-6)), Real(0), Real(1)));
-    v = c * Real(0.5) + Real(0.5);
-  }
-  Real u = sqrt(clamp(-cosAz * Real(0.5) + Real(0.5), Real(0), Real(1)));
-  return Real2(u, v);
+  Real c;
+  if (!ground) c = Real(1) - sqrt(clamp(Real(1) - theta / zenithHorizon, Real(0), Real(1)));
+  else c = sqrt(clamp((theta - zenithHorizon) / max(kPi - zenithHorizon, Real(1e-6)), Real(0), Real(1)));
+  return Real2(acos(clampCosine(cosAz)) / kPi, c);
 }
 
-// The inverse: the (mu, cosAz) of a table coordinate.
-Real2 skyViewRay(Real R, Real h, Real2 uv) {
+// The inverse: the (mu, cosAz) of table coordinates. The horizon itself is approached from
+// its own side (a ray exactly along it would be neither).
+Real2 viewTableRay(Real R, Real h, Real2 uc, bool ground) {
   Real zenithHorizon = acos(clampCosine(horizonCosine(R, h)));
   Real theta;
-  if (uv.y < Real(0.5)) {
-    Real c = Real(1) - Real(2) * uv.y;
+  if (!ground) {
+    Real c = Real(1) - min(uc.y, Real(0.999));  // theta <= (1 - 1e-6) theta_h (float pi/2 is past it)
     theta = (Real(1) - c * c) * zenithHorizon;
   } else {
-    Real c = Real(2) * uv.y - Real(1);
+    Real c = max(uc.y, Real(1e-3));
     theta = zenithHorizon + c * c * (kPi - zenithHorizon);
   }
-  Real cosAz = Real(1) - Real(2) * uv.x * uv.x;
-  return Real2(cos(theta), clampCosine(cosAz));
+  return Real2(cos(theta), clampCosine(cos(uc.x * kPi)));
 }
 
-// One texel: the sky (ground included, sun disk excluded) along the direction its centre
-// stands for, the viewer's up +Y and the sun at its azimuth.
-Real3 skyViewTexel(IN(SkyParams) p, int x, int y, int w, int n) {
-  Real2 uv = Real2((Real(x) + Real(0.5)) / Real(w), (Real(y) + Real(0.5)) / Real(n));
+// The view-sun cosine of a view at zenith cosine mu and azimuth cosAz from a sun at mu_s.
+Real viewSunCosine(Real mu, Real mu_s, Real cosAz) {
+  return clampCosine(mu * mu_s + safeSqrt(Real(1) - mu * mu) * safeSqrt(Real(1) - mu_s * mu_s) * cosAz);
+}
+
+// One texel of the bake, encoded: the sums along the ray it stands for, the sun at the
+// table's zenith cosine p.viewTableMuS.
+LutView viewTableBakeTexel(IN(SkyParams) p, int x, int y) {
+  int m = p.viewTableHeight / 2;
+  bool ground = y >= m;
+  int row = ground ? y - m : y;
+  Real2 uc = Real2(Real(x) / Real(max(p.viewTableWidth - 1, 1)), Real(row) / Real(max(m - 1, 1)));
   Real h = max(p.viewerAltitude, Real(0));
-  Real2 ray = skyViewRay(tierPlanetRadius(p), h, uv);
-  Real3 up = Real3(0, 1, 0);
-  Real3 sunFlat = Real3(p.sunDirection.x, Real(0), p.sunDirection.z);
-  Real len = length(sunFlat);
-  Real3 toward = (len > Real(1e-6)) ? sunFlat / len : Real3(0, 0, -1);
-  Real3 side = cross(up, toward);
-  Real sinAz = safeSqrt(Real(1) - ray.y * ray.y);
-  Real sinTheta = safeSqrt(Real(1) - ray.x * ray.x);
-  Real3 d = normalize(up * ray.x + (toward * ray.y + side * sinAz) * sinTheta);
-  SkyParams q = p;
-  q.sunDiskRadiance = Real3(0);
-  return skyRadiance(q, d, up);
+  Real2 ray = viewTableRay(p.planetRadius, h, uc, ground);
+  LutView v = lutView(p, h, ray.x, p.viewTableMuS, viewSunCosine(ray.x, p.viewTableMuS, ray.y));
+  v.rayleigh = viewTableEncode(p, 0, v.rayleigh);
+  v.mie = viewTableEncode(p, 1, v.mie);
+  v.transmittance = viewTableEncode(p, 2, v.transmittance);
+  return v;
+}
+
+// The table's sums for a view ray (h is the viewer's altitude the table was baked for):
+// bilinear in the logarithm within the half (sky or ground) the ray is in. A sun elevation
+// other than the table's (a dome whose apex is not the style's up) is integrated instead.
+LutView viewTableLookup(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
+  // One call of lutView at the end for every case it is needed (a GPU compiler inlines each
+  // call: two would double the shader).
+  if (abs(mu_s - p.viewTableMuS) <= Real(1e-5)) {
+    Real den = safeSqrt(Real(1) - mu * mu) * safeSqrt(Real(1) - mu_s * mu_s);
+    Real cosAz = (den > Real(1e-12)) ? clamp((nu - mu * mu_s) / den, Real(-1), Real(1)) : Real(1);
+    bool ground = rayHitsGround(p.planetRadius, h, mu);  // the same test as the sample's hitsGround
+    Real2 uc = viewTableCoord(p.planetRadius, h, mu, cosAz, ground);
+    int w = p.viewTableWidth;
+    int m = p.viewTableHeight / 2;
+    Real fx = uc.x * Real(w - 1);
+    Real fy = uc.y * Real(m - 1);
+    int x0 = clamp(int(floor(fx)), 0, w - 1);
+    int r0 = clamp(int(floor(fy)), 0, m - 1);
+    int x1 = min(x0 + 1, w - 1);
+    int r1 = min(r0 + 1, m - 1);
+    Real ax = clamp(fx - Real(x0), Real(0), Real(1));
+    Real ay = clamp(fy - Real(r0), Real(0), Real(1));
+    int y0 = ground ? r0 + m : r0;
+    int y1 = ground ? r1 + m : r1;
+    Real3 r00 = viewTableTexel(0, x0, y0);
+    Real3 r10 = viewTableTexel(0, x1, y0);
+    Real3 r01 = viewTableTexel(0, x0, y1);
+    Real3 r11 = viewTableTexel(0, x1, y1);
+    // Where the sky changes by more than a factor e between neighbouring texels (the edge of
+    // the planet's shadow in twilight, where a single-scattered sky falls to 0 along a line no
+    // texel grid follows) filtering is not exact enough: that direction is integrated.
+    Real3 hi = max(max(r00, r10), max(r01, r11));
+    Real3 lo = min(min(r00, r10), min(r01, r11));
+    if (max(hi.x - lo.x, max(hi.y - lo.y, hi.z - lo.z)) <= kViewTableMaxLogStep) {
+      LutView v;
+      v.rayleigh = viewTableDecode(p, 0, mix(mix(r00, r10, ax), mix(r01, r11, ax), ay));
+      v.mie = viewTableDecode(p, 1, mix(mix(viewTableTexel(1, x0, y0), viewTableTexel(1, x1, y0), ax),
+                                        mix(viewTableTexel(1, x0, y1), viewTableTexel(1, x1, y1), ax), ay));
+      v.transmittance = viewTableDecode(p, 2, mix(mix(viewTableTexel(2, x0, y0), viewTableTexel(2, x1, y0), ax),
+                                                  mix(viewTableTexel(2, x0, y1), viewTableTexel(2, x1, y1), ax), ay));
+      return v;
+    }
+  }
+  return lutView(p, h, mu, mu_s, nu);
 }
 
 #endif  // AOAS_SKY_MODEL_GLSL

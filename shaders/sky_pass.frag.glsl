@@ -36,8 +36,6 @@ void main() {
   else d = faceDirection(uForward, uRight, uDown, s, t);
 #if AOAS_ENABLE_AMBIGUITY || AOAS_ENABLE_CLOUDS
   vec3 L = patternedSkyRadiance(uSky, uPattern, d, uUp);
-#elif AOAS_SKY_VIEW
-  vec3 L = skyViewRadiance(uSky, d, uUp);  // a lut preview: one read of the sky-view table
 #else
   vec3 L = skyRadiance(uSky, d, uUp);
 #endif

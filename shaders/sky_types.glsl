@@ -35,6 +35,9 @@ struct SkyParams {
   int groundMode;             // kGround*
   int transmittanceWidth;     // the lut tier's table T(r, mu): texels along mu, [16, 1024]
   int transmittanceHeight;    // texels along r, [4, 512]
+  int viewTableWidth;         // the lut tier's view table (azimuth from the sun); 0: none,
+  int viewTableHeight;        // each direction integrated instead (zenith angle; even)
+  Real viewTableMuS;          // the sun's zenith cosine the view table was baked for
 
   Real planetRadius;          // R, km, > 0
   Real atmosphereHeight;      // top radius = R + atmosphereHeight, km, > 0
@@ -74,6 +77,14 @@ struct SkySample {
                               // rays, rays within the sun disk's reach) and leaves 0 elsewhere
   bool hitsGround;
   Real3 groundIrradiance;     // at the ground point (sun through the atmosphere + ambient)
+};
+
+// The lut tier's single-scattering sums along one view ray, without the phase functions
+// (which hold the sun's sharp Mie peak): what its view table stores per texel.
+struct LutView {
+  Real3 rayleigh;             // E beta_R * integral; times the Rayleigh phase: radiance
+  Real3 mie;                  // E beta_M,s * integral; times the Mie phase: radiance
+  Real3 transmittance;        // along the ray (to the ground if hit)
 };
 
 // The part of a view ray inside the atmosphere: [tStart, tEnd], and whether it ends on the

@@ -139,7 +139,11 @@ static void compareBackendsOnPresets(bool patterned) {
       }
       std::sort(rel.begin(), rel.end());
       const double median = rel[rel.size() / 2], p995 = rel[size_t(double(rel.size() - 1) * 0.995)];
-      const double within = double(std::count_if(rel.begin(), rel.end(), [](double e) { return e <= 1e-4; })) /
+      // lut reads a clear sky from its view table, through a log and an exp per plane: the GPU's
+      // (llvmpipe's) are not libm's, which moves a pixel by up to 6e-4 (measured).
+      const bool viewTable = tier == ModelTier::Lut && !patterned;
+      const double bound = viewTable ? 1e-3 : 1e-4;
+      const double within = double(std::count_if(rel.begin(), rel.end(), [&](double e) { return e <= bound; })) /
                             double(rel.size());
       CAPTURE(median);
       CAPTURE(p995);
@@ -205,11 +209,13 @@ TEST_CASE("a GPU export matches a CPU export of the same style") {
   const std::vector<RgbImage> gi = readImages(g), ci = readImages(c);
   REQUIRE(gi.size() == 6);
   REQUIRE(ci.size() == 6);
+  // The criterion of the test above (auto picks lut here: read from its view table).
+  const double bound = SkyEvaluator(style).tier() == ModelTier::Lut ? 1e-3 : 1e-4;
   size_t close = 0, total = 0;
   for (size_t f = 0; f < 6; ++f)
     for (size_t i = 0; i < gi[f].pixels.size(); ++i, ++total)
-      close += std::abs(gi[f].pixels[i] - ci[f].pixels[i]) <= 1e-4 * std::abs(ci[f].pixels[i]) + 1e-9;
-  CHECK(double(close) / double(total) >= 0.995);  // the criterion of the test above
+      close += std::abs(gi[f].pixels[i] - ci[f].pixels[i]) <= bound * std::abs(ci[f].pixels[i]) + 1e-9;
+  CHECK(double(close) / double(total) >= 0.995);
 }
 
 // ------------------------------------------------------------------------------------------
@@ -686,6 +692,39 @@ TEST_CASE("the GPU's transmittance bake agrees with the CPU's within 1e-3 relati
   }
 }
 
+// The view table too: the GPU bakes it in one pass (three outputs) from the same model code;
+// its planes (logarithms of the sums) agree with the CPU's within 1e-3, i.e. 1e-3 relative.
+TEST_CASE("the GPU's view-table bake agrees with the CPU's within 1e-3 relative, every texel") {
+  for (const auto& [preset, elevation] : {std::pair<std::string, double>{"default.json", 20.0},
+                                          {"mars-sunset.json", 2.0}, {"default.json", -5.0}}) {
+    CAPTURE(preset);
+    CAPTURE(elevation);
+    Style style = loadPreset(fs::path(AOAS_SOURCE_DIR) / "styles" / preset);
+    style.sun.elevationDeg = elevation;
+    std::string error;
+    auto gpu = GpuSkyRenderer::createHeadless(style, ModelTier::Lut, &error);
+    REQUIRE_MESSAGE(gpu != nullptr, error);
+    gpu->setViewTableSize(96, 64);  // not the default: the size reaches the GPU too
+    REQUIRE_MESSAGE(gpu->setStyle(style, ModelTier::Lut, &error), error);
+    const ViewTable g = gpu->readViewTable();
+    gpu::SkyParams p = gpu->evaluator().floatParams();
+    const ViewTable c = bakeViewTable(p, *gpu->evaluator().transmittanceTable(), 96, 64);
+    REQUIRE(g.width == 96);
+    REQUIRE(g.height == 64);
+    double worst = 0;
+    for (int plane = 0; plane < 3; ++plane) {
+      REQUIRE(g.planes[plane].size() == c.planes[plane].size());
+      for (size_t i = 0; i < g.planes[plane].size(); ++i)
+        for (int k = 0; k < 3; ++k) {
+          REQUIRE(std::isfinite(g.planes[plane][i][k]));
+          worst = std::max(worst, std::abs(double(g.planes[plane][i][k]) - c.planes[plane][i][k]));
+        }
+    }
+    CHECK(worst <= 1e-3);
+    MESSAGE(preset << ", sun " << elevation << ": GPU vs CPU view-table bake, largest difference in the log " << worst);
+  }
+}
+
 // A scene pays only for the features it uses: a style without Mie scattering and without ozone
 // gets a shader with both compiled out, whose pixels equal the full shader's.
 TEST_CASE("Mie and ozone compiled out of the GPU shader: pixels equal to them present at zero, to float rounding") {
@@ -729,31 +768,46 @@ TEST_CASE("Mie and ozone compiled out of the GPU shader: pixels equal to them pr
   }
 }
 
-// Interactive previews of a lut style read a per-style sky-view table (one texture read per
-// pixel) instead of evaluating every pixel; it must look the same. Measured here (192 x 108
-// table, camera views of 96 x 54): see the MESSAGE.
-TEST_CASE("a lut preview drawn from the sky-view table matches the per-pixel lut sky") {
-  for (double elevation : {30.0, 4.0, -2.0}) {
-    CAPTURE(elevation);
+// The lut tier draws a clear sky from its per-style view table (one filtered read per pixel)
+// instead of integrating every pixel; it must look the same, at the export size and the smaller
+// preview size. Measured: see the MESSAGE. A sky with clouds integrates every pixel.
+TEST_CASE("lut drawn from its view table matches the per-pixel lut sky (export and preview sizes)") {
+  struct Case {
+    double elevation;
+    bool clouds;
+    int w, h;
+    double medianBound, p95Bound;
+  };
+  for (const Case& c : {Case{30.0, false, kViewTableWidth, kViewTableHeight, 0.002, 0.01},
+                        Case{4.0, false, kViewTableWidth, kViewTableHeight, 0.002, 0.01},
+                        Case{-2.0, false, kViewTableWidth, kViewTableHeight, 0.002, 0.01},
+                        Case{4.0, false, kPreviewViewTableWidth, kPreviewViewTableHeight, 0.005, 0.03},
+                        Case{10.0, true, kViewTableWidth, kViewTableHeight, 0.0, 0.0}}) {
+    CAPTURE(c.elevation);
+    CAPTURE(c.clouds);
+    CAPTURE(c.w);
     Style style = defaultStyle();
     style.render.model = ModelTier::Lut;
-    style.sun.elevationDeg = elevation;
+    style.sun.elevationDeg = c.elevation;
+    if (c.clouds) style.clouds.coverage = 0.5;
     std::string error;
     auto exact = GpuSkyRenderer::createHeadless(style, ModelTier::Lut, &error);
     REQUIRE_MESSAGE(exact != nullptr, error);
-    auto preview = GpuSkyRenderer::createHeadless(style, ModelTier::Lut, &error);
-    REQUIRE_MESSAGE(preview != nullptr, error);
-    preview->setSkyViewPreview(true);
-    REQUIRE_MESSAGE(preview->setStyle(style, ModelTier::Lut, &error), error);
-    CHECK(preview->drawsFromSkyView());
-    CHECK_FALSE(exact->drawsFromSkyView());
+    exact->setViewTableSize(0, 0);
+    REQUIRE_MESSAGE(exact->setStyle(style, ModelTier::Lut, &error), error);
+    auto table = GpuSkyRenderer::createHeadless(style, ModelTier::Lut, &error);
+    REQUIRE_MESSAGE(table != nullptr, error);
+    table->setViewTableSize(c.w, c.h);
+    REQUIRE_MESSAGE(table->setStyle(style, ModelTier::Lut, &error), error);
+    CHECK(table->drawsFromViewTable() == !c.clouds);
+    CHECK_FALSE(exact->drawsFromViewTable());
     std::vector<double> rel;
     for (double yaw : {0.0, 90.0, 180.0}) {
       Camera camera;
       camera.yawDeg = yaw;
       camera.pitchDeg = 10.0;
       const ViewBasis b = cameraBasis(camera, 96, 54);
-      const RgbImage a = exact->renderView(b, 96, 54), p = preview->renderView(b, 96, 54);
+      const RgbImage a = exact->renderView(b, 96, 54), p = table->renderView(b, 96, 54);
       REQUIRE(a.pixels.size() == p.pixels.size());
       for (size_t i = 0; i < a.pixels.size(); ++i) {
         REQUIRE(std::isfinite(p.pixels[i]));
@@ -762,18 +816,9 @@ TEST_CASE("a lut preview drawn from the sky-view table matches the per-pixel lut
     }
     std::sort(rel.begin(), rel.end());
     const double median = rel[rel.size() / 2], p95 = rel[size_t(0.95 * double(rel.size() - 1))];
-    MESSAGE("sun " << elevation << ": sky-view preview vs per-pixel lut, median " << median << ", p95 " << p95);
-    CHECK(median <= 0.01);
-    CHECK(p95 <= 0.05);
+    MESSAGE("sun " << c.elevation << std::string(c.clouds ? ", clouds" : "") << ", table " << c.w << "x" << c.h
+                   << ": view table vs per-pixel lut, median " << median << ", p95 " << p95);
+    CHECK(median <= c.medianBound);
+    CHECK(p95 <= c.p95Bound);
   }
-  // A style with clouds keeps per-pixel evaluation (the pattern layer is not in the table).
-  Style cloudy = defaultStyle();
-  cloudy.render.model = ModelTier::Lut;
-  cloudy.clouds.coverage = 0.5;
-  std::string error;
-  auto r = GpuSkyRenderer::createHeadless(cloudy, ModelTier::Lut, &error);
-  REQUIRE(r != nullptr);
-  r->setSkyViewPreview(true);
-  REQUIRE(r->setStyle(cloudy, ModelTier::Lut, &error));
-  CHECK_FALSE(r->drawsFromSkyView());
 }

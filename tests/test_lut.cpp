@@ -125,40 +125,44 @@ TEST_CASE("lut table: every texel finite and in [0, 1] at the extremes; no atmos
 }
 
 // The issue's budget: <= 0.5 % RMS and <= 2 % p99 above 5 degrees and in the +-5 degree band,
-// for the sun at 90, 30, 10, 4, 1, 0, -2 and -6 degrees, on four kinds of sky. The reference
-// runs on few directions (it is slow): 48 over the sky, 48 in the band.
+// for the sun at 90, 30, 10, 4, 1, 0, -2 and -6 degrees, on four kinds of sky, both as renders
+// and exports run lut (from its view table) and integrating each direction. The reference runs
+// on few directions (it is slow): 48 over the sky, 48 in the band.
 TEST_CASE("lut tier: within 0.5 % RMS and 2 % p99 of the reference from noon to -6 degrees, four skies") {
   const std::vector<glm::dvec3> sky = skyDirections(48), band = horizonBandDirections(16, 3);
-  double worstSky = 0, worstBand = 0, worstP99 = 0;
+  double worst[2][3] = {{0, 0, 0}, {0, 0, 0}};  // [per direction, table][sky RMS, band RMS, p99]
   for (const auto& [name, base] : accuracySkies()) {
     for (double elevation : {90.0, 30.0, 10.0, 4.0, 1.0, 0.0, -2.0, -6.0}) {
-      const std::string label = name + ", sun " + std::to_string(int(elevation));
-      CAPTURE(label);
       const Style style = sunAt(base, elevation);
-      const SkyEvaluator lut(style, ModelTier::Lut);
       const SkyEvaluator ref(style, ModelTier::Reference, sky::test::fastReference());
       const glm::dvec3 sun = ref.params().sunDirection;
-      const ErrorStats es = relativeErrors(evaluateAll(lut, sky), evaluateAll(ref, sky), sky, sun, 0.0);
-      const ErrorStats eb = relativeErrors(evaluateAll(lut, band), evaluateAll(ref, band), band, sun, 0.0);
-      CAPTURE(es.rms);
-      CAPTURE(es.p99);
-      CAPTURE(eb.rms);
-      CAPTURE(eb.p99);
-      // Known shortfall (issue 10's note): with the sun 6 degrees down, band rays that meet
-      // light only in a sliver at the atmosphere's far edge (radiance ~1e-3 of the band's
-      // mean) need ~48 samples; at the default 18 the band is 1.25 % RMS, 5.2 % p99.
-      const bool deepTwilight = elevation <= -6.0;
-      CHECK(es.rms <= 0.005);
-      CHECK(eb.rms <= (deepTwilight ? 0.015 : 0.005));
-      CHECK(es.p99 <= 0.02);
-      CHECK(eb.p99 <= (deepTwilight ? 0.06 : 0.02));
-      worstSky = std::max(worstSky, es.rms);
-      worstBand = std::max(worstBand, eb.rms);
-      worstP99 = std::max({worstP99, es.p99, eb.p99});
+      const auto refSky = evaluateAll(ref, sky), refBand = evaluateAll(ref, band);
+      for (int path = 0; path < 2; ++path) {
+        const std::string label = name + ", sun " + std::to_string(int(elevation)) + (path ? ", view table" : "");
+        CAPTURE(label);
+        SkyEvaluator lut(style, ModelTier::Lut);
+        if (path == 1) lut.enableViewTable();
+        REQUIRE((lut.viewTable() != nullptr) == (path == 1));
+        const ErrorStats es = relativeErrors(evaluateAll(lut, sky), refSky, sky, sun, 0.0);
+        const ErrorStats eb = relativeErrors(evaluateAll(lut, band), refBand, band, sun, 0.0);
+        CAPTURE(es.rms);
+        CAPTURE(es.p99);
+        CAPTURE(eb.rms);
+        CAPTURE(eb.p99);
+        CHECK(es.rms <= 0.005);
+        CHECK(eb.rms <= 0.005);
+        CHECK(es.p99 <= 0.02);
+        CHECK(eb.p99 <= 0.02);
+        worst[path][0] = std::max(worst[path][0], es.rms);
+        worst[path][1] = std::max(worst[path][1], eb.rms);
+        worst[path][2] = std::max({worst[path][2], es.p99, eb.p99});
+      }
     }
   }
-  MESSAGE("lut vs reference: worst RMS " << 100 * worstSky << " % (sky), " << 100 * worstBand
-                                         << " % (band); worst p99 " << 100 * worstP99 << " %");
+  for (int path = 0; path < 2; ++path)
+    MESSAGE("lut " << std::string(path ? "from its view table" : "per direction") << " vs reference: worst RMS "
+                   << 100 * worst[path][0] << " % (sky), " << 100 * worst[path][1] << " % (band); worst p99 "
+                   << 100 * worst[path][2] << " %");
 }
 
 // Civil, nautical and astronomical twilight: the sun from 0 down to -18 degrees. The sky stays
@@ -194,7 +198,7 @@ TEST_CASE("auto: oneil when the budget allows it, lut at 1 %, lut at the proxy's
   style.render.maxErrorPercent = 1.0;
   AutoChoice c = chooseAutoTier(style);
   CHECK((c.tier == ModelTier::Lut));
-  CHECK(c.viewSamples == 0);
+  CHECK(c.viewSamples == kLutFastSamples);
   CHECK(c.oneilPredictedPercent > 1.0);
   style.render.maxErrorPercent = 100.0;
   c = chooseAutoTier(style);

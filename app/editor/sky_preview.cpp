@@ -51,9 +51,8 @@ std::unique_ptr<SkyPreview> SkyPreview::create(const Style& style, std::string* 
   std::unique_ptr<SkyPreview> preview(new SkyPreview());
   preview->renderer_ = GpuSkyRenderer::createInCurrentContext(style, previewTier(style), error);
   if (!preview->renderer_) return nullptr;
-  // A lut sky previews from its sky-view table (one texture read per pixel); exports still
-  // evaluate every direction.
-  preview->renderer_->setSkyViewPreview(true);
+  // A lut sky previews from a smaller view table than exports use: it re-bakes on every edit.
+  preview->renderer_->setViewTableSize(kPreviewViewTableWidth, kPreviewViewTableHeight);
   if (!preview->renderer_->setStyle(style, previewTier(style), error)) return nullptr;
   preview->timer_ = std::make_unique<GpuTimer>();
   for (Canvas& canvas : preview->canvases_) {

@@ -12,7 +12,10 @@ namespace {
 class CpuSkyRenderer final : public SkyRenderer {
  public:
   CpuSkyRenderer(const Style& style, std::optional<ModelTier> tier, unsigned threads)
-      : sky_(style, tier), threads_(threads ? threads : std::max(1u, std::thread::hardware_concurrency())) {}
+      : sky_(style, tier), threads_(threads ? threads : std::max(1u, std::thread::hardware_concurrency())) {
+    // lut reads its view table as the GPU renderer does: for a clear sky (a no-op for other tiers).
+    if (!sky_.floatPattern()) sky_.enableViewTable();
+  }
 
   Backend backend() const override { return Backend::Cpu; }
   std::string description() const override {

@@ -15,10 +15,9 @@ constexpr int kTileSize = 512;
 // The texture unit the transmittance table is bound to: not 0, which a host's own drawing
 // (the editor's ImGui) rebinds between our draws.
 constexpr int kTableUnit = 5;
-constexpr int kSkyViewUnit = 6;
-// The sky-view table's size (Hillaire 2020's 192 x 108; even, so the horizon falls between rows).
-constexpr int kSkyViewWidth = 192;
-constexpr int kSkyViewHeight = 108;
+// The view table's three planes (Rayleigh sums, Mie sums, transmittance), on units 6, 7, 8.
+constexpr int kViewUnit = 6;
+constexpr const char* kViewSamplers[3] = {"uViewRayleigh", "uViewMie", "uViewTransmittance"};
 
 GLuint compileShader(GLenum type, const std::string& source, std::string* error) {
   GLuint shader = glCreateShader(type);
@@ -79,15 +78,19 @@ void allocateTableTexture(GLuint texture, int unit, int w, int h, GLint filter) 
   glActiveTexture(GL_TEXTURE0);
 }
 
-// Draws the current program's full-screen triangle into `texture` (w x h) through `fbo`,
-// restoring the caller's framebuffer and viewport; false when the target is incomplete.
-bool drawIntoTexture(GLuint fbo, GLuint texture, GLuint vao, int w, int h) {
+// Draws the current program's full-screen triangle into `count` textures (w x h; output i
+// into textures[i]) through `fbo`, restoring the caller's framebuffer and viewport; false when
+// the target is incomplete.
+bool drawIntoTextures(GLuint fbo, const GLuint* textures, int count, GLuint vao, int w, int h) {
   GLint previous = 0;
   glGetIntegerv(GL_FRAMEBUFFER_BINDING, &previous);
   GLint viewport[4] = {0, 0, 0, 0};
   glGetIntegerv(GL_VIEWPORT, viewport);
   glBindFramebuffer(GL_FRAMEBUFFER, fbo);
-  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, texture, 0);
+  GLenum buffers[3] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
+  for (int i = 0; i < count; ++i)
+    glFramebufferTexture2D(GL_FRAMEBUFFER, buffers[i], GL_TEXTURE_2D, textures[i], 0);
+  glDrawBuffers(count, buffers);
   const bool complete = glCheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
   if (complete) {
     glViewport(0, 0, w, h);
@@ -138,13 +141,13 @@ GpuSkyRenderer::~GpuSkyRenderer() {
   if (bakeProgram_) glDeleteProgram(bakeProgram_);
   if (tableFbo_) glDeleteFramebuffers(1, &tableFbo_);
   if (tableTexture_) glDeleteTextures(1, &tableTexture_);
-  if (skyViewProgram_) glDeleteProgram(skyViewProgram_);
-  if (skyViewFbo_) glDeleteFramebuffers(1, &skyViewFbo_);
-  if (skyViewTexture_) glDeleteTextures(1, &skyViewTexture_);
+  if (viewProgram_) glDeleteProgram(viewProgram_);
+  if (viewFbo_) glDeleteFramebuffers(1, &viewFbo_);
+  if (viewTextures_[0]) glDeleteTextures(3, viewTextures_);
 }
 
 std::string GpuSkyRenderer::description() const {
-  return "GPU (" + std::string(toString(sky_->tier())) + (features_.skyView ? ", sky-view preview" : "") +
+  return "GPU (" + std::string(toString(sky_->tier())) + (features_.viewTable ? ", view table " + std::to_string(viewWidth_) + "x" + std::to_string(viewHeight_) : std::string()) +
          "): " + contextDescription_;
 }
 
@@ -195,19 +198,23 @@ bool GpuSkyRenderer::setStyle(const Style& style, std::optional<ModelTier> tier,
   }
   ShaderFeatures features = shaderFeaturesFor(style, next->tier());
   if (compileAllFeatures_) features.mie = features.ozone = true;
-  features.skyView = skyViewRequested_ && features.tier == gpu::kModelLut && !features.ambiguity && !features.clouds;
+  // Not under a pattern layer: llvmpipe's compiler takes minutes over a shader that inlines
+  // both the table read and the integration at each of the pattern's sky reads (measured: 277 s
+  // cold for ambiguity.json); patterned lut skies integrate every pixel, on the CPU too.
+  features.viewTable = viewTableWidth_ > 0 && viewTableHeight_ > 0 && features.tier == gpu::kModelLut &&
+                       !features.ambiguity && !features.clouds;
   const bool rebuild = program_ == 0 || !(features == features_);
   sky_ = std::move(next);
   features_ = features;
   tonemap_ = style.tonemap;
-  if (rebuild && skyViewProgram_) {  // the sky-view bake is compiled for the features too
-    glDeleteProgram(skyViewProgram_);
-    skyViewProgram_ = 0;
+  if (rebuild && viewProgram_) {  // the view-table bake is compiled for the features too
+    glDeleteProgram(viewProgram_);
+    viewProgram_ = 0;
   }
   if (rebuild && !buildProgram(error)) return false;
   uploadSkyParams(program_);
   if (features_.tier == gpu::kModelLut && !bakeTransmittance(error)) return false;
-  if (features_.skyView && !bakeSkyView(error)) return false;
+  if (features_.viewTable && !bakeViewTable(error)) return false;
   if (glGetError() != GL_NO_ERROR) {
     *error = "OpenGL error while setting the style";
     return false;
@@ -239,7 +246,8 @@ bool GpuSkyRenderer::bakeTransmittance(std::string* error) {
     allocateTableTexture(tableTexture_, kTableUnit, tableWidth_, tableHeight_, GL_NEAREST);
   }
   uploadSkyParams(bakeProgram_);
-  if (!drawIntoTexture(tableFbo_, tableTexture_, vao_, tableWidth_, tableHeight_)) {
+  const GLuint table[1] = {tableTexture_};
+  if (!drawIntoTextures(tableFbo_, table, 1, vao_, tableWidth_, tableHeight_)) {
     *error = "an RGBA32F framebuffer for the transmittance table is not supported";
     return false;
   }
@@ -248,34 +256,35 @@ bool GpuSkyRenderer::bakeTransmittance(std::string* error) {
   return true;
 }
 
-// The sky-view table of a lut preview, baked from the model's skyViewTexel (which reads the
-// transmittance table) and bound for the sky pass to filter.
-bool GpuSkyRenderer::bakeSkyView(std::string* error) {
+// The lut tier's view table, baked in one pass into its three planes from the model's
+// viewTableBakeTexel (which reads the transmittance table), then bound for the sky pass.
+bool GpuSkyRenderer::bakeViewTable(std::string* error) {
   // Linked once per set of features (setStyle drops it when they change), not per edit.
-  if (!skyViewProgram_) {
-    skyViewProgram_ = linkProgram(glslVersion_, assembleSkyViewBakeShader(features_, glslVersion_), error);
-    if (!skyViewProgram_) return false;
+  if (!viewProgram_) {
+    viewProgram_ = linkProgram(glslVersion_, assembleViewTableBakeShader(features_, glslVersion_), error);
+    if (!viewProgram_) return false;
   }
-  if (!skyViewTexture_) {
-    glGenTextures(1, &skyViewTexture_);
-    glGenFramebuffers(1, &skyViewFbo_);
-    allocateTableTexture(skyViewTexture_, kSkyViewUnit, kSkyViewWidth, kSkyViewHeight, GL_LINEAR);
+  const int w = std::max(viewTableWidth_, 2), h = std::max(viewTableHeight_ + (viewTableHeight_ & 1), 2);
+  if (!viewTextures_[0] || viewWidth_ != w || viewHeight_ != h) {
+    if (!viewTextures_[0]) glGenTextures(3, viewTextures_);
+    if (!viewFbo_) glGenFramebuffers(1, &viewFbo_);
+    viewWidth_ = w;
+    viewHeight_ = h;
+    for (int i = 0; i < 3; ++i) allocateTableTexture(viewTextures_[i], kViewUnit + i, w, h, GL_NEAREST);
   }
-  uploadSkyParams(skyViewProgram_);
-  glUniform1i(uniformOf(skyViewProgram_, "uTransmittance"), kTableUnit);
-  glUniform2f(uniformOf(skyViewProgram_, "uSkyViewSize"), float(kSkyViewWidth), float(kSkyViewHeight));
+  uploadSkyParams(viewProgram_);
+  glUniform1i(uniformOf(viewProgram_, "uTransmittance"), kTableUnit);
   GLint active = GL_TEXTURE0;
   glGetIntegerv(GL_ACTIVE_TEXTURE, &active);
   glActiveTexture(GL_TEXTURE0 + kTableUnit);
   glBindTexture(GL_TEXTURE_2D, tableTexture_);
   glActiveTexture(GLenum(active));
-  if (!drawIntoTexture(skyViewFbo_, skyViewTexture_, vao_, kSkyViewWidth, kSkyViewHeight)) {
-    *error = "an RGBA32F framebuffer for the sky-view table is not supported";
+  if (!drawIntoTextures(viewFbo_, viewTextures_, 3, vao_, w, h)) {
+    *error = "three RGBA32F render targets for the view table are not supported";
     return false;
   }
-  glUseProgram(program_);
-  glUniform1i(uniform("uSkyView"), kSkyViewUnit);
-  glUniform2f(uniform("uSkyViewSize"), float(kSkyViewWidth), float(kSkyViewHeight));
+  uploadSkyParams(program_);
+  for (int i = 0; i < 3; ++i) glUniform1i(uniform(kViewSamplers[i]), kViewUnit + i);
   return true;
 }
 
@@ -285,12 +294,34 @@ void GpuSkyRenderer::bindTables() {
   glGetIntegerv(GL_ACTIVE_TEXTURE, &active);
   glActiveTexture(GL_TEXTURE0 + kTableUnit);
   glBindTexture(GL_TEXTURE_2D, tableTexture_);
-  if (features_.skyView && skyViewTexture_) {
-    glActiveTexture(GL_TEXTURE0 + kSkyViewUnit);
-    glBindTexture(GL_TEXTURE_2D, skyViewTexture_);
+  if (features_.viewTable && viewTextures_[0]) {
+    for (int i = 0; i < 3; ++i) {
+      glActiveTexture(GLenum(GL_TEXTURE0 + kViewUnit + i));
+      glBindTexture(GL_TEXTURE_2D, viewTextures_[i]);
+    }
   }
   glActiveTexture(GLenum(active));
 }
+
+namespace {
+// The RGB of a w x h RGBA32F texture on `unit`.
+std::vector<glm::vec3> readTableTexture(GLuint texture, int unit, int w, int h) {
+  std::vector<float> rgba(size_t(w) * size_t(h) * 4);
+  GLint active = GL_TEXTURE0;
+  glGetIntegerv(GL_ACTIVE_TEXTURE, &active);
+  glActiveTexture(GLenum(GL_TEXTURE0 + unit));
+  glBindTexture(GL_TEXTURE_2D, texture);
+  GLint previousAlignment = 4;
+  glGetIntegerv(GL_PACK_ALIGNMENT, &previousAlignment);
+  glPixelStorei(GL_PACK_ALIGNMENT, 4);
+  glGetTexImage(GL_TEXTURE_2D, 0, GL_RGBA, GL_FLOAT, rgba.data());
+  glPixelStorei(GL_PACK_ALIGNMENT, previousAlignment);
+  glActiveTexture(GLenum(active));
+  std::vector<glm::vec3> out(size_t(w) * size_t(h));
+  for (size_t i = 0; i < out.size(); ++i) out[i] = {rgba[4 * i], rgba[4 * i + 1], rgba[4 * i + 2]};
+  return out;
+}
+}  // namespace
 
 TransmittanceTable GpuSkyRenderer::readTransmittanceTable() {
   TransmittanceTable t;
@@ -298,20 +329,19 @@ TransmittanceTable GpuSkyRenderer::readTransmittanceTable() {
   if (ownedContext_) ownedContext_->makeCurrent();
   t.width = tableWidth_;
   t.height = tableHeight_;
-  std::vector<float> rgba(size_t(t.width) * size_t(t.height) * 4);
-  GLint active = GL_TEXTURE0;
-  glGetIntegerv(GL_ACTIVE_TEXTURE, &active);
-  glActiveTexture(GL_TEXTURE0 + kTableUnit);
-  glBindTexture(GL_TEXTURE_2D, tableTexture_);
-  GLint previousAlignment = 4;
-  glGetIntegerv(GL_PACK_ALIGNMENT, &previousAlignment);
-  glPixelStorei(GL_PACK_ALIGNMENT, 4);
-  glGetTexImage(GL_TEXTURE_2D, 0, GL_RGBA, GL_FLOAT, rgba.data());
-  glPixelStorei(GL_PACK_ALIGNMENT, previousAlignment);
-  glActiveTexture(GLenum(active));
-  t.texels.resize(size_t(t.width) * size_t(t.height));
-  for (size_t i = 0; i < t.texels.size(); ++i) t.texels[i] = {rgba[4 * i], rgba[4 * i + 1], rgba[4 * i + 2]};
+  t.texels = readTableTexture(tableTexture_, kTableUnit, t.width, t.height);
   return t;
+}
+
+ViewTable GpuSkyRenderer::readViewTable() {
+  ViewTable v;
+  if (!features_.viewTable || !viewTextures_[0]) return v;
+  if (ownedContext_) ownedContext_->makeCurrent();
+  v.width = viewWidth_;
+  v.height = viewHeight_;
+  v.muS = std::clamp(sky_->floatParams().sunDirection.y, -1.0f, 1.0f);
+  for (int i = 0; i < 3; ++i) v.planes[i] = readTableTexture(viewTextures_[i], kViewUnit + i, v.width, v.height);
+  return v;
 }
 
 void GpuSkyRenderer::uploadSkyParams(unsigned program) {
@@ -348,6 +378,11 @@ void GpuSkyRenderer::uploadSkyParams(unsigned program) {
   f3("uSky.sunDiskRadiance", p.sunDiskRadiance);
   f3("uSky.groundColor", p.groundColor);
   f3("uSky.groundAmbient", p.groundAmbient);
+  // The view table as baked (bakeViewTable): its size, and the sun it was baked for, which
+  // the sky pass finds again as dot(sun, uUp) with uUp = +Y.
+  i1("uSky.viewTableWidth", features_.viewTable ? viewWidth_ : 0);
+  i1("uSky.viewTableHeight", features_.viewTable ? viewHeight_ : 0);
+  f1("uSky.viewTableMuS", std::clamp(p.sunDirection.y, -1.0f, 1.0f));
   if (program != program_) return;
   f3("uUp", glm::vec3(0.0f, 1.0f, 0.0f));
   // The pattern layer goes in a uniform buffer (14 KB, std140 == the C++ layout, see

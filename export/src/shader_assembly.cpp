@@ -25,7 +25,7 @@ std::string assembleSkyFragmentShader(const ShaderFeatures& features, int glslVe
   src += std::string("#define AOAS_ENABLE_CLOUDS ") + (features.clouds ? "1" : "0") + "\n";
   src += std::string("#define AOAS_ENABLE_MIE ") + (features.mie ? "1" : "0") + "\n";
   src += std::string("#define AOAS_ENABLE_OZONE ") + (features.ozone ? "1" : "0") + "\n";
-  src += std::string("#define AOAS_SKY_VIEW ") + (features.skyView ? "1" : "0") + "\n";
+  src += std::string("#define AOAS_VIEW_TABLE ") + (features.viewTable ? "1" : "0") + "\n";
   for (std::string_view part : {aoas::shaders::kGlslPrelude, aoas::shaders::kSkyTypes, aoas::shaders::kSkyModel,
                                 aoas::shaders::kGpuTables, aoas::shaders::kTonemap, aoas::shaders::kProjection, aoas::shaders::kPatternTypes,
                                 aoas::shaders::kPattern, aoas::shaders::kSkyPass}) {
@@ -46,13 +46,14 @@ std::string assembleTransmittanceBakeShader(int glslVersion) {
   return src;
 }
 
-std::string assembleSkyViewBakeShader(const ShaderFeatures& features, int glslVersion) {
+std::string assembleViewTableBakeShader(const ShaderFeatures& features, int glslVersion) {
   std::string src = "#version " + std::to_string(glslVersion) + " core\n";
   src += "#define AOAS_TIER " + std::to_string(gpu::kModelLut) + "\n";
+  src += "#define AOAS_VIEW_TABLE 0\n";
   src += std::string("#define AOAS_ENABLE_MIE ") + (features.mie ? "1" : "0") + "\n";
   src += std::string("#define AOAS_ENABLE_OZONE ") + (features.ozone ? "1" : "0") + "\n";
   for (std::string_view part : {aoas::shaders::kGlslPrelude, aoas::shaders::kSkyTypes, aoas::shaders::kSkyModel,
-                                aoas::shaders::kGpuTables, aoas::shaders::kSkyViewBake}) {
+                                aoas::shaders::kGpuTables, aoas::shaders::kViewTableBake}) {
     src += part;
     src += "\n";
   }

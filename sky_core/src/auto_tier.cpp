@@ -61,7 +61,7 @@ AutoChoice chooseAutoTier(const Style& style) {
     ModelTier tier;
     int samples;  // 0: the tier's default
   };
-  const Candidate candidates[] = {{ModelTier::ONeil, 0}, {ModelTier::Lut, 0}, {ModelTier::Lut, kLutPreciseSamples}};
+  const Candidate candidates[] = {{ModelTier::ONeil, 0}, {ModelTier::Lut, kLutFastSamples}, {ModelTier::Lut, kLutPreciseSamples}};
   for (const Candidate& k : candidates) {
     const double e = k.tier == ModelTier::ONeil ? c.oneilPredictedPercent : predicted(k.tier, k.samples);
     if (e <= budget) {

@@ -34,11 +34,20 @@ std::vector<BenchSky> canonicalBenchSkies(const Style& base) {
 
 std::vector<BenchConfig> benchConfigs(bool quick) {
   if (quick)
-    return {{ModelTier::ONeil, 5, 1}, {ModelTier::Lut, 18, 1}, {ModelTier::Integrated, 32, 12}};
+    return {{ModelTier::ONeil, 5, 1},
+            {ModelTier::Lut, 30, 1},
+            {ModelTier::Lut, 30, 1, kViewTableWidth, kViewTableHeight},
+            {ModelTier::Integrated, 32, 12}};
   return {{ModelTier::ONeil, 2, 1},      {ModelTier::ONeil, 3, 1},       {ModelTier::ONeil, 5, 1},
           {ModelTier::ONeil, 10, 1},     {ModelTier::ONeil, 32, 1},      {ModelTier::Integrated, 8, 4},
           {ModelTier::Lut, 9, 1},        {ModelTier::Lut, 12, 1},        {ModelTier::Lut, 18, 1},
           {ModelTier::Lut, 30, 1},       {ModelTier::Lut, 48, 1},
+          // The table-size trade: the view table (what renders and exports read) ...
+          {ModelTier::Lut, 30, 1, 64, 64}, {ModelTier::Lut, 30, 1, 128, 128},
+          {ModelTier::Lut, 30, 1, kViewTableWidth, kViewTableHeight}, {ModelTier::Lut, 30, 1, 512, 512},
+          // ... and the transmittance table, each direction integrated.
+          {ModelTier::Lut, 30, 1, 0, 0, 64, 16}, {ModelTier::Lut, 30, 1, 0, 0, 128, 32},
+          {ModelTier::Lut, 30, 1, 0, 0, 512, 128},
           {ModelTier::Integrated, 16, 8}, {ModelTier::Integrated, 32, 12}, {ModelTier::Integrated, 64, 24},
           {ModelTier::Integrated, 128, 48}};
 }
@@ -69,6 +78,10 @@ Style withConfig(const Style& s, const BenchConfig& c) {
   Style out = s;
   out.render.model = c.tier;
   out.render.viewSamples = c.viewSamples;
+  if (c.transmittanceWidth > 0) {
+    out.render.transmittanceWidth = c.transmittanceWidth;
+    out.render.transmittanceHeight = c.transmittanceHeight;
+  }
   out.render.lightSamples = c.lightSamples;
   return out;
 }
@@ -122,12 +135,19 @@ BenchReport runModelBench(const Style& base, const BenchOptions& optionsIn,
     const auto refSky = evaluateAll(ref, skyDirs);
     const auto refBand = evaluateAll(ref, bandDirs);
     for (const BenchConfig& c : configs) {
+      const auto t0 = std::chrono::steady_clock::now();
       SkyEvaluator sky(withConfig(bs.style, c));
+      if (c.viewTableWidth > 0) sky.enableViewTable(c.viewTableWidth, c.viewTableHeight);
       BenchRow row;
       row.sky = bs.name;
       row.config = c;
+      if (c.tier == ModelTier::Lut)
+        row.bakeMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
       const TierDefaults def = tierDefaults(c.tier);
-      row.isDefault = c.viewSamples == def.viewSamples && (c.tier == ModelTier::ONeil || c.lightSamples == def.lightSamples);
+      const bool defaultTables = c.transmittanceWidth == 0 &&
+                                 (c.tier != ModelTier::Lut || (c.viewTableWidth == kViewTableWidth && c.viewTableHeight == kViewTableHeight));
+      row.isDefault = defaultTables && c.viewSamples == def.viewSamples &&
+                      (c.tier == ModelTier::ONeil || c.lightSamples == def.lightSamples);
       row.nsPerDirection = timePerDirection(sky, timingDirs, options.repeats);
       const double alpha = sky.params().sunAngularRadius;
       row.skyError = relativeErrors(evaluateAll(sky, skyDirs), refSky, skyDirs, sky.params().sunDirection, alpha);
@@ -146,14 +166,27 @@ std::string formatBenchReport(const BenchReport& report) {
                 "doubling its segments changes it by at most %.1e (relative).\n\n",
                 report.referenceMsPerDirection, report.referenceConvergence);
   out << line;
-  out << "| sky | tier | view×light samples | ns/direction | sky RMS | sky p99 | sky max | ±5° RMS | ±5° p99 | ±5° max |\n";
-  out << "|---|---|---|---:|---:|---:|---:|---:|---:|---:|\n";
+  out << "| sky | tier | view×light samples | tables | bake ms | ns/direction | sky RMS | sky p99 | sky max | ±5° RMS | ±5° p99 | ±5° max |\n";
+  out << "|---|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const BenchRow& r : report.rows) {
     char samples[64];
     if (r.config.tier != ModelTier::Integrated) std::snprintf(samples, sizeof samples, "%d", r.config.viewSamples);
     else std::snprintf(samples, sizeof samples, "%d×%d", r.config.viewSamples, r.config.lightSamples);
-    std::snprintf(line, sizeof line, "| %s | %s%s | %s | %.0f | %.2f%% | %.2f%% | %.2f%% | %.2f%% | %.2f%% | %.2f%% |\n",
-                  r.sky.c_str(), toString(r.config.tier), r.isDefault ? " (default)" : "", samples, r.nsPerDirection,
+    std::string tables = "—", bake = "—";
+    if (r.config.tier == ModelTier::Lut) {
+      const int tw = r.config.transmittanceWidth > 0 ? r.config.transmittanceWidth : kDefaultTransmittanceWidth;
+      const int th = r.config.transmittanceWidth > 0 ? r.config.transmittanceHeight : kDefaultTransmittanceHeight;
+      tables = "T " + std::to_string(tw) + "×" + std::to_string(th) + ", view " +
+               (r.config.viewTableWidth > 0
+                    ? std::to_string(r.config.viewTableWidth) + "×" + std::to_string(r.config.viewTableHeight)
+                    : std::string("per direction"));
+      char b[32];
+      std::snprintf(b, sizeof b, "%.0f", r.bakeMs);
+      bake = b;
+    }
+    std::snprintf(line, sizeof line, "| %s | %s%s | %s | %s | %s | %.0f | %.2f%% | %.2f%% | %.2f%% | %.2f%% | %.2f%% | %.2f%% |\n",
+                  r.sky.c_str(), toString(r.config.tier), r.isDefault ? " (default)" : "", samples, tables.c_str(),
+                  bake.c_str(), r.nsPerDirection,
                   100 * r.skyError.rms, 100 * r.skyError.p99, 100 * r.skyError.max, 100 * r.horizonError.rms,
                   100 * r.horizonError.p99, 100 * r.horizonError.max);
     out << line;
@@ -278,6 +311,12 @@ const char* tierColour(ModelTier t) {
   }
 }
 
+// The lut tier read from its view table gets its own colour: it is another trade.
+constexpr const char* kViewTableColour = "#e7298a";
+const char* rowColour(const BenchRow& r) {
+  return r.config.tier == ModelTier::Lut && r.config.viewTableWidth > 0 ? kViewTableColour : tierColour(r.config.tier);
+}
+
 }  // namespace
 
 std::string benchPlotSvg(const BenchReport& report) {
@@ -352,15 +391,19 @@ std::string benchPlotSvg(const BenchReport& report) {
     const double x = px(r->nsPerDirection), y = py(100 * rowError(*r));
     std::string title = r->sky + ", " + toString(r->config.tier) + " " + std::to_string(r->config.viewSamples);
     if (r->config.tier == ModelTier::Integrated) title += "x" + std::to_string(r->config.lightSamples);
+    if (r->config.viewTableWidth > 0)
+      title += ", view table " + std::to_string(r->config.viewTableWidth) + "x" + std::to_string(r->config.viewTableHeight);
+    if (r->config.transmittanceWidth > 0)
+      title += ", T " + std::to_string(r->config.transmittanceWidth) + "x" + std::to_string(r->config.transmittanceHeight);
     std::snprintf(b, sizeof b, "%.0f ns, %.3g%%", r->nsPerDirection, 100 * rowError(*r));
     title += std::string(": ") + b;
     if (shape % 2 == 0)
       std::snprintf(b, sizeof b, "<circle class=\"point\" cx=\"%.1f\" cy=\"%.1f\" r=\"%d\" fill=\"%s\"%s>", x, y,
-                    r->isDefault ? 6 : 4, tierColour(r->config.tier), shape == 2 ? " fill-opacity=\"0.5\"" : "");
+                    r->isDefault ? 6 : 4, rowColour(*r), shape == 2 ? " fill-opacity=\"0.5\"" : "");
     else
       std::snprintf(b, sizeof b, "<rect class=\"point\" x=\"%.1f\" y=\"%.1f\" width=\"%d\" height=\"%d\" fill=\"%s\"%s>",
                     x - (r->isDefault ? 6 : 4), y - (r->isDefault ? 6 : 4), r->isDefault ? 12 : 8, r->isDefault ? 12 : 8,
-                    tierColour(r->config.tier), shape == 3 ? " fill-opacity=\"0.5\"" : "");
+                    rowColour(*r), shape == 3 ? " fill-opacity=\"0.5\"" : "");
     o << b << "<title>" << title << "</title></" << (shape % 2 == 0 ? "circle" : "rect") << ">\n";
   }
   // Legend.
@@ -371,6 +414,10 @@ std::string benchPlotSvg(const BenchReport& report) {
     o << b;
     ly += 18;
   }
+  std::snprintf(b, sizeof b, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"5\" fill=\"%s\"/><text x=\"%.1f\" y=\"%.1f\">lut, view table</text>\n",
+                W - right + 20, ly, kViewTableColour, W - right + 32, ly + 4);
+  o << b;
+  ly += 18;
   for (size_t i = 0; i < skies.size(); ++i) {
     const char* mark = i % 2 == 0 ? (i == 2 ? "○ (faint)" : "○") : (i == 3 ? "□ (faint)" : "□");
     std::snprintf(b, sizeof b, "<text x=\"%.1f\" y=\"%.1f\">%s %s</text>\n", W - right + 14, ly + 4, mark,
@@ -477,21 +524,21 @@ AutoBenchReport runAutoBench(const std::vector<std::pair<std::string, Style>>& p
 std::string formatAutoBench(const AutoBenchReport& report) {
   std::ostringstream out;
   char line[256];
-  int oneil = 0, lut = 0, precise = 0, most = 0;
+  int oneil = 0, fast = 0, precise = 0, most = 0;
   double worstChooseMs = 0;
   for (const AutoBenchRow& r : report.rows) {
     if (r.chosen == ModelTier::ONeil) ++oneil;
+    else if (r.viewSamples == kLutFastSamples) ++fast;
     else if (r.viewSamples == kLutPreciseSamples) ++precise;
-    else if (r.viewSamples > 0) ++most;
-    else ++lut;
+    else ++most;
     worstChooseMs = std::max(worstChooseMs, r.chooseMs);
   }
   std::snprintf(line, sizeof line,
-                "auto on %zu styles: budget met %.1f %% of the time; chose oneil %d, lut %d, lut (%d samples) %d, "
-                "lut (%d samples) %d; CPU cost %.0f %% below always using lut at %d samples; choosing took at most "
-                "%.1f ms.\n",
-                report.rows.size(), 100.0 * report.hitRate(), oneil, lut, kLutPreciseSamples, precise, kProxySamples,
-                most, 100.0 * report.costSaved(), kLutPreciseSamples, worstChooseMs);
+                "auto on %zu styles: budget met %.1f %% of the time; chose oneil %d, lut (%d samples) %d, lut (%d "
+                "samples) %d, lut (%d samples) %d; CPU cost %.0f %% below always using lut at %d samples; choosing "
+                "took at most %.1f ms.\n",
+                report.rows.size(), 100.0 * report.hitRate(), oneil, kLutFastSamples, fast, kLutPreciseSamples, precise,
+                kProxySamples, most, 100.0 * report.costSaved(), kLutPreciseSamples, worstChooseMs);
   out << line;
   if (report.hitRate() < 1.0) {
     out << "Misses (error / budget):";

@@ -42,6 +42,11 @@ SkyEvaluator::SkyEvaluator(const Style& style, std::optional<ModelTier> tierOver
   }
 }
 
+void SkyEvaluator::enableViewTable(int width, int height) {
+  if (tier_ != ModelTier::Lut || !table_) return;
+  view_ = std::make_shared<const ViewTable>(bakeViewTable(floatParams_, *table_, width, height));
+}
+
 glm::dvec3 SkyEvaluator::referenceWithPattern(const glm::dvec3& d, const glm::dvec3& up) const {
   // The reference sky seen through the same pattern: the atmosphere at the perturbed
   // direction without its disk, the disk at d itself, then the cloud layer at d.
@@ -58,7 +63,7 @@ glm::dvec3 SkyEvaluator::referenceWithPattern(const glm::dvec3& d, const glm::dv
 }
 
 glm::dvec3 SkyEvaluator::radianceWithUp(const glm::dvec3& d, const glm::dvec3& up) const {
-  const TransmittanceTableScope scope(table_.get());
+  const TransmittanceTableScope scope(table_.get(), view_.get());
   if (tier_ == ModelTier::Reference)
     return pattern_ ? referenceWithPattern(d, up) : referenceRadiance(params_, d, up, referenceOptions_);
   if (floatPattern_)
@@ -73,7 +78,7 @@ glm::dvec3 SkyEvaluator::radiance(const glm::dvec3& direction) const {
 glm::vec3 SkyEvaluator::radianceFloat(const glm::vec3& unitDirection) const {
   if (tier_ == ModelTier::Reference) return glm::vec3(radianceWithUp(glm::dvec3(unitDirection), {0.0, 1.0, 0.0}));
   const glm::vec3 up(0.0f, 1.0f, 0.0f);
-  const TransmittanceTableScope scope(table_.get());
+  const TransmittanceTableScope scope(table_.get(), view_.get());
   if (floatPattern_) return gpu::patternedSkyRadiance(floatParams_, *floatPattern_, unitDirection, up);
   return gpu::skyRadiance(floatParams_, unitDirection, up);
 }

@@ -1,11 +1,17 @@
 #include "sky_core/lut.h"
 
+#include <algorithm>
 #include <cmath>
+#include <thread>
 
 namespace sky {
 namespace {
-thread_local const TransmittanceTable* tCurrent = nullptr;
+glm::vec3 finiteOrZero(glm::vec3 v) {
+  for (int c = 0; c < 3; ++c)
+    if (!std::isfinite(v[c])) v[c] = 0.0f;
+  return v;
 }
+}  // namespace
 
 TransmittanceTable bakeTransmittanceTable(const gpu::SkyParams& p) {
   TransmittanceTable t;
@@ -13,39 +19,51 @@ TransmittanceTable bakeTransmittanceTable(const gpu::SkyParams& p) {
   t.height = p.transmittanceHeight;
   t.texels.resize(size_t(t.width) * size_t(t.height));
   for (int y = 0; y < t.height; ++y)
-    for (int x = 0; x < t.width; ++x) {
-      glm::vec3 v = gpu::transmittanceTableTexel(p, x, y);
-      for (int c = 0; c < 3; ++c)
-        if (!std::isfinite(v[c])) v[c] = 0.0f;
-      t.texels[size_t(y) * size_t(t.width) + size_t(x)] = v;
-    }
+    for (int x = 0; x < t.width; ++x)
+      t.texels[size_t(y) * size_t(t.width) + size_t(x)] = finiteOrZero(gpu::transmittanceTableTexel(p, x, y));
   return t;
 }
 
-TransmittanceTableScope::TransmittanceTableScope(const TransmittanceTable* table) : previous_(tCurrent) {
-  tCurrent = table;
+ViewTable bakeViewTable(gpu::SkyParams& p, const TransmittanceTable& transmittance, int width, int height) {
+  ViewTable v;
+  v.width = std::max(width, 2);
+  v.height = std::max(height + (height & 1), 2);
+  v.muS = std::clamp(p.sunDirection.y, -1.0f, 1.0f);
+  p.viewTableWidth = v.width;
+  p.viewTableHeight = v.height;
+  p.viewTableMuS = v.muS;
+  const size_t count = size_t(v.width) * size_t(v.height);
+  for (auto& plane : v.planes) plane.resize(count);
+  const gpu::SkyParams bake = p;
+  auto rows = [&](int first, int step) {
+    const TransmittanceTableScope scope(&transmittance);
+    for (int y = first; y < v.height; y += step)
+      for (int x = 0; x < v.width; ++x) {
+        const gpu::LutView t = gpu::viewTableBakeTexel(bake, x, y);
+        const size_t i = size_t(y) * size_t(v.width) + size_t(x);
+        v.planes[0][i] = finiteOrZero(t.rayleigh);
+        v.planes[1][i] = finiteOrZero(t.mie);
+        v.planes[2][i] = finiteOrZero(t.transmittance);
+      }
+  };
+  const int threads = int(std::clamp(std::thread::hardware_concurrency(), 1u, 16u));
+  std::vector<std::thread> pool;
+  for (int k = 1; k < threads; ++k) pool.emplace_back(rows, k, threads);
+  rows(0, threads);
+  for (auto& t : pool) t.join();
+  return v;
 }
-TransmittanceTableScope::~TransmittanceTableScope() { tCurrent = previous_; }
 
-const TransmittanceTable* currentTransmittanceTable() { return tCurrent; }
+TransmittanceTableScope::TransmittanceTableScope(const TransmittanceTable* table, const ViewTable* view)
+    : previous_(detail::currentTransmittance), previousView_(detail::currentView) {
+  detail::currentTransmittance = table;
+  detail::currentView = view;
+}
+TransmittanceTableScope::~TransmittanceTableScope() {
+  detail::currentTransmittance = previous_;
+  detail::currentView = previousView_;
+}
+
+const TransmittanceTable* currentTransmittanceTable() { return detail::currentTransmittance; }
 
 }  // namespace sky
-
-namespace {
-// The model's hook (sky_model.glsl declares it): the current table's texel, clamped to the
-// table; with no table (a bug: the lut tier outside an evaluator) a transmittance of 0.
-glm::vec3 texelOfCurrent(int x, int y) {
-  const sky::TransmittanceTable* t = sky::currentTransmittanceTable();
-  if (!t || t->texels.empty()) return glm::vec3(0.0f);
-  x = x < 0 ? 0 : (x >= t->width ? t->width - 1 : x);
-  y = y < 0 ? 0 : (y >= t->height ? t->height - 1 : y);
-  return t->texels[size_t(y) * size_t(t->width) + size_t(x)];
-}
-}  // namespace
-
-namespace sky::gpu {
-Real3 transmittanceTexel(int x, int y) { return texelOfCurrent(x, y); }
-}  // namespace sky::gpu
-namespace sky::dbl {
-Real3 transmittanceTexel(int x, int y) { return Real3(texelOfCurrent(x, y)); }
-}  // namespace sky::dbl

@@ -1,4 +1,5 @@
 // The shared GLSL model compiled for the CPU in float: the same arithmetic as the GPU.
+#include "sky_core/lut.h"
 #include "sky_core/model.h"
 
 namespace sky::gpu {
@@ -6,4 +7,8 @@ using namespace glm;
 #include "sky_model.glsl"
 #include "tonemap.glsl"
 #include "projection.glsl"
+
+// The model's table hooks: the current thread's tables (sky_core/lut.h).
+Real3 transmittanceTexel(int x, int y) { return detail::transmittanceTexelOfCurrent(x, y); }
+Real3 viewTableTexel(int plane, int x, int y) { return detail::viewTexelOfCurrent(plane, x, y); }
 }  // namespace sky::gpu

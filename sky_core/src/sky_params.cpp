@@ -132,6 +132,9 @@ gpu::SkyParams toFloat(const dbl::SkyParams& d) {
   f.groundMode = d.groundMode;
   f.transmittanceWidth = d.transmittanceWidth;
   f.transmittanceHeight = d.transmittanceHeight;
+  f.viewTableWidth = d.viewTableWidth;
+  f.viewTableHeight = d.viewTableHeight;
+  f.viewTableMuS = float(d.viewTableMuS);
   f.planetRadius = float(d.planetRadius);
   f.atmosphereHeight = float(d.atmosphereHeight);
   f.rayleighScaleHeight = float(d.rayleighScaleHeight);

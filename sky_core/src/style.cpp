@@ -7,8 +7,8 @@ TierDefaults tierDefaults(ModelTier tier) {
     case ModelTier::ONeil: return {5, 1};         // light path is analytic in this tier
     case ModelTier::Integrated: return {32, 12};
     case ModelTier::Reference: return {64, 16};   // Gauss-Legendre segments of 8 nodes
-    case ModelTier::Lut: return {18, 1};          // 12 + 6 (Richardson); the light path is a table read
-    case ModelTier::Auto: return {18, 1};         // resolved to a tier before use
+    case ModelTier::Lut: return {30, 1};          // 20 + 10 (Richardson); the light path is a table read
+    case ModelTier::Auto: return {30, 1};         // resolved to a tier before use
   }
   return {5, 1};
 }

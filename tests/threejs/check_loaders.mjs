@@ -104,11 +104,13 @@ function compare(label, data, type, dirs, tolerance) {
 
 // Per-format precision (the export runs on the GPU when it can, ~1e-6 from the CPU; a texel's
 // direction is float there and double here, ~1e-7): RGBE shares one exponent, so 1% of the
-// texel's largest channel; half 2^-11 relative (1e-3 asserted); float 1e-4 relative.
+// texel's largest channel; half 2^-11 relative (1e-3 asserted); float 1e-3 relative (the default
+// style's auto picks lut, read from its view table through a log and an exp that differ between
+// the GPU and libm by up to 6e-4).
 const tolerances = {
   hdr: (w, peak) => 0.01 * peak + 1e-7,
   half: (w, peak) => 1e-3 * Math.abs(w) + 1e-5 * peak + 6e-8,
-  float: (w, peak) => 1e-4 * Math.abs(w) + 1e-5 * peak + 1e-9,
+  float: (w, peak) => 1e-3 * Math.abs(w) + 1e-5 * peak + 1e-9,
 };
 
 // --- equirect panoramas: .hdr, half .exr, float .exr

@@ -35,13 +35,18 @@ class GpuSkyRenderer final : public SkyRenderer {
   // Keeps Mie and ozone compiled in even when the style does not use them (tests compare the
   // two builds); takes effect at the next setStyle.
   void setCompileAllFeatures(bool all) { compileAllFeatures_ = all; }
-  // Interactive previews: for a lut style without a pattern layer, draw from a per-style
-  // sky-view table (one read per pixel) instead of evaluating every pixel. Never for
-  // exports. Takes effect at the next setStyle.
-  void setSkyViewPreview(bool on) { skyViewRequested_ = on; }
-  bool drawsFromSkyView() const { return features_.skyView; }
+  // The lut tier draws from a view table of this size baked per style (one filtered read
+  // per pixel; sky_model.glsl, "view table"): kViewTableWidth x kViewTableHeight by default,
+  // previews kPreviewViewTable*; 0 x 0 integrates every pixel. Takes effect at the next setStyle.
+  void setViewTableSize(int width, int height) {
+    viewTableWidth_ = width;
+    viewTableHeight_ = height;
+  }
+  bool drawsFromViewTable() const { return features_.viewTable; }
   // The lut tier's transmittance table as the GPU baked it (empty for other tiers).
   TransmittanceTable readTransmittanceTable();
+  // Its view table as the GPU baked it, planes encoded as stored (empty when not drawn from one).
+  ViewTable readViewTable();
 
   Backend backend() const override { return Backend::Gpu; }
   std::string description() const override;
@@ -61,7 +66,7 @@ class GpuSkyRenderer final : public SkyRenderer {
   bool initialise(const Style& style, std::optional<ModelTier> tier, std::string* error);
   bool buildProgram(std::string* error);
   bool bakeTransmittance(std::string* error);
-  bool bakeSkyView(std::string* error);
+  bool bakeViewTable(std::string* error);
   void bindTables();
   void uploadSkyParams(unsigned program);
   int uniform(const char* name) const;
@@ -78,8 +83,9 @@ class GpuSkyRenderer final : public SkyRenderer {
   unsigned bakeProgram_ = 0, tableTexture_ = 0, tableFbo_ = 0;  // the lut tier's transmittance table
   int tableWidth_ = 0, tableHeight_ = 0;
   bool compileAllFeatures_ = false;
-  bool skyViewRequested_ = false;
-  unsigned skyViewProgram_ = 0, skyViewTexture_ = 0, skyViewFbo_ = 0;
+  int viewTableWidth_ = kViewTableWidth, viewTableHeight_ = kViewTableHeight;  // asked for
+  unsigned viewProgram_ = 0, viewFbo_ = 0, viewTextures_[3] = {0, 0, 0};  // the lut tier's view table
+  int viewWidth_ = 0, viewHeight_ = 0;                                      // as allocated
   int glslVersion_ = 450;
   int maxSize_ = 0;
 };

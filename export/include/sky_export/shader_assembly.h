@@ -14,7 +14,7 @@ struct ShaderFeatures {
   bool clouds = false;
   bool mie = true;    // false: the style has no Mie scattering or absorption (compiled out)
   bool ozone = true;  // false: no ozone layer (compiled out)
-  bool skyView = false;  // a lut preview drawn from the sky-view table (GpuSkyRenderer::setSkyViewPreview)
+  bool viewTable = false;  // lut drawn from its view table (GpuSkyRenderer::setViewTableSize)
   bool operator==(const ShaderFeatures&) const = default;
 };
 
@@ -24,8 +24,8 @@ ShaderFeatures shaderFeaturesFor(const Style& style, ModelTier tier);
 std::string assembleSkyFragmentShader(const ShaderFeatures& features, int glslVersion = 450);
 // The lut tier's transmittance bake: one fragment per table texel (draw it over a W x H target).
 std::string assembleTransmittanceBakeShader(int glslVersion = 450);
-// The lut tier's sky-view bake, for previews (draw it over the table's W x H).
-std::string assembleSkyViewBakeShader(const ShaderFeatures& features, int glslVersion = 450);
+// The lut tier's view-table bake: three outputs, one per plane (draw it over the table's W x H).
+std::string assembleViewTableBakeShader(const ShaderFeatures& features, int glslVersion = 450);
 // The matching vertex shader (a full-screen triangle from gl_VertexID).
 std::string skyVertexShader(int glslVersion = 450);
 

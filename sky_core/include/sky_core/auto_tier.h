@@ -1,8 +1,8 @@
 // render.model "auto": the cheapest tier predicted to keep a style's error under
 // render.maxErrorPercent, chosen in a few milliseconds without running the reference.
 //
-// The rule (docs/model.md): the candidates, cheapest first, are oneil, lut at its default
-// samples and lut at 30 samples. Each is evaluated on 92 probe directions (32 over the sky, 60
+// The rule (docs/model.md): the candidates, cheapest first, are oneil, lut at 18 samples
+// and lut at its default 30. Each is evaluated on 92 probe directions (32 over the sky, 60
 // in the horizon band) with a small transmittance table and compared with a proxy, lut at 48
 // samples on the same table: its predicted error is that disagreement (the larger RMS of sky
 // and band, relative) x 1.02 plus the proxy's own bound. The first within the budget is
@@ -19,7 +19,8 @@ namespace sky {
 // skies (tests/test_lut.cpp); at kProxySamples within kProxyBoundPercent (the bench: 0.01-0.1 %
 // RMS, the table's 0.2-0.6 % at grazing suns on top).
 inline constexpr double kLutBoundPercent = 0.5;
-inline constexpr int kLutPreciseSamples = 30;
+inline constexpr int kLutFastSamples = 18;
+inline constexpr int kLutPreciseSamples = 30;  // the lut tier's default (tierDefaults)
 inline constexpr int kProxySamples = 48;
 inline constexpr double kProxyBoundPercent = 0.2;
 

@@ -25,6 +25,10 @@ struct BenchConfig {
   ModelTier tier;
   int viewSamples;
   int lightSamples;
+  // lut only: its view table (0 x 0: every direction integrated) and transmittance table
+  // (0 x 0: the style's) sizes.
+  int viewTableWidth = 0, viewTableHeight = 0;
+  int transmittanceWidth = 0, transmittanceHeight = 0;
 };
 // The tiers at their defaults and at a range of sample counts.
 std::vector<BenchConfig> benchConfigs(bool quick);
@@ -43,6 +47,7 @@ struct BenchRow {
   BenchConfig config;
   bool isDefault = false;
   double nsPerDirection = 0.0;   // median over repeats, one thread
+  double bakeMs = 0.0;           // lut: the tables' bake (transmittance on one core, view table on all)
   ErrorStats skyError;           // elevation > 5°, sun disk excluded
   ErrorStats horizonError;       // ±5° band
 };

@@ -27,6 +27,12 @@ class SkyEvaluator {
   const gpu::SkyParams& floatParams() const { return floatParams_; }
   // The lut tier's transmittance table (baked at construction), or null for other tiers.
   const TransmittanceTable* transmittanceTable() const { return table_.get(); }
+  // The lut tier's view table, or null: each direction is then integrated. Worth its bake
+  // (~0.1-0.3 s) only for many directions (a render, an export): enableViewTable bakes it
+  // and makes every later lut evaluation one table read. No-op for the other tiers. The GPU
+  // renderer reads one only for a clear sky (no ambiguity, no clouds): so does the CPU renderer.
+  void enableViewTable(int width = kViewTableWidth, int height = kViewTableHeight);
+  const ViewTable* viewTable() const { return view_.get(); }
   // The packed pattern layer, or null when the style uses none.
   const gpu::PatternParams* floatPattern() const { return floatPattern_.get(); }
 
@@ -51,6 +57,7 @@ class SkyEvaluator {
   dbl::SkyParams params_;
   gpu::SkyParams floatParams_;
   std::shared_ptr<const TransmittanceTable> table_;         // lut tier only; shared by copies
+  std::shared_ptr<const ViewTable> view_;                   // lut tier, on request
   std::shared_ptr<const dbl::PatternParams> pattern_;       // null: no pattern layer
   std::shared_ptr<const gpu::PatternParams> floatPattern_;  // shared: copies stay cheap (14 KB)
 };

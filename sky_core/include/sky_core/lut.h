@@ -1,6 +1,7 @@
-// The lut tier's transmittance table (shaders/sky_model.glsl, "The transmittance table"):
-// baked per style on the CPU from the shared model's own texel function, and handed to the
-// model's transmittanceTexel() hook on the thread that evaluates it.
+// The lut tier's tables (shaders/sky_model.glsl): the transmittance table T(r, mu) and the
+// view table of phase-less single-scattering sums. Both are baked per style on the CPU from
+// the shared model's own texel functions, and handed to the model's texel hooks
+// (transmittanceTexel, viewTableTexel) on the thread that evaluates it.
 #pragma once
 
 #include <memory>
@@ -29,17 +30,59 @@ struct TransmittanceTable {
 // Non-finite texels (none are expected) are stored as 0 so no NaN reaches the table.
 TransmittanceTable bakeTransmittanceTable(const gpu::SkyParams& p);
 
-// Makes `table` the one the model reads on this thread while the scope lives (nests).
+// The view table's sizes (azimuth x zenith angle; the height even, the horizon between its
+// halves). Exports and CPU renders: measured within 0.1 % of integrating every direction (README);
+// previews: a quarter of the texels.
+inline constexpr int kViewTableWidth = 256, kViewTableHeight = 256;
+inline constexpr int kPreviewViewTableWidth = 128, kPreviewViewTableHeight = 128;
+
+struct ViewTable {
+  int width = 0;
+  int height = 0;
+  float muS = 0.0f;                  // the sun's zenith cosine it was baked for
+  std::vector<glm::vec3> planes[3];  // Rayleigh sums, Mie sums, transmittance; row-major
+};
+
+// Every texel through gpu::viewTableBakeTexel, on every core; reads `transmittance`. p gets
+// the table's size and sun (p.viewTableWidth/Height/MuS) so that the model reads it.
+ViewTable bakeViewTable(gpu::SkyParams& p, const TransmittanceTable& transmittance, int width = kViewTableWidth,
+                        int height = kViewTableHeight);
+
+// Makes the tables the ones the model reads on this thread while the scope lives (nests).
 class TransmittanceTableScope {
  public:
-  explicit TransmittanceTableScope(const TransmittanceTable* table);
+  explicit TransmittanceTableScope(const TransmittanceTable* table, const ViewTable* view = nullptr);
   ~TransmittanceTableScope();
   TransmittanceTableScope(const TransmittanceTableScope&) = delete;
   TransmittanceTableScope& operator=(const TransmittanceTableScope&) = delete;
 
  private:
   const TransmittanceTable* previous_;
+  const ViewTable* previousView_;
 };
+
+namespace detail {
+// What the model's texel hooks (model_float.cpp, model_double.cpp) read: defined inline
+// there so that each texel fetch is a load, not a call.
+inline thread_local const TransmittanceTable* currentTransmittance = nullptr;
+inline thread_local const ViewTable* currentView = nullptr;
+
+// A texel clamped to the table; with no table (a bug: the lut tier outside an evaluator) 0.
+inline glm::vec3 transmittanceTexelOfCurrent(int x, int y) {
+  const TransmittanceTable* t = currentTransmittance;
+  if (!t || t->texels.empty()) return glm::vec3(0.0f);
+  x = x < 0 ? 0 : (x >= t->width ? t->width - 1 : x);
+  y = y < 0 ? 0 : (y >= t->height ? t->height - 1 : y);
+  return t->texels[size_t(y) * size_t(t->width) + size_t(x)];
+}
+inline glm::vec3 viewTexelOfCurrent(int plane, int x, int y) {
+  const ViewTable* t = currentView;
+  if (!t || plane < 0 || plane > 2 || t->planes[plane].empty()) return glm::vec3(0.0f);
+  x = x < 0 ? 0 : (x >= t->width ? t->width - 1 : x);
+  y = y < 0 ? 0 : (y >= t->height ? t->height - 1 : y);
+  return t->planes[plane][size_t(y) * size_t(t->width) + size_t(x)];
+}
+}  // namespace detail
 
 const TransmittanceTable* currentTransmittanceTable();
 

@@ -46,7 +46,18 @@
   Real3 viewColumns(IN(SkyParams) p, Real h, Real mu, Real a, Real b, int n);               \
   SkySample emptySkySample();                                                               \
   SkySample integratedSky(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu);            \
+  LutView lutView(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu);                    \
+  SkySample lutSample(IN(SkyParams) p, IN(LutView) v, Real h, Real mu, Real mu_s, Real nu);  \
   SkySample lutSky(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu);                   \
+  Real3 viewTableTexel(int plane, int x, int y);                                            \
+  Real3 viewTableSoftening(IN(SkyParams) p, int plane);                                     \
+  Real3 viewTableEncode(IN(SkyParams) p, int plane, IN(Real3) v);                           \
+  Real3 viewTableDecode(IN(SkyParams) p, int plane, IN(Real3) y);                           \
+  Real2 viewTableCoord(Real R, Real h, Real mu, Real cosAz, bool ground);                   \
+  Real2 viewTableRay(Real R, Real h, Real2 uc, bool ground);                                \
+  Real viewSunCosine(Real mu, Real mu_s, Real cosAz);                                       \
+  LutView viewTableBakeTexel(IN(SkyParams) p, int x, int y);                                \
+  LutView viewTableLookup(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu);            \
   Real oneilScale(Real c);                                                                  \
   Real oneilDensity(Real T, Real h);                                                        \
   Real oneilDepthUp(Real T, Real density, Real c);                                          \
