@@ -197,6 +197,7 @@ int runBench(const BenchArgs& a) {
     else gpu = "none (" + why + ")";
     sky::ExportBenchOptions options;
     options.quick = a.quick;
+    std::cout << sky::formatPreviewBench(sky::runPreviewBench(style, options)) << "\n";
     std::cout << sky::formatExportBench(sky::runExportBench(style, options, log), gpu);
   }
   return 0;

@@ -578,9 +578,10 @@ LutView viewTableLookup(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu);
 
 // Tier lut: from the style's view table when the host baked one (p.viewTableWidth > 0),
 // else integrated along this ray.
-// GPU builds fix the choice at compile time (AOAS_VIEW_TABLE 0 or 1).
+// GPU builds fix the choice at compile time (AOAS_VIEW_TABLE 0: integrate, 1: the table,
+// integrating where it is not exact enough, 2: the table everywhere, for previews).
 SkySample lutSky(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
-#if defined(AOAS_VIEW_TABLE) && AOAS_VIEW_TABLE == 1
+#if defined(AOAS_VIEW_TABLE) && AOAS_VIEW_TABLE >= 1
   return lutSample(p, viewTableLookup(p, h, mu, mu_s, nu), h, mu, mu_s, nu);
 #elif defined(AOAS_VIEW_TABLE)
   return lutSample(p, lutView(p, h, mu, mu_s, nu), h, mu, mu_s, nu);
@@ -895,49 +896,78 @@ LutView viewTableBakeTexel(IN(SkyParams) p, int x, int y) {
   return v;
 }
 
+// The four texels a direction is filtered from, and its weights between them.
+struct ViewTableCell {
+  int x0;
+  int x1;
+  int y0;
+  int y1;
+  Real ax;
+  Real ay;
+};
+
+ViewTableCell viewTableCell(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
+  Real den = safeSqrt(Real(1) - mu * mu) * safeSqrt(Real(1) - mu_s * mu_s);
+  Real cosAz = (den > Real(1e-12)) ? clamp((nu - mu * mu_s) / den, Real(-1), Real(1)) : Real(1);
+  bool ground = rayHitsGround(p.planetRadius, h, mu);  // the same test as the sample's hitsGround
+  Real2 uc = viewTableCoord(p.planetRadius, h, mu, cosAz, ground);
+  int w = p.viewTableWidth;
+  int m = p.viewTableHeight / 2;
+  Real fx = uc.x * Real(w - 1);
+  Real fy = uc.y * Real(m - 1);
+  ViewTableCell c;
+  c.x0 = clamp(int(floor(fx)), 0, w - 1);
+  int r0 = clamp(int(floor(fy)), 0, m - 1);
+  c.x1 = min(c.x0 + 1, w - 1);
+  int r1 = min(r0 + 1, m - 1);
+  c.ax = clamp(fx - Real(c.x0), Real(0), Real(1));
+  c.ay = clamp(fy - Real(r0), Real(0), Real(1));
+  c.y0 = ground ? r0 + m : r0;
+  c.y1 = ground ? r1 + m : r1;
+  return c;
+}
+
+Real3 viewTablePlane(IN(SkyParams) p, int plane, IN(ViewTableCell) c) {
+  return viewTableDecode(p, plane, mix(mix(viewTableTexel(plane, c.x0, c.y0), viewTableTexel(plane, c.x1, c.y0), c.ax),
+                                       mix(viewTableTexel(plane, c.x0, c.y1), viewTableTexel(plane, c.x1, c.y1), c.ax), c.ay));
+}
+
+// The filtered read (the table's sun assumed).
+LutView viewTableFiltered(IN(SkyParams) p, IN(ViewTableCell) c) {
+  LutView v;
+  v.rayleigh = viewTablePlane(p, 0, c);
+  v.mie = viewTablePlane(p, 1, c);
+  v.transmittance = viewTablePlane(p, 2, c);
+  return v;
+}
+
+// Whether the sky changes by more than a factor e between the cell's texels: the edge of the
+// planet's shadow in twilight, where a single-scattered sky falls to 0 along a line no texel
+// grid follows and filtering is not exact enough.
+bool viewTableSteep(IN(ViewTableCell) c) {
+  Real3 r00 = viewTableTexel(0, c.x0, c.y0);
+  Real3 r10 = viewTableTexel(0, c.x1, c.y0);
+  Real3 r01 = viewTableTexel(0, c.x0, c.y1);
+  Real3 r11 = viewTableTexel(0, c.x1, c.y1);
+  Real3 hi = max(max(r00, r10), max(r01, r11));
+  Real3 lo = min(min(r00, r10), min(r01, r11));
+  return max(hi.x - lo.x, max(hi.y - lo.y, hi.z - lo.z)) > kViewTableMaxLogStep;
+}
+
 // The table's sums for a view ray (h is the viewer's altitude the table was baked for):
-// bilinear in the logarithm within the half (sky or ground) the ray is in. A sun elevation
-// other than the table's (a dome whose apex is not the style's up) is integrated instead.
+// bilinear in the logarithm within the half (sky or ground) the ray is in; integrated where
+// the table is steep, or for a sun elevation other than the table's (a dome whose apex is not
+// the style's up). One call of lutView for all of them: a GPU compiler inlines each call.
 LutView viewTableLookup(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
-  // One call of lutView at the end for every case it is needed (a GPU compiler inlines each
-  // call: two would double the shader).
-  if (abs(mu_s - p.viewTableMuS) <= Real(1e-5)) {
-    Real den = safeSqrt(Real(1) - mu * mu) * safeSqrt(Real(1) - mu_s * mu_s);
-    Real cosAz = (den > Real(1e-12)) ? clamp((nu - mu * mu_s) / den, Real(-1), Real(1)) : Real(1);
-    bool ground = rayHitsGround(p.planetRadius, h, mu);  // the same test as the sample's hitsGround
-    Real2 uc = viewTableCoord(p.planetRadius, h, mu, cosAz, ground);
-    int w = p.viewTableWidth;
-    int m = p.viewTableHeight / 2;
-    Real fx = uc.x * Real(w - 1);
-    Real fy = uc.y * Real(m - 1);
-    int x0 = clamp(int(floor(fx)), 0, w - 1);
-    int r0 = clamp(int(floor(fy)), 0, m - 1);
-    int x1 = min(x0 + 1, w - 1);
-    int r1 = min(r0 + 1, m - 1);
-    Real ax = clamp(fx - Real(x0), Real(0), Real(1));
-    Real ay = clamp(fy - Real(r0), Real(0), Real(1));
-    int y0 = ground ? r0 + m : r0;
-    int y1 = ground ? r1 + m : r1;
-    Real3 r00 = viewTableTexel(0, x0, y0);
-    Real3 r10 = viewTableTexel(0, x1, y0);
-    Real3 r01 = viewTableTexel(0, x0, y1);
-    Real3 r11 = viewTableTexel(0, x1, y1);
-    // Where the sky changes by more than a factor e between neighbouring texels (the edge of
-    // the planet's shadow in twilight, where a single-scattered sky falls to 0 along a line no
-    // texel grid follows) filtering is not exact enough: that direction is integrated.
-    Real3 hi = max(max(r00, r10), max(r01, r11));
-    Real3 lo = min(min(r00, r10), min(r01, r11));
-    if (max(hi.x - lo.x, max(hi.y - lo.y, hi.z - lo.z)) <= kViewTableMaxLogStep) {
-      LutView v;
-      v.rayleigh = viewTableDecode(p, 0, mix(mix(r00, r10, ax), mix(r01, r11, ax), ay));
-      v.mie = viewTableDecode(p, 1, mix(mix(viewTableTexel(1, x0, y0), viewTableTexel(1, x1, y0), ax),
-                                        mix(viewTableTexel(1, x0, y1), viewTableTexel(1, x1, y1), ax), ay));
-      v.transmittance = viewTableDecode(p, 2, mix(mix(viewTableTexel(2, x0, y0), viewTableTexel(2, x1, y0), ax),
-                                                  mix(viewTableTexel(2, x0, y1), viewTableTexel(2, x1, y1), ax), ay));
-      return v;
-    }
-  }
+  ViewTableCell c = viewTableCell(p, h, mu, mu_s, nu);
+#if defined(AOAS_VIEW_TABLE) && AOAS_VIEW_TABLE == 2
+  // Interactive previews filter everywhere: the integration's code alone, even untaken, doubles
+  // a software rasteriser's frame (llvmpipe, 1280 x 720: 300 -> 150 ms).
+  return viewTableFiltered(p, c);
+#else
+  if (abs(mu_s - p.viewTableMuS) <= Real(1e-5) && !viewTableSteep(c)) return viewTableFiltered(p, c);
   return lutView(p, h, mu, mu_s, nu);
+#endif
 }
 
 #endif  // AOAS_SKY_MODEL_GLSL

@@ -52,7 +52,7 @@ std::unique_ptr<SkyPreview> SkyPreview::create(const Style& style, std::string* 
   preview->renderer_ = GpuSkyRenderer::createInCurrentContext(style, previewTier(style), error);
   if (!preview->renderer_) return nullptr;
   // A lut sky previews from a smaller view table than exports use: it re-bakes on every edit.
-  preview->renderer_->setViewTableSize(kPreviewViewTableWidth, kPreviewViewTableHeight);
+  preview->renderer_->setViewTableSize(kPreviewViewTableWidth, kPreviewViewTableHeight, true);
   if (!preview->renderer_->setStyle(style, previewTier(style), error)) return nullptr;
   preview->timer_ = std::make_unique<GpuTimer>();
   for (Canvas& canvas : preview->canvases_) {

@@ -7,7 +7,9 @@
 #include <sstream>
 #include <unistd.h>
 
+#include "sky_core/camera.h"
 #include "sky_export/exporter.h"
+#include "sky_export/gpu_renderer.h"
 
 namespace sky {
 
@@ -36,7 +38,7 @@ std::vector<ExportBenchRow> runExportBench(const Style& style, const ExportBench
   }
   std::vector<ExportBenchRow> rows;
   const int repeats = options.quick ? 1 : std::max(1, options.repeats);
-  for (ModelTier tier : {ModelTier::ONeil, ModelTier::Integrated}) {
+  for (ModelTier tier : {ModelTier::ONeil, ModelTier::Lut, ModelTier::Integrated}) {
     for (Backend backend : {Backend::Gpu, Backend::Cpu}) {
       for (const Case& c : cases) {
         // The integrated tier on the CPU at 2048² takes minutes: measured once, at 1024² and below.
@@ -77,6 +79,57 @@ std::vector<ExportBenchRow> runExportBench(const Style& style, const ExportBench
   std::error_code ec;
   fs::remove_all(dir, ec);
   return rows;
+}
+
+std::vector<PreviewBenchRow> runPreviewBench(const Style& style, const ExportBenchOptions& options) {
+  std::vector<PreviewBenchRow> rows;
+  const int w = 1280, h = 720;
+  const int repeats = options.quick ? 2 : 7;
+  for (ModelTier tier : {ModelTier::ONeil, ModelTier::Lut}) {
+    for (double elevation : {30.0, 4.0, -4.0}) {
+      Style s = style;
+      s.sun.elevationDeg = elevation;
+      std::string error;
+      auto r = GpuSkyRenderer::createHeadless(s, tier, &error);
+      if (!r) continue;
+      r->setViewTableSize(kPreviewViewTableWidth, kPreviewViewTableHeight, true);  // as the editor's preview
+      if (!r->setStyle(s, tier, &error)) continue;
+      Camera camera;
+      camera.pitchDeg = 10.0;
+      const ViewBasis basis = cameraBasis(camera, w, h);
+      r->renderView(basis, w, h);  // warm: shaders compiled and cached
+      std::vector<double> edit, draw;
+      for (int k = 0; k < repeats; ++k) {
+        s.sun.azimuthDeg += 1.0;  // an edit: the tables re-bake
+        const auto t0 = std::chrono::steady_clock::now();
+        r->setStyle(s, tier, &error);
+        const auto t1 = std::chrono::steady_clock::now();
+        r->renderView(basis, w, h);
+        const auto t2 = std::chrono::steady_clock::now();
+        edit.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+        draw.push_back(std::chrono::duration<double, std::milli>(t2 - t1).count());
+      }
+      std::sort(edit.begin(), edit.end());
+      std::sort(draw.begin(), draw.end());
+      char what[96];
+      std::snprintf(what, sizeof what, "%dx%d camera view, sun %g°", w, h, elevation);
+      rows.push_back({what, toString(tier), edit[edit.size() / 2], draw[draw.size() / 2]});
+    }
+  }
+  return rows;
+}
+
+std::string formatPreviewBench(const std::vector<PreviewBenchRow>& rows) {
+  std::ostringstream out;
+  out << "Preview refresh (headless GPU: an edit re-bakes the tables, then the frame is drawn and read back; "
+         "median of runs)\n\n| view | tier | edit (bake) ms | frame ms | total ms |\n|---|---|---:|---:|---:|\n";
+  char line[256];
+  for (const PreviewBenchRow& r : rows) {
+    std::snprintf(line, sizeof line, "| %s | %s | %.1f | %.1f | %.1f |\n", r.what.c_str(), r.tier.c_str(), r.editMs,
+                  r.frameMs, r.editMs + r.frameMs);
+    out << line;
+  }
+  return out.str();
 }
 
 std::string formatExportBench(const std::vector<ExportBenchRow>& rows, const std::string& gpuDescription) {

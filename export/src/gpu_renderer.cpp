@@ -203,6 +203,7 @@ bool GpuSkyRenderer::setStyle(const Style& style, std::optional<ModelTier> tier,
   // cold for ambiguity.json); patterned lut skies integrate every pixel, on the CPU too.
   features.viewTable = viewTableWidth_ > 0 && viewTableHeight_ > 0 && features.tier == gpu::kModelLut &&
                        !features.ambiguity && !features.clouds;
+  features.viewTableOnly = features.viewTable && viewTableOnly_;
   const bool rebuild = program_ == 0 || !(features == features_);
   sky_ = std::move(next);
   features_ = features;

@@ -25,7 +25,7 @@ std::string assembleSkyFragmentShader(const ShaderFeatures& features, int glslVe
   src += std::string("#define AOAS_ENABLE_CLOUDS ") + (features.clouds ? "1" : "0") + "\n";
   src += std::string("#define AOAS_ENABLE_MIE ") + (features.mie ? "1" : "0") + "\n";
   src += std::string("#define AOAS_ENABLE_OZONE ") + (features.ozone ? "1" : "0") + "\n";
-  src += std::string("#define AOAS_VIEW_TABLE ") + (features.viewTable ? "1" : "0") + "\n";
+  src += std::string("#define AOAS_VIEW_TABLE ") + (!features.viewTable ? "0" : features.viewTableOnly ? "2" : "1") + "\n";
   for (std::string_view part : {aoas::shaders::kGlslPrelude, aoas::shaders::kSkyTypes, aoas::shaders::kSkyModel,
                                 aoas::shaders::kGpuTables, aoas::shaders::kTonemap, aoas::shaders::kProjection, aoas::shaders::kPatternTypes,
                                 aoas::shaders::kPattern, aoas::shaders::kSkyPass}) {

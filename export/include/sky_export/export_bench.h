@@ -27,4 +27,15 @@ std::vector<ExportBenchRow> runExportBench(const Style& style, const ExportBench
                                            const std::function<void(const std::string&)>& log = {});
 std::string formatExportBench(const std::vector<ExportBenchRow>& rows, const std::string& gpuDescription);
 
+// The editor's preview refresh per tier: an edit (setStyle: the lut tier re-bakes its
+// transmittance and preview-size view tables) and a 1280 x 720 frame, drawn and read back.
+struct PreviewBenchRow {
+  std::string what;
+  std::string tier;
+  double editMs = 0.0;   // median
+  double frameMs = 0.0;  // median
+};
+std::vector<PreviewBenchRow> runPreviewBench(const Style& style, const ExportBenchOptions& options);
+std::string formatPreviewBench(const std::vector<PreviewBenchRow>& rows);
+
 }  // namespace sky

@@ -38,9 +38,12 @@ class GpuSkyRenderer final : public SkyRenderer {
   // The lut tier draws from a view table of this size baked per style (one filtered read
   // per pixel; sky_model.glsl, "view table"): kViewTableWidth x kViewTableHeight by default,
   // previews kPreviewViewTable*; 0 x 0 integrates every pixel. Takes effect at the next setStyle.
-  void setViewTableSize(int width, int height) {
+  // `previewOnly`: filter the table everywhere, never integrate (faster on a software
+  // rasteriser; only the twilight shadow's edge differs, by up to a few percent).
+  void setViewTableSize(int width, int height, bool previewOnly = false) {
     viewTableWidth_ = width;
     viewTableHeight_ = height;
+    viewTableOnly_ = previewOnly;
   }
   bool drawsFromViewTable() const { return features_.viewTable; }
   // The lut tier's transmittance table as the GPU baked it (empty for other tiers).
@@ -84,6 +87,7 @@ class GpuSkyRenderer final : public SkyRenderer {
   int tableWidth_ = 0, tableHeight_ = 0;
   bool compileAllFeatures_ = false;
   int viewTableWidth_ = kViewTableWidth, viewTableHeight_ = kViewTableHeight;  // asked for
+  bool viewTableOnly_ = false;
   unsigned viewProgram_ = 0, viewFbo_ = 0, viewTextures_[3] = {0, 0, 0};  // the lut tier's view table
   int viewWidth_ = 0, viewHeight_ = 0;                                      // as allocated
   int glslVersion_ = 450;

@@ -15,6 +15,7 @@ struct ShaderFeatures {
   bool mie = true;    // false: the style has no Mie scattering or absorption (compiled out)
   bool ozone = true;  // false: no ozone layer (compiled out)
   bool viewTable = false;  // lut drawn from its view table (GpuSkyRenderer::setViewTableSize)
+  bool viewTableOnly = false;  // ... filtered everywhere, never integrated (interactive previews)
   bool operator==(const ShaderFeatures&) const = default;
 };
 
