@@ -831,7 +831,7 @@ Real3 viewTableTexel(int plane, int x, int y);
 
 // Each plane stores log(v + s): the logarithm where v >> s, linear where v << s (near the
 // edge of the planet's shadow, where a single-scattered sky falls to exactly 0 and a
-// logarithm would blend towards minus infinity). s is 1e-7 of the plane's natural scale (a
+// logarithm would blend towards minus infinity). s is 1e-9 of the plane's natural scale (a
 // zenith sum at noon: E beta H; 1 for the transmittance), far below what can be seen.
 const Real kViewTableSoftness = Real(1e-9);
 // The largest step in the logarithm of the Rayleigh plane between the texels a direction
@@ -927,30 +927,43 @@ ViewTableCell viewTableCell(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu
   return c;
 }
 
-Real3 viewTablePlane(IN(SkyParams) p, int plane, IN(ViewTableCell) c) {
-  return viewTableDecode(p, plane, mix(mix(viewTableTexel(plane, c.x0, c.y0), viewTableTexel(plane, c.x1, c.y0), c.ax),
-                                       mix(viewTableTexel(plane, c.x0, c.y1), viewTableTexel(plane, c.x1, c.y1), c.ax), c.ay));
+// One plane's four texels of a cell, as stored (encoded).
+struct ViewTableQuad {
+  Real3 t00;
+  Real3 t10;
+  Real3 t01;
+  Real3 t11;
+};
+
+ViewTableQuad viewTableQuad(int plane, IN(ViewTableCell) c) {
+  ViewTableQuad q;
+  q.t00 = viewTableTexel(plane, c.x0, c.y0);
+  q.t10 = viewTableTexel(plane, c.x1, c.y0);
+  q.t01 = viewTableTexel(plane, c.x0, c.y1);
+  q.t11 = viewTableTexel(plane, c.x1, c.y1);
+  return q;
 }
 
-// The filtered read (the table's sun assumed).
-LutView viewTableFiltered(IN(SkyParams) p, IN(ViewTableCell) c) {
+// A plane's value at the cell's weights, decoded.
+Real3 viewTableBlend(IN(SkyParams) p, int plane, IN(ViewTableCell) c, IN(ViewTableQuad) q) {
+  return viewTableDecode(p, plane, mix(mix(q.t00, q.t10, c.ax), mix(q.t01, q.t11, c.ax), c.ay));
+}
+
+// The filtered read (the table's sun assumed), the Rayleigh plane's texels already read.
+LutView viewTableFiltered(IN(SkyParams) p, IN(ViewTableCell) c, IN(ViewTableQuad) rayleigh) {
   LutView v;
-  v.rayleigh = viewTablePlane(p, 0, c);
-  v.mie = viewTablePlane(p, 1, c);
-  v.transmittance = viewTablePlane(p, 2, c);
+  v.rayleigh = viewTableBlend(p, 0, c, rayleigh);
+  v.mie = viewTableBlend(p, 1, c, viewTableQuad(1, c));
+  v.transmittance = viewTableBlend(p, 2, c, viewTableQuad(2, c));
   return v;
 }
 
-// Whether the sky changes by more than a factor e between the cell's texels: the edge of the
-// planet's shadow in twilight, where a single-scattered sky falls to 0 along a line no texel
-// grid follows and filtering is not exact enough.
-bool viewTableSteep(IN(ViewTableCell) c) {
-  Real3 r00 = viewTableTexel(0, c.x0, c.y0);
-  Real3 r10 = viewTableTexel(0, c.x1, c.y0);
-  Real3 r01 = viewTableTexel(0, c.x0, c.y1);
-  Real3 r11 = viewTableTexel(0, c.x1, c.y1);
-  Real3 hi = max(max(r00, r10), max(r01, r11));
-  Real3 lo = min(min(r00, r10), min(r01, r11));
+// Whether the sky changes by more than a factor e between the Rayleigh plane's texels of a
+// cell: the edge of the planet's shadow in twilight, where a single-scattered sky falls to 0
+// along a line no texel grid follows and filtering is not exact enough.
+bool viewTableSteep(IN(ViewTableQuad) q) {
+  Real3 hi = max(max(q.t00, q.t10), max(q.t01, q.t11));
+  Real3 lo = min(min(q.t00, q.t10), min(q.t01, q.t11));
   return max(hi.x - lo.x, max(hi.y - lo.y, hi.z - lo.z)) > kViewTableMaxLogStep;
 }
 
@@ -960,12 +973,13 @@ bool viewTableSteep(IN(ViewTableCell) c) {
 // the style's up). One call of lutView for all of them: a GPU compiler inlines each call.
 LutView viewTableLookup(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
   ViewTableCell c = viewTableCell(p, h, mu, mu_s, nu);
+  ViewTableQuad rayleigh = viewTableQuad(0, c);
 #if defined(AOAS_VIEW_TABLE) && AOAS_VIEW_TABLE == 2
   // Interactive previews filter everywhere: the integration's code alone, even untaken, doubles
   // a software rasteriser's frame (llvmpipe, 1280 x 720: 300 -> 150 ms).
-  return viewTableFiltered(p, c);
+  return viewTableFiltered(p, c, rayleigh);
 #else
-  if (abs(mu_s - p.viewTableMuS) <= Real(1e-5) && !viewTableSteep(c)) return viewTableFiltered(p, c);
+  if (abs(mu_s - p.viewTableMuS) <= Real(1e-5) && !viewTableSteep(rayleigh)) return viewTableFiltered(p, c, rayleigh);
   return lutView(p, h, mu, mu_s, nu);
 #endif
 }

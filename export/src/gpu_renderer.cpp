@@ -213,9 +213,9 @@ bool GpuSkyRenderer::setStyle(const Style& style, std::optional<ModelTier> tier,
     viewProgram_ = 0;
   }
   if (rebuild && !buildProgram(error)) return false;
-  uploadSkyParams(program_);
   if (features_.tier == gpu::kModelLut && !bakeTransmittance(error)) return false;
   if (features_.viewTable && !bakeViewTable(error)) return false;
+  uploadSkyParams(program_);  // after the bakes: it carries the view table's size
   if (glGetError() != GL_NO_ERROR) {
     *error = "OpenGL error while setting the style";
     return false;
@@ -284,7 +284,7 @@ bool GpuSkyRenderer::bakeViewTable(std::string* error) {
     *error = "three RGBA32F render targets for the view table are not supported";
     return false;
   }
-  uploadSkyParams(program_);
+  glUseProgram(program_);
   for (int i = 0; i < 3; ++i) glUniform1i(uniform(kViewSamplers[i]), kViewUnit + i);
   return true;
 }
@@ -340,7 +340,6 @@ ViewTable GpuSkyRenderer::readViewTable() {
   if (ownedContext_) ownedContext_->makeCurrent();
   v.width = viewWidth_;
   v.height = viewHeight_;
-  v.muS = std::clamp(sky_->floatParams().sunDirection.y, -1.0f, 1.0f);
   for (int i = 0; i < 3; ++i) v.planes[i] = readTableTexture(viewTextures_[i], kViewUnit + i, v.width, v.height);
   return v;
 }

@@ -240,15 +240,33 @@ std::vector<PatternBenchRow> runPatternBench(const Style& base, const BenchOptio
   return rows;
 }
 
-std::string formatPatternBench(const std::vector<PatternBenchRow>& rows) {
+namespace {
+// A Markdown table of a label and whole nanoseconds per row, under `columns` (the first names
+// the labels).
+std::string nsTable(const std::vector<std::string>& columns,
+                    const std::vector<std::pair<std::string, std::vector<double>>>& rows) {
   std::ostringstream out;
-  out << "| pattern feature | oneil ns/direction | integrated ns/direction |\n|---|---:|---:|\n";
-  char line[256];
-  for (const PatternBenchRow& r : rows) {
-    std::snprintf(line, sizeof line, "| %s | %.0f | %.0f |\n", r.feature.c_str(), r.oneilNs, r.integratedNs);
-    out << line;
+  for (const std::string& c : columns) out << "| " << c << " ";
+  out << "|\n|---";
+  for (size_t i = 1; i < columns.size(); ++i) out << "|---:";
+  out << "|\n";
+  char value[32];
+  for (const auto& [label, values] : rows) {
+    out << "| " << label << " ";
+    for (double v : values) {
+      std::snprintf(value, sizeof value, "| %.0f ", v);
+      out << value;
+    }
+    out << "|\n";
   }
   return out.str();
+}
+}  // namespace
+
+std::string formatPatternBench(const std::vector<PatternBenchRow>& rows) {
+  std::vector<std::pair<std::string, std::vector<double>>> table;
+  for (const PatternBenchRow& r : rows) table.push_back({r.feature, {r.oneilNs, r.integratedNs}});
+  return nsTable({"pattern feature", "oneil ns/direction", "integrated ns/direction"}, table);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -285,14 +303,9 @@ std::vector<FeatureBenchRow> runFeatureBench(const Style& base, const BenchOptio
 }
 
 std::string formatFeatureBench(const std::vector<FeatureBenchRow>& rows) {
-  std::ostringstream out;
-  out << "| atmosphere | oneil ns/direction | lut ns/direction | integrated ns/direction |\n|---|---:|---:|---:|\n";
-  char line[256];
-  for (const FeatureBenchRow& r : rows) {
-    std::snprintf(line, sizeof line, "| %s | %.0f | %.0f | %.0f |\n", r.feature.c_str(), r.oneilNs, r.lutNs, r.integratedNs);
-    out << line;
-  }
-  return out.str();
+  std::vector<std::pair<std::string, std::vector<double>>> table;
+  for (const FeatureBenchRow& r : rows) table.push_back({r.feature, {r.oneilNs, r.lutNs, r.integratedNs}});
+  return nsTable({"atmosphere", "oneil ns/direction", "lut ns/direction", "integrated ns/direction"}, table);
 }
 
 // ---------------------------------------------------------------------------------------------

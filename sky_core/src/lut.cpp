@@ -28,10 +28,9 @@ ViewTable bakeViewTable(gpu::SkyParams& p, const TransmittanceTable& transmittan
   ViewTable v;
   v.width = std::max(width, 2);
   v.height = std::max(height + (height & 1), 2);
-  v.muS = std::clamp(p.sunDirection.y, -1.0f, 1.0f);
   p.viewTableWidth = v.width;
   p.viewTableHeight = v.height;
-  p.viewTableMuS = v.muS;
+  p.viewTableMuS = std::clamp(p.sunDirection.y, -1.0f, 1.0f);
   const size_t count = size_t(v.width) * size_t(v.height);
   for (auto& plane : v.planes) plane.resize(count);
   const gpu::SkyParams bake = p;

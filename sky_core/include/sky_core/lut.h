@@ -39,7 +39,6 @@ inline constexpr int kPreviewViewTableWidth = 128, kPreviewViewTableHeight = 128
 struct ViewTable {
   int width = 0;
   int height = 0;
-  float muS = 0.0f;                  // the sun's zenith cosine it was baked for
   std::vector<glm::vec3> planes[3];  // Rayleigh sums, Mie sums, transmittance; row-major
 };
 
