@@ -77,7 +77,7 @@ TEST_CASE("lut table: the sun's transmittance within 0.2 % of the reference abov
   const gpu::SkyParams f = toFloat(p);
   const TransmittanceTable table = bakeTransmittanceTable(f);
   const TransmittanceTableScope scope(&table);
-  for (const auto [elevation, bound] : {std::pair{90.0, 0.002}, {30.0, 0.002}, {10.0, 0.002}, {5.0, 0.002},
+  for (const auto& [elevation, bound] : {std::pair{90.0, 0.002}, {30.0, 0.002}, {10.0, 0.002}, {5.0, 0.002},
                                         {2.0, 0.003}, {1.0, 0.005}, {0.0, 0.01}}) {
     CAPTURE(elevation);
     double worst = 0;
