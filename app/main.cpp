@@ -155,12 +155,13 @@ struct BenchArgs {
   bool quick = false;
   bool exportOnly = false;
   bool modelOnly = false;
+  bool previewOnly = false;
 };
 
 int runBench(const BenchArgs& a) {
   sky::Style style = loadStyleOrDefault(a.style);
   auto log = [](const std::string& s) { std::cerr << "aoas bench: " << s << "\n"; };
-  if (!a.exportOnly) {
+  if (!a.exportOnly && !a.previewOnly) {
     sky::BenchOptions options;
     options.quick = a.quick;
     const sky::BenchReport report = sky::runModelBench(style, options, log);
@@ -198,7 +199,7 @@ int runBench(const BenchArgs& a) {
     sky::ExportBenchOptions options;
     options.quick = a.quick;
     std::cout << sky::formatPreviewBench(sky::runPreviewBench(style, options)) << "\n";
-    std::cout << sky::formatExportBench(sky::runExportBench(style, options, log), gpu);
+    if (!a.previewOnly) std::cout << sky::formatExportBench(sky::runExportBench(style, options, log), gpu);
   }
   return 0;
 }
@@ -326,6 +327,7 @@ int main(int argc, char** argv) {
   benchCmd->add_option("--presets", bench.presets, "Folder of presets for --auto (default: styles)");
   benchCmd->add_flag("--model-only", bench.modelOnly, "Only the model table (tiers: cost per direction vs error)");
   benchCmd->add_flag("--export-only", bench.exportOnly, "Only the export timings (GPU vs CPU, per tier)");
+  benchCmd->add_flag("--preview-only", bench.previewOnly, "Only the editor preview's refresh (edit + frame)");
 
   ExportArgs exportArgs;
   CLI::App* exportCmd = app.add_subcommand(

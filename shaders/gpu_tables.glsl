@@ -2,7 +2,8 @@
 // viewTableTexel; the CPU defines them in sky_core/src/lut.cpp): the lut tier's tables,
 // baked on the GPU by transmittance_bake.frag.glsl and view_table_bake.frag.glsl from the
 // same model code. Texels are fetched, not filtered: sky_model.glsl filters them,
-// identically on both sides.
+// identically on both sides; only interactive previews (AOAS_VIEW_TABLE 2) let the texture
+// unit filter the view table.
 uniform sampler2D uTransmittance;
 vec3 transmittanceTexel(int x, int y) { return texelFetch(uTransmittance, ivec2(x, y), 0).rgb; }
 
@@ -14,3 +15,10 @@ vec3 viewTableTexel(int plane, int x, int y) {
   if (plane == 1) return texelFetch(uViewMie, ivec2(x, y), 0).rgb;
   return texelFetch(uViewTransmittance, ivec2(x, y), 0).rgb;
 }
+#if defined(AOAS_VIEW_TABLE) && AOAS_VIEW_TABLE == 2
+vec3 viewTableFilteredTexel(int plane, vec2 uv) {
+  if (plane == 0) return texture(uViewRayleigh, uv).rgb;
+  if (plane == 1) return texture(uViewMie, uv).rgb;
+  return texture(uViewTransmittance, uv).rgb;
+}
+#endif

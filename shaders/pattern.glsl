@@ -358,7 +358,7 @@ Real3 ambiguousSkyRadiance(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) d, IN
   SkySample s = skySample(p, h, clamp(dot(perturbed, up), Real(-1), Real(1)), mu_s,
                           clamp(dot(perturbed, p.sunDirection), Real(-1), Real(1)));
   Real3 horizonInscatter = Real3(0);
-  if (s.hitsGround && p.groundMode == kGroundHorizon) {
+  if (s.hitsGround && groundModeOf(p) == kGroundHorizon) {
     Real3 dh = horizonDirection(perturbed, up, horizonCosine(tierPlanetRadius(p), h));
     horizonInscatter = skySample(p, h, clamp(dot(dh, up), Real(-1), Real(1)), mu_s,
                                  clamp(dot(dh, p.sunDirection), Real(-1), Real(1))).inscatter;

@@ -210,6 +210,17 @@ Real3 extinctionAt(IN(SkyParams) p, Real h) {
          p.ozoneAbsorption * ozoneDensity(p, h);
 }
 
+// The ground mode (kGround*). GPU builds compile the style's in (AOAS_GROUND_MODE >= 0): a
+// software rasteriser runs every branch of a shader, and ground mode "horizon" alone costs a
+// second sky sample per pixel.
+int groundModeOf(IN(SkyParams) p) {
+#if defined(AOAS_GROUND_MODE) && AOAS_GROUND_MODE >= 0
+  return AOAS_GROUND_MODE;
+#else
+  return p.groundMode;
+#endif
+}
+
 // ---------------------------------------------------------------------------------------
 // Sun disk (seen through the atmosphere's transmittance along the view ray)
 
@@ -410,7 +421,7 @@ SkySample integratedSky(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
   s.inscatter = p.sunIlluminance * (p.rayleighScattering * sumR * rayleighPhase(nu) +
                                     p.mieScattering * sumM * cornetteShanksPhase(p.mieG, nu));
   s.transmittance = exp(-columnsToDepth(p, columnR, columnM, columnO));
-  if (seg.hitsGround) {
+  if (seg.hitsGround && groundModeOf(p) == kGroundLit) {  // only the lit ground reads it
     Real mu_s_g = cosineAlongRay(R, h, mu, mu_s, nu, seg.tEnd);
     s.groundIrradiance = p.sunIlluminance * integratedSunTransmittance(p, Real(0), mu_s_g) *
                              max(mu_s_g, Real(0)) +
@@ -566,7 +577,7 @@ SkySample lutSample(IN(SkyParams) p, IN(LutView) v, Real h, Real mu, Real mu_s, 
   s.inscatter = v.rayleigh * rayleighPhase(nu) + v.mie * cornetteShanksPhase(p.mieG, nu);
   s.transmittance = v.transmittance;
   s.hitsGround = seg.hitsGround;
-  if (seg.hitsGround) {
+  if (seg.hitsGround && groundModeOf(p) == kGroundLit) {  // only the lit ground reads it
     Real mu_s_g = cosineAlongRay(R, h, mu, mu_s, nu, seg.tEnd);
     s.groundIrradiance = p.sunIlluminance * lutSunTransmittance(p, Real(0), mu_s_g) * max(mu_s_g, Real(0)) +
                          p.groundAmbient;
@@ -692,7 +703,7 @@ SkySample oneilSky(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
     RayPoint end = rayPointAt(R, h, mu, mu_s, nu, seg.tEnd);
     s.transmittance =
         exp(-p.oneilExtinction * oneilDepthBetween(T, mu0, depth0, depthPerigee2, oneilDensity(T, end.h), end.mu));
-    if (seg.hitsGround) {
+    if (seg.hitsGround && groundModeOf(p) == kGroundLit) {  // only the lit ground reads it
       Real3 sunT = exp(-p.oneilExtinction * oneilDepthToSpace(T, Real(0), Real(1), end.mu_s));
       s.groundIrradiance = p.sunIlluminance * sunT * max(end.mu_s, Real(0)) + p.groundAmbient;
     }
@@ -784,8 +795,8 @@ Real tierPlanetRadius(IN(SkyParams) p) {
 Real3 composeRadiance(IN(SkyParams) p, IN(Real3) d, IN(SkySample) s, IN(Real3) horizonInscatter) {
   Real3 L;
   if (!s.hitsGround) L = s.inscatter + sunDisk(p, d, s.transmittance);
-  else if (p.groundMode == kGroundLit) L = s.inscatter + s.transmittance * p.groundColor * s.groundIrradiance / kPi;
-  else if (p.groundMode == kGroundHorizon) L = horizonInscatter;
+  else if (groundModeOf(p) == kGroundLit) L = s.inscatter + s.transmittance * p.groundColor * s.groundIrradiance / kPi;
+  else if (groundModeOf(p) == kGroundHorizon) L = horizonInscatter;
   else L = p.groundColor * p.sunIlluminance / kPi;
   return max(L, Real3(0));
 }
@@ -798,7 +809,7 @@ Real3 skyRadiance(IN(SkyParams) p, IN(Real3) d, IN(Real3) up) {
   Real nu = clampCosine(dot(d, p.sunDirection));
   SkySample s = skySample(p, h, mu, mu_s, nu);
   Real3 horizonInscatter = Real3(0);
-  if (s.hitsGround && p.groundMode == kGroundHorizon) {
+  if (s.hitsGround && groundModeOf(p) == kGroundHorizon) {
     Real3 dh = horizonDirection(d, up, horizonCosine(tierPlanetRadius(p), h));
     horizonInscatter = skySample(p, h, clampCosine(dot(dh, up)), mu_s, clampCosine(dot(dh, p.sunDirection))).inscatter;
   }
@@ -906,24 +917,38 @@ struct ViewTableCell {
   Real ay;
 };
 
-ViewTableCell viewTableCell(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
+// Where a direction falls in the table, in texels: x along the azimuth, y down the rows of
+// its half (0 .. m - 1), and which half.
+struct ViewTablePosition {
+  Real x;
+  Real y;
+  bool ground;
+};
+
+ViewTablePosition viewTablePosition(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
   Real den = safeSqrt(Real(1) - mu * mu) * safeSqrt(Real(1) - mu_s * mu_s);
   Real cosAz = (den > Real(1e-12)) ? clamp((nu - mu * mu_s) / den, Real(-1), Real(1)) : Real(1);
-  bool ground = rayHitsGround(p.planetRadius, h, mu);  // the same test as the sample's hitsGround
-  Real2 uc = viewTableCoord(p.planetRadius, h, mu, cosAz, ground);
+  ViewTablePosition at;
+  at.ground = rayHitsGround(p.planetRadius, h, mu);  // the same test as the sample's hitsGround
+  Real2 uc = viewTableCoord(p.planetRadius, h, mu, cosAz, at.ground);
+  at.x = uc.x * Real(p.viewTableWidth - 1);
+  at.y = uc.y * Real(p.viewTableHeight / 2 - 1);
+  return at;
+}
+
+ViewTableCell viewTableCell(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
+  ViewTablePosition at = viewTablePosition(p, h, mu, mu_s, nu);
   int w = p.viewTableWidth;
   int m = p.viewTableHeight / 2;
-  Real fx = uc.x * Real(w - 1);
-  Real fy = uc.y * Real(m - 1);
   ViewTableCell c;
-  c.x0 = clamp(int(floor(fx)), 0, w - 1);
-  int r0 = clamp(int(floor(fy)), 0, m - 1);
+  c.x0 = clamp(int(floor(at.x)), 0, w - 1);
+  int r0 = clamp(int(floor(at.y)), 0, m - 1);
   c.x1 = min(c.x0 + 1, w - 1);
   int r1 = min(r0 + 1, m - 1);
-  c.ax = clamp(fx - Real(c.x0), Real(0), Real(1));
-  c.ay = clamp(fy - Real(r0), Real(0), Real(1));
-  c.y0 = ground ? r0 + m : r0;
-  c.y1 = ground ? r1 + m : r1;
+  c.ax = clamp(at.x - Real(c.x0), Real(0), Real(1));
+  c.ay = clamp(at.y - Real(r0), Real(0), Real(1));
+  c.y0 = at.ground ? r0 + m : r0;
+  c.y1 = at.ground ? r1 + m : r1;
   return c;
 }
 
@@ -967,21 +992,42 @@ bool viewTableSteep(IN(ViewTableQuad) q) {
   return max(hi.x - lo.x, max(hi.y - lo.y, hi.z - lo.z)) > kViewTableMaxLogStep;
 }
 
+#if defined(AOAS_VIEW_TABLE) && AOAS_VIEW_TABLE == 2
+// Interactive previews (GPU only) filter in the texture unit: one filtered fetch per plane at
+// texture coordinates uv (the host sets the planes' filter to linear). A texel centre falls on
+// every row end, so the filter never blends the sky half with the ground half.
+Real3 viewTableFilteredTexel(int plane, Real2 uv);
+
+LutView viewTableLookup(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
+  ViewTablePosition at = viewTablePosition(p, h, mu, mu_s, nu);
+  Real row = at.ground ? at.y + Real(p.viewTableHeight / 2) : at.y;
+  Real2 uv = Real2((at.x + Real(0.5)) / Real(p.viewTableWidth), (row + Real(0.5)) / Real(p.viewTableHeight));
+  LutView v;
+  v.rayleigh = viewTableDecode(p, 0, viewTableFilteredTexel(0, uv));
+  v.mie = viewTableDecode(p, 1, viewTableFilteredTexel(1, uv));
+  v.transmittance = viewTableDecode(p, 2, viewTableFilteredTexel(2, uv));
+  return v;
+}
+#else
 // The table's sums for a view ray (h is the viewer's altitude the table was baked for):
 // bilinear in the logarithm within the half (sky or ground) the ray is in; integrated where
 // the table is steep, or for a sun elevation other than the table's (a dome whose apex is not
 // the style's up). One call of lutView for all of them: a GPU compiler inlines each call.
+// AOAS_VIEW_TABLE 3 (GPU exports, first pass) discards those directions instead: a second
+// pass integrates just them (a software rasteriser runs every line of a shader, taken or not,
+// so the integration is kept out of the pass that draws the rest).
 LutView viewTableLookup(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
   ViewTableCell c = viewTableCell(p, h, mu, mu_s, nu);
   ViewTableQuad rayleigh = viewTableQuad(0, c);
-#if defined(AOAS_VIEW_TABLE) && AOAS_VIEW_TABLE == 2
-  // Interactive previews filter everywhere: the integration's code alone, even untaken, doubles
-  // a software rasteriser's frame (llvmpipe, 1280 x 720: 300 -> 150 ms).
+  bool exact = abs(mu_s - p.viewTableMuS) <= Real(1e-5) && !viewTableSteep(rayleigh);
+#if defined(AOAS_VIEW_TABLE) && AOAS_VIEW_TABLE == 3
+  if (!exact) discard;
   return viewTableFiltered(p, c, rayleigh);
 #else
-  if (abs(mu_s - p.viewTableMuS) <= Real(1e-5) && !viewTableSteep(rayleigh)) return viewTableFiltered(p, c, rayleigh);
+  if (exact) return viewTableFiltered(p, c, rayleigh);
   return lutView(p, h, mu, mu_s, nu);
 #endif
 }
+#endif
 
 #endif  // AOAS_SKY_MODEL_GLSL

@@ -1,12 +1,15 @@
 // The sky pass (GPU only): one full-screen triangle; each fragment looks along the
 // direction its texel centre has in the image being rendered (projection.glsl) and
 // writes the model's radiance. Assembled after the prelude, the model and projection.glsl
-// by export/src/shader_assembly.cpp, which also sets the feature defines.
+// by export/src/shader_assembly.cpp, which also sets the feature defines and the pass's
+// variant: AOAS_PROJECTION (0: a square view by basis, a cube face or a camera; 1: equirect;
+// 2: dome fisheye) and AOAS_OUTPUT_SRGB (0: linear radiance; 1: tone-mapped sRGB, previews).
+// They are defines, not uniforms: a software rasteriser (llvmpipe) runs every branch of a
+// shader, so three projections behind a uniform cost 7 ms more per 1280 x 720 frame.
 
 layout(location = 0) out vec4 fragColor;
 
 uniform SkyParams uSky;
-uniform int uProjection;      // 0: square view by basis (cube face, camera), 1: equirect, 2: dome fisheye
 uniform vec3 uForward;        // basis of a square view (projection 0)
 uniform vec3 uRight;
 uniform vec3 uDown;
@@ -16,7 +19,6 @@ uniform vec2 uTileOffset;     // this draw's tile: its lower-left corner in GL p
 uniform int uRowsDown;        // 1: GL row 0 is the image's top row (offscreen renders read
                               // back in place); 0: the bottom row (drawing on screen)
 uniform vec3 uUp;             // the viewer's apex (local up)
-uniform int uOutputSrgb;      // 0: linear radiance; 1: tone-mapped sRGB (previews)
 uniform float uExposure;
 uniform int uToneOperator;
 // The pattern layer's parameters (pattern_types.glsl), std140; inactive (and not bound)
@@ -28,17 +30,20 @@ void main() {
   float s = pixel.x / uImageSize.x;
   // t = 0 is the image's top row; offscreen, t = (row + 0.5) / height exactly as on the CPU.
   float t = (uRowsDown == 1) ? pixel.y / uImageSize.y : Real(1) - pixel.y / uImageSize.y;
-  // if/else rather than ?: so a SIMD rasteriser (llvmpipe) runs only the projection in
-  // use: the conditions are uniform, and a flattened select would evaluate all three.
-  vec3 d;
-  if (uProjection == 1) d = equirectDirection(s, t, uYaw);
-  else if (uProjection == 2) d = domeDirection(s, t);
-  else d = faceDirection(uForward, uRight, uDown, s, t);
+#if AOAS_PROJECTION == 1
+  vec3 d = equirectDirection(s, t, uYaw);
+#elif AOAS_PROJECTION == 2
+  vec3 d = domeDirection(s, t);
+#else
+  vec3 d = faceDirection(uForward, uRight, uDown, s, t);
+#endif
 #if AOAS_ENABLE_AMBIGUITY || AOAS_ENABLE_CLOUDS
   vec3 L = patternedSkyRadiance(uSky, uPattern, d, uUp);
 #else
   vec3 L = skyRadiance(uSky, d, uUp);
 #endif
-  if (uOutputSrgb == 1) L = tonemapToSrgb(L, uExposure, uToneOperator);
+#if AOAS_OUTPUT_SRGB
+  L = tonemapToSrgb(L, uExposure, uToneOperator);
+#endif
   fragColor = vec4(L, 1.0);
 }

@@ -777,15 +777,19 @@ TEST_CASE("lut drawn from its view table matches the per-pixel lut sky (export a
     bool clouds;
     int w, h;
     double medianBound, p95Bound;
+    bool previewOnly = false;  // the editor's read: the texture unit filters, nothing integrated
   };
   for (const Case& c : {Case{30.0, false, kViewTableWidth, kViewTableHeight, 0.002, 0.01},
                         Case{4.0, false, kViewTableWidth, kViewTableHeight, 0.002, 0.01},
                         Case{-2.0, false, kViewTableWidth, kViewTableHeight, 0.002, 0.01},
                         Case{4.0, false, kPreviewViewTableWidth, kPreviewViewTableHeight, 0.005, 0.03},
+                        Case{4.0, false, kPreviewViewTableWidth, kPreviewViewTableHeight, 0.005, 0.03, true},
+                        Case{-4.0, false, kPreviewViewTableWidth, kPreviewViewTableHeight, 0.005, 0.05, true},
                         Case{10.0, true, kViewTableWidth, kViewTableHeight, 0.0, 0.0}}) {
     CAPTURE(c.elevation);
     CAPTURE(c.clouds);
     CAPTURE(c.w);
+    CAPTURE(c.previewOnly);
     Style style = defaultStyle();
     style.render.model = ModelTier::Lut;
     style.sun.elevationDeg = c.elevation;
@@ -797,7 +801,7 @@ TEST_CASE("lut drawn from its view table matches the per-pixel lut sky (export a
     REQUIRE_MESSAGE(exact->setStyle(style, ModelTier::Lut, &error), error);
     auto table = GpuSkyRenderer::createHeadless(style, ModelTier::Lut, &error);
     REQUIRE_MESSAGE(table != nullptr, error);
-    table->setViewTableSize(c.w, c.h);
+    table->setViewTableSize(c.w, c.h, c.previewOnly);
     REQUIRE_MESSAGE(table->setStyle(style, ModelTier::Lut, &error), error);
     CHECK(table->drawsFromViewTable() == !c.clouds);
     CHECK_FALSE(exact->drawsFromViewTable());
@@ -817,8 +821,105 @@ TEST_CASE("lut drawn from its view table matches the per-pixel lut sky (export a
     std::sort(rel.begin(), rel.end());
     const double median = rel[rel.size() / 2], p95 = rel[size_t(0.95 * double(rel.size() - 1))];
     MESSAGE("sun " << c.elevation << std::string(c.clouds ? ", clouds" : "") << ", table " << c.w << "x" << c.h
+                   << std::string(c.previewOnly ? " (preview: filtered by the texture unit)" : "")
                    << ": view table vs per-pixel lut, median " << median << ", p95 " << p95);
     CHECK(median <= c.medianBound);
     CHECK(p95 <= c.p95Bound);
+  }
+}
+
+// Each ground mode is compiled into the GPU shader on its own (AOAS_GROUND_MODE); each must
+// draw what the CPU draws, for every tier, from noon into twilight (where the lut tier's export
+// draws the planet's shadow edge in its second, integrating pass).
+TEST_CASE("every ground mode, compiled in, draws on the GPU what the CPU draws, every tier") {
+  int compared = 0;
+  for (GroundMode mode : {GroundMode::Lit, GroundMode::Horizon, GroundMode::Color}) {
+    for (double elevation : {30.0, -4.0}) {
+      for (ModelTier tier : {ModelTier::ONeil, ModelTier::Integrated, ModelTier::Lut}) {
+        Style style = defaultStyle();
+        style.ground.mode = mode;
+        style.sun.elevationDeg = elevation;
+        const std::string tierName = toString(tier);
+        CAPTURE(tierName);
+        CAPTURE(int(mode));
+        CAPTURE(elevation);
+        CHECK(shaderFeaturesFor(style, tier).groundMode ==
+              (mode == GroundMode::Lit ? gpu::kGroundLit : mode == GroundMode::Horizon ? gpu::kGroundHorizon : gpu::kGroundColor));
+        std::string error;
+        auto g = GpuSkyRenderer::createHeadless(style, tier, &error);
+        REQUIRE_MESSAGE(g != nullptr, error);
+        auto c = makeCpuRenderer(style, tier, 0);
+        // A side face (sky, horizon and ground) away from the sun, and the nadir face.
+        for (int face : {1, 3}) {
+          const RgbImage a = g->renderView(glFaceBasis(face), 20, 20), b = c->renderView(glFaceBasis(face), 20, 20);
+          REQUIRE(a.pixels.size() == b.pixels.size());
+          size_t within = 0;
+          // lut: its view table's log/exp differ between llvmpipe and libm (<= 6e-4, see above);
+          // in twilight the sky near the planet's shadow falls by decades per degree, so the
+          // float rounding of a direction moves a pixel ~1000x more (measured: up to 4e-3).
+          const double bound = tier != ModelTier::Lut ? 1e-4 : elevation < 0.0 ? 5e-3 : 1e-3;
+          for (size_t i = 0; i < a.pixels.size(); ++i) {
+            REQUIRE(std::isfinite(a.pixels[i]));
+            const double e = std::abs(double(a.pixels[i]) - b.pixels[i]) / std::max(std::abs(double(b.pixels[i])), 1e-6);
+            within += e <= bound;
+          }
+          CHECK(double(within) >= 0.995 * double(a.pixels.size()));
+          ++compared;
+        }
+      }
+    }
+  }
+  CHECK(compared == 3 * 2 * 3 * 2);
+}
+
+// An edit re-bakes only the tables whose inputs it changes (the sun's azimuth none: the view
+// table is relative to the sun); whatever it keeps, the renderer edited in place must draw
+// exactly what a fresh renderer of the edited style draws.
+TEST_CASE("a lut renderer edited in place draws what a fresh one draws, keeping only the tables it may") {
+  struct Edit {
+    const char* what;
+    void (*apply)(Style&);
+    bool keepsTransmittance, keepsView;
+  };
+  const Edit edits[] = {
+      {"sun azimuth", [](Style& s) { s.sun.azimuthDeg += 40.0; }, true, true},
+      {"ground colour", [](Style& s) { s.ground.color = {0.5, 0.2, 0.1}; }, true, true},
+      {"sun elevation", [](Style& s) { s.sun.elevationDeg -= 6.0; }, true, false},
+      {"sun intensity", [](Style& s) { s.sun.intensity *= 1.5; }, true, false},
+      {"Rayleigh scale height", [](Style& s) { s.atmosphere.rayleighScaleHeightKm += 0.5; }, false, false},
+  };
+  Style base = defaultStyle();
+  base.render.model = ModelTier::Lut;
+  base.sun.elevationDeg = 4.0;
+  for (const Edit& edit : edits) {
+    CAPTURE(edit.what);
+    Style edited = base;
+    edit.apply(edited);
+    const gpu::SkyParams a = toFloat(makeSkyParams(base, ModelTier::Lut)), b = toFloat(makeSkyParams(edited, ModelTier::Lut));
+    CHECK(sameTransmittanceInputs(a, b) == edit.keepsTransmittance);
+    CHECK(sameViewTableInputs(a, b) == edit.keepsView);
+    std::string error;
+    auto inPlace = GpuSkyRenderer::createHeadless(base, ModelTier::Lut, &error);
+    REQUIRE_MESSAGE(inPlace != nullptr, error);
+    const ViewTable before = inPlace->readViewTable();
+    REQUIRE_MESSAGE(inPlace->setStyle(edited, ModelTier::Lut, &error), error);
+    auto fresh = GpuSkyRenderer::createHeadless(edited, ModelTier::Lut, &error);
+    REQUIRE_MESSAGE(fresh != nullptr, error);
+    const ViewTable after = inPlace->readViewTable(), wanted = fresh->readViewTable();
+    REQUIRE(after.planes[0].size() == wanted.planes[0].size());
+    CHECK(std::memcmp(after.planes[0].data(), wanted.planes[0].data(), after.planes[0].size() * sizeof(glm::vec3)) == 0);
+    CHECK((std::memcmp(before.planes[0].data(), after.planes[0].data(), after.planes[0].size() * sizeof(glm::vec3)) == 0) ==
+          edit.keepsView);
+    for (int face : {0, 1, 4}) {
+      const RgbImage x = inPlace->renderView(glFaceBasis(face), 16, 16), y = fresh->renderView(glFaceBasis(face), 16, 16);
+      REQUIRE(x.pixels.size() == y.pixels.size());
+      CHECK(std::memcmp(x.pixels.data(), y.pixels.data(), x.pixels.size() * sizeof(float)) == 0);
+    }
+    // The CPU evaluator borrows its predecessor's transmittance table the same way.
+    const SkyEvaluator first(base, ModelTier::Lut), second(edited, ModelTier::Lut, {}, &first);
+    CHECK((second.transmittanceTable() == first.transmittanceTable()) == edit.keepsTransmittance);
+    const SkyEvaluator alone(edited, ModelTier::Lut);
+    for (const glm::dvec3& d : {glm::dvec3(0, 1, 0), glm::dvec3(0.6, 0.05, -0.8), glm::dvec3(0, -0.3, 1)})
+      CHECK(second.radiance(d) == alone.radiance(d));
   }
 }

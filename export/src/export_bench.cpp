@@ -7,6 +7,8 @@
 #include <sstream>
 #include <unistd.h>
 
+#include <epoxy/gl.h>
+
 #include "sky_core/camera.h"
 #include "sky_export/exporter.h"
 #include "sky_export/gpu_renderer.h"
@@ -85,35 +87,68 @@ std::vector<PreviewBenchRow> runPreviewBench(const Style& style, const ExportBen
   std::vector<PreviewBenchRow> rows;
   const int w = 1280, h = 720;
   const int repeats = options.quick ? 2 : 7;
+  // The edits an artist makes, by what they re-bake: none (the sun's azimuth: the view table is
+  // relative to the sun), the view table (the sun's elevation), both tables (the atmosphere).
+  struct Edit {
+    const char* what;
+    void (*apply)(Style&, int);
+  };
+  const Edit edits[] = {
+      {"sun azimuth", [](Style& s, int k) { s.sun.azimuthDeg += 1.0 + k; }},
+      {"sun elevation", [](Style& s, int k) { s.sun.elevationDeg += (k % 2 ? -0.5 : 0.5); }},
+      {"Rayleigh scale height", [](Style& s, int k) { s.atmosphere.rayleighScaleHeightKm += (k % 2 ? -0.1 : 0.1); }},
+  };
   for (ModelTier tier : {ModelTier::ONeil, ModelTier::Lut}) {
     for (double elevation : {30.0, 4.0, -4.0}) {
-      Style s = style;
-      s.sun.elevationDeg = elevation;
-      std::string error;
-      auto r = GpuSkyRenderer::createHeadless(s, tier, &error);
-      if (!r) continue;
-      r->setViewTableSize(kPreviewViewTableWidth, kPreviewViewTableHeight, true);  // as the editor's preview
-      if (!r->setStyle(s, tier, &error)) continue;
-      Camera camera;
-      camera.pitchDeg = 10.0;
-      const ViewBasis basis = cameraBasis(camera, w, h);
-      r->renderView(basis, w, h);  // warm: shaders compiled and cached
-      std::vector<double> edit, draw;
-      for (int k = 0; k < repeats; ++k) {
-        s.sun.azimuthDeg += 1.0;  // an edit: the tables re-bake
-        const auto t0 = std::chrono::steady_clock::now();
-        r->setStyle(s, tier, &error);
-        const auto t1 = std::chrono::steady_clock::now();
-        r->renderView(basis, w, h);
-        const auto t2 = std::chrono::steady_clock::now();
-        edit.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
-        draw.push_back(std::chrono::duration<double, std::milli>(t2 - t1).count());
+      for (const Edit& edit : edits) {
+        if (tier == ModelTier::ONeil && &edit != &edits[0]) continue;  // oneil has no tables: every edit alike
+        Style s = style;
+        s.sun.elevationDeg = elevation;
+        std::string error;
+        auto r = GpuSkyRenderer::createHeadless(s, tier, &error);
+        if (!r) continue;
+        r->setViewTableSize(kPreviewViewTableWidth, kPreviewViewTableHeight, true);  // as the editor's preview
+        if (!r->setStyle(s, tier, &error)) continue;
+        Camera camera;
+        camera.pitchDeg = 10.0;
+        const ViewBasis basis = cameraBasis(camera, w, h);
+        // The editor's canvas: an RGBA8 texture the preview draws into and ImGui shows, no
+        // readback (renderView's RGBA32F tiles read back to the CPU are the export's path).
+        GLuint texture = 0, fbo = 0;
+        glGenTextures(1, &texture);
+        glBindTexture(GL_TEXTURE_2D, texture);
+        glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+        glGenFramebuffers(1, &fbo);
+        glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+        glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, texture, 0);
+        const auto frame = [&] {
+          glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+          r->draw(GpuProjection::View, basis, 0.0, 0, 0, w, h);
+          glFinish();
+        };
+        frame();  // warm: shaders compiled and cached
+        std::vector<double> editMs, frameMs;
+        for (int k = 0; k < repeats; ++k) {
+          edit.apply(s, k);
+          const auto t0 = std::chrono::steady_clock::now();
+          r->setStyle(s, tier, &error);
+          glFinish();
+          const auto t1 = std::chrono::steady_clock::now();
+          frame();
+          const auto t2 = std::chrono::steady_clock::now();
+          editMs.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+          frameMs.push_back(std::chrono::duration<double, std::milli>(t2 - t1).count());
+        }
+        glBindFramebuffer(GL_FRAMEBUFFER, 0);
+        glDeleteFramebuffers(1, &fbo);
+        glDeleteTextures(1, &texture);
+        std::sort(editMs.begin(), editMs.end());
+        std::sort(frameMs.begin(), frameMs.end());
+        char what[128];
+        std::snprintf(what, sizeof what, "%dx%d camera view, sun %g°, edit: %s", w, h, elevation,
+                      tier == ModelTier::ONeil ? "any" : edit.what);
+        rows.push_back({what, toString(tier), editMs[editMs.size() / 2], frameMs[frameMs.size() / 2]});
       }
-      std::sort(edit.begin(), edit.end());
-      std::sort(draw.begin(), draw.end());
-      char what[96];
-      std::snprintf(what, sizeof what, "%dx%d camera view, sun %g°", w, h, elevation);
-      rows.push_back({what, toString(tier), edit[edit.size() / 2], draw[draw.size() / 2]});
     }
   }
   return rows;
@@ -121,7 +156,7 @@ std::vector<PreviewBenchRow> runPreviewBench(const Style& style, const ExportBen
 
 std::string formatPreviewBench(const std::vector<PreviewBenchRow>& rows) {
   std::ostringstream out;
-  out << "Preview refresh (headless GPU: an edit re-bakes the tables, then the frame is drawn and read back; "
+  out << "Preview refresh (headless GPU: an edit re-bakes the tables, then the frame is drawn into an RGBA8 canvas as the editor's preview is; "
          "median of runs)\n\n| view | tier | edit (bake) ms | frame ms | total ms |\n|---|---|---:|---:|---:|\n";
   char line[256];
   for (const PreviewBenchRow& r : rows) {

@@ -209,6 +209,7 @@ ExportResult exportSky(const Style& style, const ExportOptions& options,
                                              [&](double f) { report(f, "rendering the panorama"); });
     rendered = 1;
     if (cancelled()) return fail("cancelled");
+    if (pano.pixels.empty()) return fail(renderer->lastError());
     if (!write(images[0], pano)) return cleanup(), result;
   } else {
     RgbImage assembled;
@@ -221,6 +222,7 @@ ExportResult exportSky(const Style& style, const ExportOptions& options,
       RgbImage img = renderer->renderView(targetFaceBasis(target, face), options.size, options.size,
                                           [&](double f) { report(f, stage); });
       ++rendered;
+      if (img.pixels.empty()) return cleanup(), fail(renderer->lastError());
       if (layout == CubeLayout::Faces) {
         if (!write(images[size_t(face)], img)) return cleanup(), result;  // streamed: one face in memory
       } else if (layout == CubeLayout::Strip) {

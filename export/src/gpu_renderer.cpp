@@ -133,8 +133,9 @@ std::unique_ptr<GpuSkyRenderer> GpuSkyRenderer::createInCurrentContext(const Sty
 
 GpuSkyRenderer::~GpuSkyRenderer() {
   if (ownedContext_) ownedContext_->makeCurrent();
-  if (program_) glDeleteProgram(program_);
+  for (const SkyPass& pass : passes_) glDeleteProgram(pass.program);
   if (fbo_) glDeleteFramebuffers(1, &fbo_);
+  if (stencil_) glDeleteRenderbuffers(1, &stencil_);
   if (texture_) glDeleteTextures(1, &texture_);
   if (vao_) glDeleteVertexArrays(1, &vao_);
   if (patternUbo_) glDeleteBuffers(1, &patternUbo_);
@@ -151,7 +152,7 @@ std::string GpuSkyRenderer::description() const {
          "): " + contextDescription_;
 }
 
-int GpuSkyRenderer::uniform(const char* name) const { return glGetUniformLocation(program_, name); }
+int GpuSkyRenderer::uniform(const char* name) const { return glGetUniformLocation(active_, name); }
 int GpuSkyRenderer::uniformOf(unsigned program, const char* name) const { return glGetUniformLocation(program, name); }
 
 bool GpuSkyRenderer::initialise(const Style& style, std::optional<ModelTier> tier, std::string* error) {
@@ -176,10 +177,16 @@ bool GpuSkyRenderer::initialise(const Style& style, std::optional<ModelTier> tie
   glGenFramebuffers(1, &fbo_);
   glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
   glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, texture_, 0);
+  // A stencil for the lut tier's two-pass tiles (renderOffscreen).
+  glGenRenderbuffers(1, &stencil_);
+  glBindRenderbuffer(GL_RENDERBUFFER, stencil_);
+  glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH24_STENCIL8, kTileSize, kTileSize);
+  glBindRenderbuffer(GL_RENDERBUFFER, 0);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER, stencil_);
   const bool complete = glCheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
   glBindFramebuffer(GL_FRAMEBUFFER, GLuint(previous));
   if (!complete) {
-    *error = "an RGBA32F framebuffer is not supported";
+    *error = "an RGBA32F framebuffer with a depth-stencil attachment is not supported";
     return false;
   }
   return setStyle(style, tier, error);
@@ -191,20 +198,27 @@ bool GpuSkyRenderer::setStyle(const Style& style, std::optional<ModelTier> tier,
   if (ownedContext_) ownedContext_->makeCurrent();
   std::string local;
   if (!error) error = &local;
-  auto next = std::make_unique<SkyEvaluator>(style, tier);
+  auto next = std::make_unique<SkyEvaluator>(style, tier, ReferenceOptions{}, sky_.get());
   if (next->tier() == ModelTier::Reference) {
     *error = "the reference tier runs on the CPU only";
     return false;
   }
   ShaderFeatures features = shaderFeaturesFor(style, next->tier());
-  if (compileAllFeatures_) features.mie = features.ozone = true;
+  if (compileAllFeatures_) {
+    features.mie = features.ozone = true;
+    features.groundMode = -1;
+  }
   // Not under a pattern layer: llvmpipe's compiler takes minutes over a shader that inlines
   // both the table read and the integration at each of the pattern's sky reads (measured: 277 s
   // cold for ambiguity.json); patterned lut skies integrate every pixel, on the CPU too.
   features.viewTable = viewTableWidth_ > 0 && viewTableHeight_ > 0 && features.tier == gpu::kModelLut &&
                        !features.ambiguity && !features.clouds;
   features.viewTableOnly = features.viewTable && viewTableOnly_;
-  const bool rebuild = program_ == 0 || !(features == features_);
+  const bool rebuild = passes_.empty() || !(features == features_);
+  // What the tables were baked from, before this edit (an edit that touches none of their
+  // inputs keeps them: sameTransmittanceInputs, sameViewTableInputs).
+  const bool hadTables = sky_ && !rebuild && tableTexture_ && sky_->tier() == ModelTier::Lut;
+  const gpu::SkyParams before = sky_ ? sky_->floatParams() : gpu::SkyParams{};
   sky_ = std::move(next);
   features_ = features;
   tonemap_ = style.tonemap;
@@ -212,10 +226,23 @@ bool GpuSkyRenderer::setStyle(const Style& style, std::optional<ModelTier> tier,
     glDeleteProgram(viewProgram_);
     viewProgram_ = 0;
   }
-  if (rebuild && !buildProgram(error)) return false;
-  if (features_.tier == gpu::kModelLut && !bakeTransmittance(error)) return false;
-  if (features_.viewTable && !bakeViewTable(error)) return false;
-  uploadSkyParams(program_);  // after the bakes: it carries the view table's size
+  if (rebuild) {
+    for (const SkyPass& pass : passes_) glDeleteProgram(pass.program);
+    passes_.clear();
+    active_ = 0;
+  }
+  const gpu::SkyParams& now = sky_->floatParams();
+  const bool keepTransmittance = hadTables && sameTransmittanceInputs(before, now);
+  const bool keepView = keepTransmittance && viewTextures_[0] && viewBakedWidth_ == viewTableWidth_ &&
+                        viewBakedHeight_ == viewTableHeight_ && sameViewTableInputs(before, now);
+  if (features_.tier == gpu::kModelLut && !keepTransmittance && !bakeTransmittance(error)) return false;
+  if (features_.viewTable && !keepView && !bakeViewTable(error)) return false;
+  ++paramsVersion_;  // each pass takes the new parameters when next used (after the bakes: they
+                     // carry the view table's size)
+  // A renderer that draws into its host's window builds its preview's pass now, so that a
+  // shader that fails to build fails here; headless ones build each pass when first used (an
+  // equirect export never needs the square-view pass, and llvmpipe takes seconds per build).
+  if (!ownedContext_ && !useSkyPass({int(GpuProjection::View), true, ViewTableRead::FromFeatures}, error)) return false;
   if (glGetError() != GL_NO_ERROR) {
     *error = "OpenGL error while setting the style";
     return false;
@@ -223,12 +250,26 @@ bool GpuSkyRenderer::setStyle(const Style& style, std::optional<ModelTier> tier,
   return true;
 }
 
-bool GpuSkyRenderer::buildProgram(std::string* error) {
-  GLuint program = linkProgram(glslVersion_, assembleSkyFragmentShader(features_, glslVersion_), error);
-  if (!program) return false;
-  if (program_) glDeleteProgram(program_);
-  program_ = program;
-  return true;
+unsigned GpuSkyRenderer::useSkyPass(const SkyPassVariant& variant, std::string* error) {
+  std::string local;
+  if (!error) error = &local;
+  auto pass = std::find_if(passes_.begin(), passes_.end(), [&](const SkyPass& p) { return p.variant == variant; });
+  if (pass == passes_.end()) {
+    const GLuint program = linkProgram(glslVersion_, assembleSkyFragmentShader(features_, variant, glslVersion_), error);
+    if (!program) {
+      lastError_ = "the GPU sky shader does not build: " + *error;
+      return 0;
+    }
+    passes_.push_back({variant, program, 0});
+    pass = passes_.end() - 1;
+  }
+  active_ = pass->program;
+  if (pass->paramsVersion != paramsVersion_) {
+    uploadSkyParams(pass->program);
+    pass->paramsVersion = paramsVersion_;
+  }
+  glUseProgram(pass->program);
+  return pass->program;
 }
 
 // The transmittance table, baked on the GPU into a float texture by the model's own texel
@@ -252,8 +293,6 @@ bool GpuSkyRenderer::bakeTransmittance(std::string* error) {
     *error = "an RGBA32F framebuffer for the transmittance table is not supported";
     return false;
   }
-  glUseProgram(program_);
-  glUniform1i(uniform("uTransmittance"), kTableUnit);
   return true;
 }
 
@@ -271,7 +310,7 @@ bool GpuSkyRenderer::bakeViewTable(std::string* error) {
     if (!viewFbo_) glGenFramebuffers(1, &viewFbo_);
     viewWidth_ = w;
     viewHeight_ = h;
-    for (int i = 0; i < 3; ++i) allocateTableTexture(viewTextures_[i], kViewUnit + i, w, h, GL_NEAREST);
+    for (int i = 0; i < 3; ++i) allocateTableTexture(viewTextures_[i], kViewUnit + i, w, h, GL_LINEAR);  // fetched, or filtered by previews
   }
   uploadSkyParams(viewProgram_);
   glUniform1i(uniformOf(viewProgram_, "uTransmittance"), kTableUnit);
@@ -284,8 +323,8 @@ bool GpuSkyRenderer::bakeViewTable(std::string* error) {
     *error = "three RGBA32F render targets for the view table are not supported";
     return false;
   }
-  glUseProgram(program_);
-  for (int i = 0; i < 3; ++i) glUniform1i(uniform(kViewSamplers[i]), kViewUnit + i);
+  viewBakedWidth_ = viewTableWidth_;
+  viewBakedHeight_ = viewTableHeight_;
   return true;
 }
 
@@ -383,25 +422,25 @@ void GpuSkyRenderer::uploadSkyParams(unsigned program) {
   i1("uSky.viewTableWidth", features_.viewTable ? viewWidth_ : 0);
   i1("uSky.viewTableHeight", features_.viewTable ? viewHeight_ : 0);
   f1("uSky.viewTableMuS", std::clamp(p.sunDirection.y, -1.0f, 1.0f));
-  if (program != program_) return;
+  // The tables' samplers (absent, -1, where a pass does not read them).
+  i1("uTransmittance", kTableUnit);
+  for (int i = 0; i < 3; ++i) i1(kViewSamplers[i], kViewUnit + i);
   f3("uUp", glm::vec3(0.0f, 1.0f, 0.0f));
   // The pattern layer goes in a uniform buffer (14 KB, std140 == the C++ layout, see
   // pattern.h's static_asserts), bound at point 1.
-  const GLuint block = glGetUniformBlockIndex(program_, "PatternBlock");
+  const GLuint block = glGetUniformBlockIndex(program, "PatternBlock");
   if (block != GL_INVALID_INDEX && sky_->floatPattern()) {
     constexpr GLuint kPatternBinding = 1;
     if (!patternUbo_) glGenBuffers(1, &patternUbo_);
     glBindBuffer(GL_UNIFORM_BUFFER, patternUbo_);
     glBufferData(GL_UNIFORM_BUFFER, sizeof(gpu::PatternParams), sky_->floatPattern(), GL_STATIC_DRAW);
     glBindBuffer(GL_UNIFORM_BUFFER, 0);
-    glUniformBlockBinding(program_, block, kPatternBinding);
+    glUniformBlockBinding(program, block, kPatternBinding);
     glBindBufferBase(GL_UNIFORM_BUFFER, kPatternBinding, patternUbo_);
   }
 }
 
-void GpuSkyRenderer::setProjection(GpuProjection projection, const ViewBasis& b, double yawRadians) {
-  glUseProgram(program_);
-  glUniform1i(uniform("uProjection"), int(projection));
+void GpuSkyRenderer::setViewUniforms(const ViewBasis& b, double yawRadians) {
   glUniform3f(uniform("uForward"), float(b.forward.x), float(b.forward.y), float(b.forward.z));
   glUniform3f(uniform("uRight"), float(b.right.x), float(b.right.y), float(b.right.z));
   glUniform3f(uniform("uDown"), float(b.down.x), float(b.down.y), float(b.down.z));
@@ -409,27 +448,24 @@ void GpuSkyRenderer::setProjection(GpuProjection projection, const ViewBasis& b,
 }
 
 RgbImage GpuSkyRenderer::renderView(const ViewBasis& b, int width, int height, const ProgressFn& progress) {
-  if (ownedContext_) ownedContext_->makeCurrent();
-  setProjection(GpuProjection::View, b, 0.0);
-  return renderOffscreen(width, height, progress);
+  return renderOffscreen(GpuProjection::View, b, 0.0, width, height, progress);
 }
 
 RgbImage GpuSkyRenderer::renderEquirect(int width, int height, double yawRadians, const ProgressFn& progress) {
-  if (ownedContext_) ownedContext_->makeCurrent();
-  setProjection(GpuProjection::Equirect, {}, yawRadians);
-  return renderOffscreen(width, height, progress);
+  return renderOffscreen(GpuProjection::Equirect, {}, yawRadians, width, height, progress);
 }
 
 RgbImage GpuSkyRenderer::renderDome(int size, const ProgressFn& progress) {
-  if (ownedContext_) ownedContext_->makeCurrent();
-  setProjection(GpuProjection::Dome, {}, 0.0);
-  return renderOffscreen(size, size, progress);
+  return renderOffscreen(GpuProjection::Dome, {}, 0.0, size, size, progress);
 }
 
 void GpuSkyRenderer::draw(GpuProjection projection, const ViewBasis& basis, double yawRadians, int x, int y,
                           int width, int height, bool linear) {
-  setProjection(projection, basis, yawRadians);
-  glUniform1i(uniform("uOutputSrgb"), linear ? 0 : 1);
+  if (!useSkyPass({int(projection), !linear, ViewTableRead::FromFeatures})) {
+    std::fprintf(stderr, "aoas: %s\n", lastError_.c_str());
+    return;
+  }
+  setViewUniforms(basis, yawRadians);
   glUniform1f(uniform("uExposure"), float(tonemap_.exposure));
   glUniform1i(uniform("uToneOperator"), toneOperatorId(tonemap_.op));
   glUniform2f(uniform("uImageSize"), float(width), float(height));
@@ -442,27 +478,41 @@ void GpuSkyRenderer::draw(GpuProjection projection, const ViewBasis& basis, doub
   glBindVertexArray(0);
 }
 
-RgbImage GpuSkyRenderer::renderOffscreen(int width, int height, const ProgressFn& progress) {
+// Offscreen renders go through kTileSize tiles read straight into their place in the image.
+// The lut tier with its view table draws each tile in two passes: the table where it is
+// exact (the other pixels discarded, the drawn ones marked in the stencil), then the
+// integration on the unmarked pixels only: a software rasteriser runs all of a shader's code
+// whether a branch is taken or not, and skips the pixels a stencil test rejects.
+RgbImage GpuSkyRenderer::renderOffscreen(GpuProjection projection, const ViewBasis& basis, double yawRadians,
+                                         int width, int height, const ProgressFn& progress) {
   if (ownedContext_) ownedContext_->makeCurrent();
+  const bool twoPass = features_.viewTable && !features_.viewTableOnly;
+  std::vector<SkyPassVariant> variants;
+  if (twoPass)
+    variants = {{int(projection), false, ViewTableRead::TableWhereExact}, {int(projection), false, ViewTableRead::Integrate}};
+  else
+    variants = {{int(projection), false, ViewTableRead::FromFeatures}};
+  for (const SkyPassVariant& v : variants) {
+    if (!useSkyPass(v)) return RgbImage{width, height, {}};  // empty: the caller reports lastError()
+    setViewUniforms(basis, yawRadians);
+    glUniform1i(uniform("uRowsDown"), 1);
+    glUniform2f(uniform("uImageSize"), float(width), float(height));
+  }
   RgbImage image{width, height, std::vector<float>(size_t(width) * size_t(height) * 3)};
   GLint previous = 0;
   glGetIntegerv(GL_FRAMEBUFFER_BINDING, &previous);
   GLint viewport[4] = {0, 0, 0, 0};
   glGetIntegerv(GL_VIEWPORT, viewport);
   glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
-  glUseProgram(program_);
   bindTables();
   glBindVertexArray(vao_);
-  glUniform1i(uniform("uOutputSrgb"), 0);
-  glUniform1i(uniform("uRowsDown"), 1);
-  glUniform2f(uniform("uImageSize"), float(width), float(height));
-  // Each tile is read straight into its place in the image (rows already top first, RGB
-  // packed): no staging copy of the 100+ MB a large panorama holds.
+  // Rows already top first, RGB packed: no staging copy of the 100+ MB a large panorama holds.
   GLint previousRowLength = 0, previousAlignment = 4;
   glGetIntegerv(GL_PACK_ROW_LENGTH, &previousRowLength);
   glGetIntegerv(GL_PACK_ALIGNMENT, &previousAlignment);
   glPixelStorei(GL_PACK_ROW_LENGTH, width);
   glPixelStorei(GL_PACK_ALIGNMENT, 4);
+  if (twoPass) glEnable(GL_STENCIL_TEST);
   const int tilesX = (width + kTileSize - 1) / kTileSize, tilesY = (height + kTileSize - 1) / kTileSize;
   int done = 0;
   for (int ty = 0; ty < tilesY; ++ty) {
@@ -470,12 +520,24 @@ RgbImage GpuSkyRenderer::renderOffscreen(int width, int height, const ProgressFn
       const int x0 = tx * kTileSize, y0 = ty * kTileSize;  // y0: the tile's first image row
       const int w = std::min(kTileSize, width - x0), h = std::min(kTileSize, height - y0);
       glViewport(0, 0, w, h);
-      glUniform2f(uniform("uTileOffset"), float(x0), float(y0));
-      glDrawArrays(GL_TRIANGLES, 0, 3);
+      if (twoPass) {
+        glClearStencil(0);
+        glClear(GL_STENCIL_BUFFER_BIT);
+      }
+      for (size_t k = 0; k < variants.size(); ++k) {
+        if (twoPass) {
+          glStencilFunc(k == 0 ? GL_ALWAYS : GL_EQUAL, k == 0 ? 1 : 0, 0xff);
+          glStencilOp(GL_KEEP, GL_KEEP, k == 0 ? GL_REPLACE : GL_KEEP);
+        }
+        useSkyPass(variants[k]);
+        glUniform2f(uniform("uTileOffset"), float(x0), float(y0));
+        glDrawArrays(GL_TRIANGLES, 0, 3);
+      }
       glReadPixels(0, 0, w, h, GL_RGB, GL_FLOAT, &image.pixels[(size_t(y0) * width + x0) * 3]);
       if (progress) progress(double(++done) / (tilesX * tilesY));
     }
   }
+  if (twoPass) glDisable(GL_STENCIL_TEST);
   glPixelStorei(GL_PACK_ROW_LENGTH, previousRowLength);
   glPixelStorei(GL_PACK_ALIGNMENT, previousAlignment);
   glBindVertexArray(0);

@@ -15,17 +15,28 @@ ShaderFeatures shaderFeaturesFor(const Style& style, ModelTier tier) {
   f.mie = false;
   for (int c = 0; c < 3; ++c) f.mie = f.mie || s.miePerKm[size_t(c)] != 0.0 || s.mieAbsorptionPerKm[size_t(c)] != 0.0;
   f.ozone = style.atmosphere.ozone.enabled && style.atmosphere.ozone.widthKm > 0.0;
+  f.groundMode = style.ground.mode == GroundMode::Lit       ? gpu::kGroundLit
+                 : style.ground.mode == GroundMode::Horizon ? gpu::kGroundHorizon
+                                                            : gpu::kGroundColor;
   return f;
 }
 
-std::string assembleSkyFragmentShader(const ShaderFeatures& features, int glslVersion) {
+std::string assembleSkyFragmentShader(const ShaderFeatures& features, const SkyPassVariant& variant, int glslVersion) {
   std::string src = "#version " + std::to_string(glslVersion) + " core\n";
   src += "#define AOAS_TIER " + std::to_string(features.tier) + "\n";
   src += std::string("#define AOAS_ENABLE_AMBIGUITY ") + (features.ambiguity ? "1" : "0") + "\n";
   src += std::string("#define AOAS_ENABLE_CLOUDS ") + (features.clouds ? "1" : "0") + "\n";
   src += std::string("#define AOAS_ENABLE_MIE ") + (features.mie ? "1" : "0") + "\n";
   src += std::string("#define AOAS_ENABLE_OZONE ") + (features.ozone ? "1" : "0") + "\n";
-  src += std::string("#define AOAS_VIEW_TABLE ") + (!features.viewTable ? "0" : features.viewTableOnly ? "2" : "1") + "\n";
+  src += "#define AOAS_GROUND_MODE " + std::to_string(features.groundMode) + "\n";
+  ViewTableRead read = variant.viewTable;
+  if (read == ViewTableRead::FromFeatures)
+    read = !features.viewTable      ? ViewTableRead::Integrate
+           : features.viewTableOnly ? ViewTableRead::TableOnly
+                                    : ViewTableRead::TableOrIntegrate;
+  src += "#define AOAS_VIEW_TABLE " + std::to_string(int(read)) + "\n";
+  src += "#define AOAS_PROJECTION " + std::to_string(variant.projection) + "\n";
+  src += std::string("#define AOAS_OUTPUT_SRGB ") + (variant.srgb ? "1" : "0") + "\n";
   for (std::string_view part : {aoas::shaders::kGlslPrelude, aoas::shaders::kSkyTypes, aoas::shaders::kSkyModel,
                                 aoas::shaders::kGpuTables, aoas::shaders::kTonemap, aoas::shaders::kProjection, aoas::shaders::kPatternTypes,
                                 aoas::shaders::kPattern, aoas::shaders::kSkyPass}) {

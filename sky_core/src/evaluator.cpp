@@ -9,7 +9,8 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 }
 
-SkyEvaluator::SkyEvaluator(const Style& style, std::optional<ModelTier> tierOverride, ReferenceOptions referenceOptions)
+SkyEvaluator::SkyEvaluator(const Style& style, std::optional<ModelTier> tierOverride, ReferenceOptions referenceOptions,
+                           const SkyEvaluator* previous)
     : referenceOptions_(referenceOptions) {
   // "auto" becomes a tier (and its sample counts) for this style first.
   const ModelTier asked = tierOverride.value_or(style.render.model);
@@ -22,8 +23,13 @@ SkyEvaluator::SkyEvaluator(const Style& style, std::optional<ModelTier> tierOver
   const Style& used = asked == ModelTier::Auto ? resolved : style;
   tier_ = asked == ModelTier::Auto ? resolved.render.model : asked;
   params_ = makeSkyParams(used, tier_);
-  if (tier_ == ModelTier::Lut)
-    table_ = std::make_shared<const TransmittanceTable>(bakeTransmittanceTable(toFloat(params_)));
+  if (tier_ == ModelTier::Lut) {
+    const gpu::SkyParams f = toFloat(params_);
+    if (previous && previous->table_ && sameTransmittanceInputs(previous->floatParams_, f))
+      table_ = previous->table_;
+    else
+      table_ = std::make_shared<const TransmittanceTable>(bakeTransmittanceTable(f));
+  }
   // Ground ambient: the irradiance of a sky as bright as its zenith everywhere, pi L_zenith
   // (a deliberately simple stand-in for the hemisphere integral). The zenith ray never
   // meets the ground, so it does not depend on the ambient; the sun disk is left out.

@@ -13,6 +13,21 @@ glm::vec3 finiteOrZero(glm::vec3 v) {
 }
 }  // namespace
 
+bool sameTransmittanceInputs(const gpu::SkyParams& a, const gpu::SkyParams& b) {
+  return a.transmittanceWidth == b.transmittanceWidth && a.transmittanceHeight == b.transmittanceHeight &&
+         a.planetRadius == b.planetRadius && a.atmosphereHeight == b.atmosphereHeight &&
+         a.rayleighScaleHeight == b.rayleighScaleHeight && a.mieScaleHeight == b.mieScaleHeight &&
+         a.ozoneCenter == b.ozoneCenter && a.ozoneHalfWidth == b.ozoneHalfWidth &&
+         a.rayleighScattering == b.rayleighScattering && a.mieExtinction == b.mieExtinction &&
+         a.ozoneAbsorption == b.ozoneAbsorption;
+}
+
+bool sameViewTableInputs(const gpu::SkyParams& a, const gpu::SkyParams& b) {
+  return sameTransmittanceInputs(a, b) && a.model == b.model && a.viewSamples == b.viewSamples &&
+         a.viewerAltitude == b.viewerAltitude && a.mieScattering == b.mieScattering &&
+         a.sunIlluminance == b.sunIlluminance && a.sunDirection.y == b.sunDirection.y;
+}
+
 TransmittanceTable bakeTransmittanceTable(const gpu::SkyParams& p) {
   TransmittanceTable t;
   t.width = p.transmittanceWidth;

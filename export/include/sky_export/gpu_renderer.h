@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "sky_core/evaluator.h"
 #include "sky_export/gl_context.h"
@@ -53,6 +54,7 @@ class GpuSkyRenderer final : public SkyRenderer {
 
   Backend backend() const override { return Backend::Gpu; }
   std::string description() const override;
+  std::string lastError() const override { return lastError_; }
   int maxImageSize() const override { return maxSize_; }
   RgbImage renderView(const ViewBasis& basis, int width, int height, const ProgressFn& progress = {}) override;
   RgbImage renderEquirect(int width, int height, double yawRadians, const ProgressFn& progress = {}) override;
@@ -67,22 +69,34 @@ class GpuSkyRenderer final : public SkyRenderer {
  private:
   GpuSkyRenderer() = default;
   bool initialise(const Style& style, std::optional<ModelTier> tier, std::string* error);
-  bool buildProgram(std::string* error);
+  // Makes the sky pass of this variant current (built on first use, given the style's
+  // parameters when they changed); 0 with lastError_ set when its shader does not build.
+  unsigned useSkyPass(const SkyPassVariant& variant, std::string* error = nullptr);
   bool bakeTransmittance(std::string* error);
   bool bakeViewTable(std::string* error);
   void bindTables();
   void uploadSkyParams(unsigned program);
   int uniform(const char* name) const;
   int uniformOf(unsigned program, const char* name) const;
-  void setProjection(GpuProjection projection, const ViewBasis& basis, double yawRadians);
-  RgbImage renderOffscreen(int width, int height, const ProgressFn& progress);
+  void setViewUniforms(const ViewBasis& basis, double yawRadians);
+  RgbImage renderOffscreen(GpuProjection projection, const ViewBasis& basis, double yawRadians, int width, int height,
+                           const ProgressFn& progress);
 
   std::unique_ptr<HeadlessGlContext> ownedContext_;  // null when drawing in the caller's context
   std::unique_ptr<SkyEvaluator> sky_;  // the parameters (and ground ambient) exactly as the CPU has them
   Tonemap tonemap_;
   ShaderFeatures features_;
   std::string contextDescription_;
-  unsigned program_ = 0, vao_ = 0, texture_ = 0, fbo_ = 0, patternUbo_ = 0;
+  struct SkyPass {
+    SkyPassVariant variant;
+    unsigned program = 0;
+    unsigned paramsVersion = 0;  // the paramsVersion_ its uniforms hold
+  };
+  std::vector<SkyPass> passes_;  // built for the current features_
+  unsigned paramsVersion_ = 0;   // bumped by each setStyle
+  unsigned active_ = 0;          // the program uniform() addresses
+  std::string lastError_;
+  unsigned vao_ = 0, texture_ = 0, fbo_ = 0, stencil_ = 0, patternUbo_ = 0;
   unsigned bakeProgram_ = 0, tableTexture_ = 0, tableFbo_ = 0;  // the lut tier's transmittance table
   int tableWidth_ = 0, tableHeight_ = 0;
   bool compileAllFeatures_ = false;
@@ -90,6 +104,7 @@ class GpuSkyRenderer final : public SkyRenderer {
   bool viewTableOnly_ = false;
   unsigned viewProgram_ = 0, viewFbo_ = 0, viewTextures_[3] = {0, 0, 0};  // the lut tier's view table
   int viewWidth_ = 0, viewHeight_ = 0;                                      // as allocated
+  int viewBakedWidth_ = 0, viewBakedHeight_ = 0;                            // as asked when baked
   int glslVersion_ = 450;
   int maxSize_ = 0;
 };

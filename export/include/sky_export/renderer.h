@@ -26,7 +26,10 @@ class SkyRenderer {
   virtual std::string description() const = 0;
   // Largest width or height this backend renders (GPU: the GL texture limit).
   virtual int maxImageSize() const = 0;
-  // The view through `basis` at width x height (the first row is the top).
+  // Why the last render came back empty (a GPU shader that did not build).
+  virtual std::string lastError() const { return {}; }
+  // The view through `basis` at width x height (the first row is the top); its pixels are
+  // empty when it could not be rendered (see lastError()).
   virtual RgbImage renderView(const ViewBasis& basis, int width, int height, const ProgressFn& progress = {}) = 0;
   // A width x height latitude-longitude panorama turned by yawRadians (projection.glsl).
   virtual RgbImage renderEquirect(int width, int height, double yawRadians, const ProgressFn& progress = {}) = 0;

@@ -14,6 +14,7 @@ struct ShaderFeatures {
   bool clouds = false;
   bool mie = true;    // false: the style has no Mie scattering or absorption (compiled out)
   bool ozone = true;  // false: no ozone layer (compiled out)
+  int groundMode = -1;  // the style's gpu::kGround* compiled in; -1: switched by SkyParams.groundMode
   bool viewTable = false;  // lut drawn from its view table (GpuSkyRenderer::setViewTableSize)
   bool viewTableOnly = false;  // ... filtered everywhere, never integrated (interactive previews)
   bool operator==(const ShaderFeatures&) const = default;
@@ -21,8 +22,27 @@ struct ShaderFeatures {
 
 ShaderFeatures shaderFeaturesFor(const Style& style, ModelTier tier);
 
+// How the lut tier's view table is read in one sky pass (AOAS_VIEW_TABLE, sky_model.glsl).
+enum class ViewTableRead {
+  FromFeatures = -1,   // Integrate without a view table, TableOrIntegrate with one, TableOnly for previews
+  Integrate = 0,       // every pixel integrated
+  TableOrIntegrate = 1,  // the table where it is exact, else integrated, in one shader
+  TableOnly = 2,       // the table everywhere, filtered by the texture unit (interactive previews)
+  TableWhereExact = 3,  // the table where it is exact, other pixels discarded (an export's first pass)
+};
+
+// One compiled variant of the sky pass: a software rasteriser runs every branch of a shader,
+// so the projection and the output encoding are compiled in rather than switched by uniforms.
+struct SkyPassVariant {
+  int projection = 0;  // GpuProjection: 0 a square view by basis, 1 equirect, 2 dome
+  bool srgb = false;   // tone-mapped sRGB (previews) instead of linear radiance
+  ViewTableRead viewTable = ViewTableRead::FromFeatures;
+  bool operator==(const SkyPassVariant&) const = default;
+};
+
 // The fragment shader of the sky pass for a GLSL version such as 450 or 330.
-std::string assembleSkyFragmentShader(const ShaderFeatures& features, int glslVersion = 450);
+std::string assembleSkyFragmentShader(const ShaderFeatures& features, const SkyPassVariant& variant = {},
+                                      int glslVersion = 450);
 // The lut tier's transmittance bake: one fragment per table texel (draw it over a W x H target).
 std::string assembleTransmittanceBakeShader(int glslVersion = 450);
 // The lut tier's view-table bake: three outputs, one per plane (draw it over the table's W x H).

@@ -19,8 +19,10 @@ namespace sky {
 
 class SkyEvaluator {
  public:
+  // `previous` (an evaluator of the same session, e.g. before an edit) lends its transmittance
+  // table when this style bakes the same one (sameTransmittanceInputs): no re-bake.
   explicit SkyEvaluator(const Style& style, std::optional<ModelTier> tierOverride = std::nullopt,
-                        ReferenceOptions referenceOptions = {});
+                        ReferenceOptions referenceOptions = {}, const SkyEvaluator* previous = nullptr);
 
   ModelTier tier() const { return tier_; }
   const dbl::SkyParams& params() const { return params_; }

@@ -47,6 +47,14 @@ struct ViewTable {
 ViewTable bakeViewTable(gpu::SkyParams& p, const TransmittanceTable& transmittance, int width = kViewTableWidth,
                         int height = kViewTableHeight);
 
+// Whether two parameter sets bake the same transmittance table (every field its bake reads is
+// equal, the size included), and the same view table (those and the view table's own inputs:
+// the sun's elevation and illuminance, Mie scattering, the viewer's altitude, the samples).
+// An edit that changes none of them (the sun's azimuth, its disk, the ground, the tone map, the
+// pattern layer) keeps the tables instead of re-baking them.
+bool sameTransmittanceInputs(const gpu::SkyParams& a, const gpu::SkyParams& b);
+bool sameViewTableInputs(const gpu::SkyParams& a, const gpu::SkyParams& b);
+
 // Makes the tables the ones the model reads on this thread while the scope lives (nests).
 class TransmittanceTableScope {
  public:
