@@ -15,6 +15,9 @@ vec3 viewTableTexel(int plane, int x, int y) {
   if (plane == 1) return texelFetch(uViewMie, ivec2(x, y), 0).rgb;
   return texelFetch(uViewTransmittance, ivec2(x, y), 0).rgb;
 }
+#if defined(AOAS_VIEW_TABLE) && AOAS_VIEW_TABLE >= 2
+vec3 transmittanceTableFiltered(vec2 uv) { return texture(uTransmittance, uv).rgb; }
+#endif
 #if defined(AOAS_VIEW_TABLE) && AOAS_VIEW_TABLE == 2
 vec3 viewTableFilteredTexel(int plane, vec2 uv) {
   if (plane == 0) return texture(uViewRayleigh, uv).rgb;

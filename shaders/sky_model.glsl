@@ -345,8 +345,19 @@ Real3 transmittanceTableTexel(IN(SkyParams) p, int x, int y) {
   return exp(-opticalDepthToTop(p, ray.x, ray.y, kTransmittanceBakeSamples));
 }
 
+#if defined(AOAS_VIEW_TABLE) && AOAS_VIEW_TABLE >= 2
+// The sky passes that read the view table (GPU only: previews, and an export's first pass) let
+// the texture unit filter this table (for the lit ground): 8-bit filter weights on some GPUs
+// move a value by at most 1/512 of the step between neighbouring texels, which in this smooth
+// table is far below its own error; the bakes and the integrating passes filter as the CPU does.
+Real3 transmittanceTableFiltered(Real2 uv);
+#endif
+
 // Bilinear, clamped to the edge texels, texel centres at (i + 0.5) / n: what GL_LINEAR does.
 Real3 transmittanceTableLookup(IN(SkyParams) p, Real2 uv) {
+#if defined(AOAS_VIEW_TABLE) && AOAS_VIEW_TABLE >= 2
+  return transmittanceTableFiltered(uv);
+#endif
   int w = p.transmittanceWidth;
   int n = p.transmittanceHeight;
   Real fx = clamp(uv.x * Real(w) - Real(0.5), Real(0), Real(w - 1));

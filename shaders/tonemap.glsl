@@ -6,6 +6,10 @@
 #define AOAS_TONEMAP_GLSL
 
 Real toneCurve(Real x, int op) {
+#if defined(AOAS_TONE_OPERATOR) && AOAS_TONE_OPERATOR >= 0
+  op = AOAS_TONE_OPERATOR;  // GPU previews compile the style's operator in (a software
+                            // rasteriser would run all four)
+#endif
   // Bounded so that x*x below stays finite in float; every curve is flat (1) there.
   x = clamp(x, Real(0), Real(1e15));
   if (op == kToneReinhard) return x / (Real(1) + x);

@@ -676,7 +676,8 @@ TEST_CASE("the GPU's transmittance bake agrees with the CPU's within 1e-3 relati
     auto gpu = GpuSkyRenderer::createHeadless(style, ModelTier::Lut, &error);
     REQUIRE_MESSAGE(gpu != nullptr, error);
     const TransmittanceTable g = gpu->readTransmittanceTable();
-    const TransmittanceTable* c = gpu->evaluator().transmittanceTable();
+    const SkyEvaluator cpu(style, ModelTier::Lut);
+    const TransmittanceTable* c = cpu.transmittanceTable();
     REQUIRE(c != nullptr);
     REQUIRE(g.width == 128);
     REQUIRE(g.height == 40);
@@ -707,8 +708,9 @@ TEST_CASE("the GPU's view-table bake agrees with the CPU's within 1e-3 relative,
     gpu->setViewTableSize(96, 64);  // not the default: the size reaches the GPU too
     REQUIRE_MESSAGE(gpu->setStyle(style, ModelTier::Lut, &error), error);
     const ViewTable g = gpu->readViewTable();
-    gpu::SkyParams p = gpu->evaluator().floatParams();
-    const ViewTable c = bakeViewTable(p, *gpu->evaluator().transmittanceTable(), 96, 64);
+    const SkyEvaluator cpu(style, ModelTier::Lut);
+    gpu::SkyParams p = cpu.floatParams();
+    const ViewTable c = bakeViewTable(p, *cpu.transmittanceTable(), 96, 64);
     REQUIRE(g.width == 96);
     REQUIRE(g.height == 64);
     double worst = 0;

@@ -198,7 +198,7 @@ bool GpuSkyRenderer::setStyle(const Style& style, std::optional<ModelTier> tier,
   if (ownedContext_) ownedContext_->makeCurrent();
   std::string local;
   if (!error) error = &local;
-  auto next = std::make_unique<SkyEvaluator>(style, tier, ReferenceOptions{}, sky_.get());
+  auto next = std::make_unique<SkyEvaluator>(style, tier, ReferenceOptions{}, nullptr, /*cpuTables=*/false);
   if (next->tier() == ModelTier::Reference) {
     *error = "the reference tier runs on the CPU only";
     return false;
@@ -242,7 +242,9 @@ bool GpuSkyRenderer::setStyle(const Style& style, std::optional<ModelTier> tier,
   // A renderer that draws into its host's window builds its preview's pass now, so that a
   // shader that fails to build fails here; headless ones build each pass when first used (an
   // equirect export never needs the square-view pass, and llvmpipe takes seconds per build).
-  if (!ownedContext_ && !useSkyPass({int(GpuProjection::View), true, ViewTableRead::FromFeatures}, error)) return false;
+  if (!ownedContext_ &&
+      !useSkyPass({int(GpuProjection::View), true, toneOperatorId(tonemap_.op), ViewTableRead::FromFeatures}, error))
+    return false;
   if (glGetError() != GL_NO_ERROR) {
     *error = "OpenGL error while setting the style";
     return false;
@@ -285,7 +287,7 @@ bool GpuSkyRenderer::bakeTransmittance(std::string* error) {
     if (!tableFbo_) glGenFramebuffers(1, &tableFbo_);
     tableWidth_ = p.transmittanceWidth;
     tableHeight_ = p.transmittanceHeight;
-    allocateTableTexture(tableTexture_, kTableUnit, tableWidth_, tableHeight_, GL_NEAREST);
+    allocateTableTexture(tableTexture_, kTableUnit, tableWidth_, tableHeight_, GL_LINEAR);  // fetched, or filtered by previews
   }
   uploadSkyParams(bakeProgram_);
   const GLuint table[1] = {tableTexture_};
@@ -461,7 +463,7 @@ RgbImage GpuSkyRenderer::renderDome(int size, const ProgressFn& progress) {
 
 void GpuSkyRenderer::draw(GpuProjection projection, const ViewBasis& basis, double yawRadians, int x, int y,
                           int width, int height, bool linear) {
-  if (!useSkyPass({int(projection), !linear, ViewTableRead::FromFeatures})) {
+  if (!useSkyPass({int(projection), !linear, linear ? -1 : toneOperatorId(tonemap_.op), ViewTableRead::FromFeatures})) {
     std::fprintf(stderr, "aoas: %s\n", lastError_.c_str());
     return;
   }
@@ -489,9 +491,10 @@ RgbImage GpuSkyRenderer::renderOffscreen(GpuProjection projection, const ViewBas
   const bool twoPass = features_.viewTable && !features_.viewTableOnly;
   std::vector<SkyPassVariant> variants;
   if (twoPass)
-    variants = {{int(projection), false, ViewTableRead::TableWhereExact}, {int(projection), false, ViewTableRead::Integrate}};
+    variants = {{int(projection), false, -1, ViewTableRead::TableWhereExact},
+                {int(projection), false, -1, ViewTableRead::Integrate}};
   else
-    variants = {{int(projection), false, ViewTableRead::FromFeatures}};
+    variants = {{int(projection), false, -1, ViewTableRead::FromFeatures}};
   for (const SkyPassVariant& v : variants) {
     if (!useSkyPass(v)) return RgbImage{width, height, {}};  // empty: the caller reports lastError()
     setViewUniforms(basis, yawRadians);

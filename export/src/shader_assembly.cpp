@@ -37,6 +37,7 @@ std::string assembleSkyFragmentShader(const ShaderFeatures& features, const SkyP
   src += "#define AOAS_VIEW_TABLE " + std::to_string(int(read)) + "\n";
   src += "#define AOAS_PROJECTION " + std::to_string(variant.projection) + "\n";
   src += std::string("#define AOAS_OUTPUT_SRGB ") + (variant.srgb ? "1" : "0") + "\n";
+  src += "#define AOAS_TONE_OPERATOR " + std::to_string(variant.srgb ? variant.toneOperator : -1) + "\n";
   for (std::string_view part : {aoas::shaders::kGlslPrelude, aoas::shaders::kSkyTypes, aoas::shaders::kSkyModel,
                                 aoas::shaders::kGpuTables, aoas::shaders::kTonemap, aoas::shaders::kProjection, aoas::shaders::kPatternTypes,
                                 aoas::shaders::kPattern, aoas::shaders::kSkyPass}) {

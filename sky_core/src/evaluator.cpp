@@ -10,7 +10,7 @@ constexpr double kPi = 3.14159265358979323846;
 }
 
 SkyEvaluator::SkyEvaluator(const Style& style, std::optional<ModelTier> tierOverride, ReferenceOptions referenceOptions,
-                           const SkyEvaluator* previous)
+                           const SkyEvaluator* previous, bool cpuTables)
     : referenceOptions_(referenceOptions) {
   // "auto" becomes a tier (and its sample counts) for this style first.
   const ModelTier asked = tierOverride.value_or(style.render.model);
@@ -23,7 +23,7 @@ SkyEvaluator::SkyEvaluator(const Style& style, std::optional<ModelTier> tierOver
   const Style& used = asked == ModelTier::Auto ? resolved : style;
   tier_ = asked == ModelTier::Auto ? resolved.render.model : asked;
   params_ = makeSkyParams(used, tier_);
-  if (tier_ == ModelTier::Lut) {
+  if (tier_ == ModelTier::Lut && cpuTables) {
     const gpu::SkyParams f = toFloat(params_);
     if (previous && previous->table_ && sameTransmittanceInputs(previous->floatParams_, f))
       table_ = previous->table_;
@@ -32,12 +32,23 @@ SkyEvaluator::SkyEvaluator(const Style& style, std::optional<ModelTier> tierOver
   }
   // Ground ambient: the irradiance of a sky as bright as its zenith everywhere, pi L_zenith
   // (a deliberately simple stand-in for the hemisphere integral). The zenith ray never
-  // meets the ground, so it does not depend on the ambient; the sun disk is left out.
+  // meets the ground, so it does not depend on the ambient; the sun disk is left out. The lut
+  // tier's zenith is integrated with a light loop instead of its table (the integrated tier
+  // with 128 sun samples: at the integrated tier's default, 16, twilight's zenith is ~1 % off
+  // and the -6 degree band fails lut's accuracy test), so that an evaluator without CPU tables,
+  // the GPU renderer's, has the same ambient as the CPU renderer's.
   const glm::dvec3 up(0.0, 1.0, 0.0);
   const glm::dvec3 diskRadiance = params_.sunDiskRadiance;
   params_.sunDiskRadiance = glm::dvec3(0.0);
   floatParams_ = toFloat(params_);
-  params_.groundAmbient = radianceWithUp(up, up) * kPi;
+  if (tier_ == ModelTier::Lut) {
+    gpu::SkyParams zenith = floatParams_;
+    zenith.model = gpu::kModelIntegrated;
+    zenith.lightSamples = 128;
+    params_.groundAmbient = glm::dvec3(gpu::skyRadiance(zenith, glm::vec3(up), glm::vec3(up))) * kPi;
+  } else {
+    params_.groundAmbient = radianceWithUp(up, up) * kPi;
+  }
   params_.sunDiskRadiance = diskRadiance;
   floatParams_ = toFloat(params_);
   // The clouds read the (unpatterned) ambient above as their skylight, so the pattern

@@ -36,6 +36,7 @@ enum class ViewTableRead {
 struct SkyPassVariant {
   int projection = 0;  // GpuProjection: 0 a square view by basis, 1 equirect, 2 dome
   bool srgb = false;   // tone-mapped sRGB (previews) instead of linear radiance
+  int toneOperator = -1;  // with srgb: the operator compiled in (toneOperatorId); -1 switched by a uniform
   ViewTableRead viewTable = ViewTableRead::FromFeatures;
   bool operator==(const SkyPassVariant&) const = default;
 };

@@ -21,8 +21,11 @@ class SkyEvaluator {
  public:
   // `previous` (an evaluator of the same session, e.g. before an edit) lends its transmittance
   // table when this style bakes the same one (sameTransmittanceInputs): no re-bake.
+  // `cpuTables` false: no lut tables on the CPU (the GPU renderer's evaluator, whose tables
+  // live on the GPU; it serves the parameters only, its radiance() is not the lut sky).
   explicit SkyEvaluator(const Style& style, std::optional<ModelTier> tierOverride = std::nullopt,
-                        ReferenceOptions referenceOptions = {}, const SkyEvaluator* previous = nullptr);
+                        ReferenceOptions referenceOptions = {}, const SkyEvaluator* previous = nullptr,
+                        bool cpuTables = true);
 
   ModelTier tier() const { return tier_; }
   const dbl::SkyParams& params() const { return params_; }
