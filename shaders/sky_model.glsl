@@ -102,6 +102,27 @@ Real perigeeAltitude(Real R, Real h, Real c) {
   return (radiusSquaredExcess(R, h) - r * r * c * c) / (rp + R);
 }
 
+// What a GPU draw may leave out (the host proves each from the style and the view; without
+// the defines, the CPU, both are tested per ray):
+//  * AOAS_GROUND_IN_VIEW 0: every direction of the draw looks above the horizon, so no view
+//    ray meets the ground (atmosphereSegment, the view table's half);
+//  * AOAS_PLANET_SHADOW 0: the sun is so high that no point of any view ray, nor the ground
+//    under it, is in the planet's shadow (r mu_s >= the longest ray in the atmosphere).
+bool groundInView() {
+#if defined(AOAS_GROUND_IN_VIEW) && AOAS_GROUND_IN_VIEW == 0
+  return false;
+#else
+  return true;
+#endif
+}
+bool planetShadowInView() {
+#if defined(AOAS_PLANET_SHADOW) && AOAS_PLANET_SHADOW == 0
+  return false;
+#else
+  return true;
+#endif
+}
+
 RaySegment atmosphereSegment(Real R, Real Htop, Real h, Real mu) {
   RaySegment seg;
   seg.tStart = Real(0);
@@ -124,7 +145,7 @@ RaySegment atmosphereSegment(Real R, Real Htop, Real h, Real mu) {
   } else {
     seg.tEnd = max(sphereExitDistance(b, cTop), Real(0));
   }
-  if (mu < Real(0)) {
+  if (groundInView() && mu < Real(0)) {
     Real cGround = radiusSquaredExcess(R, h);
     Real disc = b * b - cGround;
     if (disc >= Real(0)) {
@@ -285,7 +306,7 @@ Real3 opticalDepthToTop(IN(SkyParams) p, Real h, Real mu, int n) {
 }
 
 Real3 integratedSunTransmittance(IN(SkyParams) p, Real h, Real mu_s) {
-  if (rayHitsGround(p.planetRadius, h, mu_s)) return Real3(0);
+  if (planetShadowInView() && rayHitsGround(p.planetRadius, h, mu_s)) return Real3(0);
   return exp(-opticalDepthToTop(p, h, mu_s, p.lightSamples));
 }
 
@@ -376,7 +397,7 @@ Real3 transmittanceTableLookup(IN(SkyParams) p, Real2 uv) {
 // The sun's transmittance at altitude h from the table, 0 where the planet hides the sun: the
 // same exact ray-sphere test as the integrated tier and the reference (a point sun).
 Real3 lutSunTransmittance(IN(SkyParams) p, Real h, Real mu_s) {
-  if (rayHitsGround(p.planetRadius, h, mu_s)) return Real3(0);
+  if (planetShadowInView() && rayHitsGround(p.planetRadius, h, mu_s)) return Real3(0);
   return transmittanceTableLookup(p, transmittanceTableUv(p, h, mu_s));
 }
 
@@ -543,7 +564,7 @@ LutView lutView(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
   // (p.s >= r mu_s - t > 0): a sun well above the horizon skips the test.
   Real litA = a;
   Real litB = b;
-  if ((R + h) * mu_s < b && b > a) {
+  if (planetShadowInView() && (R + h) * mu_s < b && b > a) {
     Real2 sh = shadowInterval(R, h, mu, mu_s, nu, a, b);
     if (sh.x < sh.y) {
       if (sh.x <= a) litA = min(sh.y, b);       // the viewer is in the shadow
@@ -940,7 +961,7 @@ ViewTablePosition viewTablePosition(IN(SkyParams) p, Real h, Real mu, Real mu_s,
   Real den = safeSqrt(Real(1) - mu * mu) * safeSqrt(Real(1) - mu_s * mu_s);
   Real cosAz = (den > Real(1e-12)) ? clamp((nu - mu * mu_s) / den, Real(-1), Real(1)) : Real(1);
   ViewTablePosition at;
-  at.ground = rayHitsGround(p.planetRadius, h, mu);  // the same test as the sample's hitsGround
+  at.ground = groundInView() && rayHitsGround(p.planetRadius, h, mu);  // as the sample's hitsGround
   Real2 uc = viewTableCoord(p.planetRadius, h, mu, cosAz, at.ground);
   at.x = uc.x * Real(p.viewTableWidth - 1);
   at.y = uc.y * Real(p.viewTableHeight / 2 - 1);

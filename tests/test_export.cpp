@@ -729,7 +729,7 @@ TEST_CASE("the GPU's view-table bake agrees with the CPU's within 1e-3 relative,
 
 // A scene pays only for the features it uses: a style without Mie scattering and without ozone
 // gets a shader with both compiled out, whose pixels equal the full shader's.
-TEST_CASE("Mie and ozone compiled out of the GPU shader: pixels equal to them present at zero, to float rounding") {
+TEST_CASE("Mie, ozone, the shadow test and an unseen ground compiled out of the GPU shader: pixels equal to them present, to float rounding") {
   Style style = defaultStyle();
   style.scattering.miePerKm = {0, 0, 0};
   style.scattering.mieAbsorptionPerKm = {0, 0, 0};
@@ -741,6 +741,9 @@ TEST_CASE("Mie and ozone compiled out of the GPU shader: pixels equal to them pr
     CHECK_FALSE(f.mie);
     CHECK_FALSE(f.ozone);
     CHECK(assembleSkyFragmentShader(f).find("#define AOAS_ENABLE_MIE 0") != std::string::npos);
+    // The sun 30 degrees high: the planet's shadow cannot reach the view (its tests compiled out;
+    // oneil has none); and the +Y face below shows no ground (compiled out there).
+    CHECK_FALSE(f.planetShadow);
     std::string error;
     auto lean = GpuSkyRenderer::createHeadless(style, tier, &error);
     REQUIRE_MESSAGE(lean != nullptr, error);
@@ -765,7 +768,7 @@ TEST_CASE("Mie and ozone compiled out of the GPU shader: pixels equal to them pr
     // bit (measured here: see the MESSAGE). The CPU build is compiled once, with
     // -ffp-contract=off, and its run-time skip is exact.
     CHECK(worst <= 1e-6);
-    MESSAGE(tierName << ": compiled out vs present at zero: " << differing << " of " << compared
+    MESSAGE(tierName << ": Mie, ozone, the shadow test and (+Y face) the ground compiled out vs present: " << differing << " of " << compared
                      << " values differ, the largest by " << worst << " relative");
   }
 }
@@ -924,4 +927,44 @@ TEST_CASE("a lut renderer edited in place draws what a fresh one draws, keeping 
     for (const glm::dvec3& d : {glm::dvec3(0, 1, 0), glm::dvec3(0.6, 0.05, -0.8), glm::dvec3(0, -0.3, 1)})
       CHECK(second.radiance(d) == alone.radiance(d));
   }
+}
+
+// The host's proofs behind two compile-outs. planetShadowPossible: when it says no, every view
+// ray of the style keeps r mu_s >= its far end (the CPU's per-ray skip), so no point is shadowed;
+// and it says no from about 8 degrees for Earth (the longest ray, 876 km, over r = 6360 km).
+// groundPossibleInView: the +Y cube face cannot see the ground, the side faces can.
+TEST_CASE("the shadow test and the ground are compiled out only where no view ray needs them") {
+  struct Planet {
+    double radius, top, viewer;
+  };
+  for (const Planet& planet : {Planet{6360, 60, 0}, Planet{6360, 60, 30}, Planet{1000, 150, 5}, Planet{3390, 40, 120}}) {
+    CAPTURE(planet.radius);
+    CAPTURE(planet.viewer);
+    double firstWithout = 100;
+    for (double elevation = 90; elevation >= -10; elevation -= 0.25) {
+      Style style = defaultStyle();
+      style.atmosphere.planetRadiusKm = planet.radius;
+      style.atmosphere.atmosphereHeightKm = planet.top;
+      style.viewer.altitudeKm = planet.viewer;
+      style.sun.elevationDeg = elevation;
+      if (planetShadowPossible(style)) continue;
+      firstWithout = elevation;
+      const gpu::SkyParams p = toFloat(makeSkyParams(style, ModelTier::Lut));
+      const float h = p.viewerAltitude, R = p.planetRadius;
+      for (int i = 0; i <= 4000; ++i) {
+        const float mu = -1.0f + 2.0f * float(i) / 4000.0f;
+        const gpu::RaySegment seg = gpu::atmosphereSegment(R, p.atmosphereHeight, h, mu);
+        if (seg.valid) REQUIRE((R + h) * p.sunDirection.y >= seg.tEnd);
+      }
+    }
+    if (planet.radius == 6360 && planet.viewer == 0) CHECK(firstWithout == doctest::Approx(8.0).epsilon(0.05));
+  }
+  CHECK_FALSE(groundPossibleInView(glFaceBasis(2).forward, glFaceBasis(2).right, glFaceBasis(2).down));
+  for (int face : {0, 1, 3, 4, 5})
+    CHECK(groundPossibleInView(glFaceBasis(face).forward, glFaceBasis(face).right, glFaceBasis(face).down));
+  Camera up;
+  up.pitchDeg = 60.0;
+  up.fovYDeg = 60.0;
+  const ViewBasis b = cameraBasis(up, 160, 90);
+  CHECK_FALSE(groundPossibleInView(b.forward, b.right, b.down));
 }

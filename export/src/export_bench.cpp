@@ -167,6 +167,64 @@ std::string formatPreviewBench(const std::vector<PreviewBenchRow>& rows) {
   return out.str();
 }
 
+std::vector<GpuFeatureBenchRow> runGpuFeatureBench(const Style& style, const ExportBenchOptions& options) {
+  std::vector<GpuFeatureBenchRow> rows;
+  const int size = options.quick ? 128 : 1024, repeats = options.quick ? 1 : 5;
+  struct Case {
+    const char* what;
+    Style style;
+    int face;       // glFaceBasis
+    unsigned keep;  // GpuSkyRenderer::KeepCompiledIn: what the "in" build keeps
+  };
+  Style high = style, lean = style;
+  high.sun.elevationDeg = 30.0;
+  lean.sun.elevationDeg = 30.0;
+  lean.scattering.miePerKm = {0, 0, 0};
+  lean.scattering.mieAbsorptionPerKm = {0, 0, 0};
+  lean.atmosphere.ozone.enabled = false;
+  const Case cases[] = {{"Mie and ozone (a style with neither; side face)", lean, 0, GpuSkyRenderer::kKeepMieAndOzone},
+                        {"the shadow tests (sun 30°; side face)", high, 0, GpuSkyRenderer::kKeepShadowTest},
+                        {"the other ground modes (side face)", high, 0, GpuSkyRenderer::kKeepGroundModes},
+                        {"the ground (+Y face: none in view)", high, 2, GpuSkyRenderer::kKeepGroundInView}};
+  for (ModelTier tier : {ModelTier::ONeil, ModelTier::Lut, ModelTier::Integrated}) {
+    for (const Case& c : cases) {
+      if (tier == ModelTier::ONeil && c.keep == GpuSkyRenderer::kKeepShadowTest) continue;  // oneil has none
+      std::string error;
+      auto full = GpuSkyRenderer::createHeadless(c.style, tier, &error);
+      auto lean = GpuSkyRenderer::createHeadless(c.style, tier, &error);
+      if (!full || !lean) continue;
+      full->setKeepCompiledIn(c.keep);
+      full->setStyle(c.style, tier, &error);
+      auto time = [&](GpuSkyRenderer& r) {
+        r.renderView(glFaceBasis(c.face), size, size);  // warm
+        std::vector<double> ms;
+        for (int k = 0; k < repeats; ++k) {
+          const auto t0 = std::chrono::steady_clock::now();
+          r.renderView(glFaceBasis(c.face), size, size);
+          ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+        }
+        std::sort(ms.begin(), ms.end());
+        return ms[ms.size() / 2];
+      };
+      rows.push_back({c.what, toString(tier), time(*full), time(*lean)});
+    }
+  }
+  return rows;
+}
+
+std::string formatGpuFeatureBench(const std::vector<GpuFeatureBenchRow>& rows) {
+  std::ostringstream out;
+  out << "GPU compile-outs (a 1024² face rendered and read back, the feature compiled in vs out; median of runs)\n\n"
+         "| what is compiled out | tier | in ms | out ms | saved |\n|---|---|---:|---:|---:|\n";
+  char line[256];
+  for (const GpuFeatureBenchRow& r : rows) {
+    std::snprintf(line, sizeof line, "| %s | %s | %.1f | %.1f | %.0f %% |\n", r.what.c_str(), r.tier.c_str(), r.fullMs,
+                  r.leanMs, 100.0 * (1.0 - r.leanMs / std::max(r.fullMs, 1e-9)));
+    out << line;
+  }
+  return out.str();
+}
+
 std::string formatExportBench(const std::vector<ExportBenchRow>& rows, const std::string& gpuDescription) {
   std::ostringstream out;
   out << "Export (render + encode + write, in-process; median of runs). GPU: " << gpuDescription << "\n\n";

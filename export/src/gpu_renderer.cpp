@@ -204,10 +204,9 @@ bool GpuSkyRenderer::setStyle(const Style& style, std::optional<ModelTier> tier,
     return false;
   }
   ShaderFeatures features = shaderFeaturesFor(style, next->tier());
-  if (compileAllFeatures_) {
-    features.mie = features.ozone = true;
-    features.groundMode = -1;
-  }
+  if (keep_ & kKeepMieAndOzone) features.mie = features.ozone = true;
+  if (keep_ & kKeepShadowTest) features.planetShadow = true;
+  if (keep_ & kKeepGroundModes) features.groundMode = -1;
   // Not under a pattern layer: llvmpipe's compiler takes minutes over a shader that inlines
   // both the table read and the integration at each of the pattern's sky reads (measured: 277 s
   // cold for ambiguity.json); patterned lut skies integrate every pixel, on the CPU too.
@@ -442,6 +441,11 @@ void GpuSkyRenderer::uploadSkyParams(unsigned program) {
   }
 }
 
+bool GpuSkyRenderer::groundInView(GpuProjection projection, const ViewBasis& b) const {
+  if ((keep_ & kKeepGroundInView) || projection != GpuProjection::View) return true;
+  return groundPossibleInView(b.forward, b.right, b.down);
+}
+
 void GpuSkyRenderer::setViewUniforms(const ViewBasis& b, double yawRadians) {
   glUniform3f(uniform("uForward"), float(b.forward.x), float(b.forward.y), float(b.forward.z));
   glUniform3f(uniform("uRight"), float(b.right.x), float(b.right.y), float(b.right.z));
@@ -463,7 +467,8 @@ RgbImage GpuSkyRenderer::renderDome(int size, const ProgressFn& progress) {
 
 void GpuSkyRenderer::draw(GpuProjection projection, const ViewBasis& basis, double yawRadians, int x, int y,
                           int width, int height, bool linear) {
-  if (!useSkyPass({int(projection), !linear, linear ? -1 : toneOperatorId(tonemap_.op), ViewTableRead::FromFeatures})) {
+  if (!useSkyPass({int(projection), !linear, linear ? -1 : toneOperatorId(tonemap_.op), ViewTableRead::FromFeatures,
+                   groundInView(projection, basis)})) {
     std::fprintf(stderr, "aoas: %s\n", lastError_.c_str());
     return;
   }
@@ -489,12 +494,13 @@ RgbImage GpuSkyRenderer::renderOffscreen(GpuProjection projection, const ViewBas
                                          int width, int height, const ProgressFn& progress) {
   if (ownedContext_) ownedContext_->makeCurrent();
   const bool twoPass = features_.viewTable && !features_.viewTableOnly;
+  const bool ground = groundInView(projection, basis);
   std::vector<SkyPassVariant> variants;
   if (twoPass)
-    variants = {{int(projection), false, -1, ViewTableRead::TableWhereExact},
-                {int(projection), false, -1, ViewTableRead::Integrate}};
+    variants = {{int(projection), false, -1, ViewTableRead::TableWhereExact, ground},
+                {int(projection), false, -1, ViewTableRead::Integrate, ground}};
   else
-    variants = {{int(projection), false, -1, ViewTableRead::FromFeatures}};
+    variants = {{int(projection), false, -1, ViewTableRead::FromFeatures, ground}};
   for (const SkyPassVariant& v : variants) {
     if (!useSkyPass(v)) return RgbImage{width, height, {}};  // empty: the caller reports lastError()
     setViewUniforms(basis, yawRadians);

@@ -1,5 +1,8 @@
 #include "sky_export/shader_assembly.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "aoas_embedded_shaders.h"
 #include "sky_core/model.h"
 #include "sky_core/pattern.h"
@@ -15,10 +18,28 @@ ShaderFeatures shaderFeaturesFor(const Style& style, ModelTier tier) {
   f.mie = false;
   for (int c = 0; c < 3; ++c) f.mie = f.mie || s.miePerKm[size_t(c)] != 0.0 || s.mieAbsorptionPerKm[size_t(c)] != 0.0;
   f.ozone = style.atmosphere.ozone.enabled && style.atmosphere.ozone.widthKm > 0.0;
+  f.planetShadow = tier != ModelTier::ONeil && planetShadowPossible(style);
   f.groundMode = style.ground.mode == GroundMode::Lit       ? gpu::kGroundLit
                  : style.ground.mode == GroundMode::Horizon ? gpu::kGroundHorizon
                                                             : gpu::kGroundColor;
   return f;
+}
+
+bool planetShadowPossible(const Style& style) {
+  const double R = style.atmosphere.planetRadiusKm, top = style.atmosphere.atmosphereHeightKm;
+  const double h = std::max(style.viewer.altitudeKm, 0.0);
+  const double longest = std::sqrt(h * (2.0 * R + h)) + std::sqrt(top * (2.0 * R + top));
+  const double muS = std::sin(style.sun.elevationDeg * 3.14159265358979323846 / 180.0);
+  return !((R + h) * muS >= 1.001 * longest + 1e-3);
+}
+
+bool groundPossibleInView(const glm::dvec3& forward, const glm::dvec3& right, const glm::dvec3& down) {
+  for (double a : {-1.0, 1.0})
+    for (double b : {-1.0, 1.0}) {
+      const glm::dvec3 corner = glm::normalize(forward + a * right + b * down);
+      if (!(corner.y >= 1e-4)) return true;  // the cone above the horizontal is convex
+    }
+  return false;
 }
 
 std::string assembleSkyFragmentShader(const ShaderFeatures& features, const SkyPassVariant& variant, int glslVersion) {
@@ -29,6 +50,8 @@ std::string assembleSkyFragmentShader(const ShaderFeatures& features, const SkyP
   src += std::string("#define AOAS_ENABLE_MIE ") + (features.mie ? "1" : "0") + "\n";
   src += std::string("#define AOAS_ENABLE_OZONE ") + (features.ozone ? "1" : "0") + "\n";
   src += "#define AOAS_GROUND_MODE " + std::to_string(features.groundMode) + "\n";
+  src += std::string("#define AOAS_PLANET_SHADOW ") + (features.planetShadow ? "1" : "0") + "\n";
+  src += std::string("#define AOAS_GROUND_IN_VIEW ") + (variant.groundInView ? "1" : "0") + "\n";
   ViewTableRead read = variant.viewTable;
   if (read == ViewTableRead::FromFeatures)
     read = !features.viewTable      ? ViewTableRead::Integrate
@@ -62,6 +85,7 @@ std::string assembleViewTableBakeShader(const ShaderFeatures& features, int glsl
   std::string src = "#version " + std::to_string(glslVersion) + " core\n";
   src += "#define AOAS_TIER " + std::to_string(gpu::kModelLut) + "\n";
   src += "#define AOAS_VIEW_TABLE 0\n";
+  src += std::string("#define AOAS_PLANET_SHADOW ") + (features.planetShadow ? "1" : "0") + "\n";
   src += std::string("#define AOAS_ENABLE_MIE ") + (features.mie ? "1" : "0") + "\n";
   src += std::string("#define AOAS_ENABLE_OZONE ") + (features.ozone ? "1" : "0") + "\n";
   for (std::string_view part : {aoas::shaders::kGlslPrelude, aoas::shaders::kSkyTypes, aoas::shaders::kSkyModel,

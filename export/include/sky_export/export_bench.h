@@ -38,4 +38,15 @@ struct PreviewBenchRow {
 std::vector<PreviewBenchRow> runPreviewBench(const Style& style, const ExportBenchOptions& options);
 std::string formatPreviewBench(const std::vector<PreviewBenchRow>& rows);
 
+// What each GPU compile-out saves: a 1024² face drawn with the feature compiled in (present at
+// zero, or its test run) and compiled out.
+struct GpuFeatureBenchRow {
+  std::string what;
+  std::string tier;
+  double fullMs = 0.0;  // median
+  double leanMs = 0.0;  // median
+};
+std::vector<GpuFeatureBenchRow> runGpuFeatureBench(const Style& style, const ExportBenchOptions& options);
+std::string formatGpuFeatureBench(const std::vector<GpuFeatureBenchRow>& rows);
+
 }  // namespace sky

@@ -33,9 +33,17 @@ class GpuSkyRenderer final : public SkyRenderer {
   // change (tier, ambiguity, clouds). Returns false with *error when the shader fails.
   bool setStyle(const Style& style, std::optional<ModelTier> tier, std::string* error);
   const SkyEvaluator& evaluator() const { return *sky_; }
-  // Keeps Mie and ozone compiled in even when the style does not use them (tests compare the
-  // two builds); takes effect at the next setStyle.
-  void setCompileAllFeatures(bool all) { compileAllFeatures_ = all; }
+  // Keeps features compiled in even where the style or the view does not need them (tests
+  // compare the builds, the bench times them); takes effect at the next setStyle.
+  enum KeepCompiledIn : unsigned {
+    kKeepMieAndOzone = 1,
+    kKeepShadowTest = 2,     // the planet's shadow tests, with the sun high
+    kKeepGroundModes = 4,    // every ground mode, switched by a uniform
+    kKeepGroundInView = 8,   // the ground, in a view that cannot see it
+    kKeepAll = 15,
+  };
+  void setKeepCompiledIn(unsigned mask) { keep_ = mask; }
+  void setCompileAllFeatures(bool all) { keep_ = all ? kKeepAll : 0; }
   // The lut tier draws from a view table of this size baked per style (one filtered read
   // per pixel; sky_model.glsl, "view table"): kViewTableWidth x kViewTableHeight by default,
   // previews kPreviewViewTable*; 0 x 0 integrates every pixel. Takes effect at the next setStyle.
@@ -79,6 +87,8 @@ class GpuSkyRenderer final : public SkyRenderer {
   int uniform(const char* name) const;
   int uniformOf(unsigned program, const char* name) const;
   void setViewUniforms(const ViewBasis& basis, double yawRadians);
+  // Whether a draw can show the ground (groundPossibleInView), else its pass compiles it out.
+  bool groundInView(GpuProjection projection, const ViewBasis& basis) const;
   RgbImage renderOffscreen(GpuProjection projection, const ViewBasis& basis, double yawRadians, int width, int height,
                            const ProgressFn& progress);
 
@@ -99,7 +109,7 @@ class GpuSkyRenderer final : public SkyRenderer {
   unsigned vao_ = 0, texture_ = 0, fbo_ = 0, stencil_ = 0, patternUbo_ = 0;
   unsigned bakeProgram_ = 0, tableTexture_ = 0, tableFbo_ = 0;  // the lut tier's transmittance table
   int tableWidth_ = 0, tableHeight_ = 0;
-  bool compileAllFeatures_ = false;
+  unsigned keep_ = 0;  // KeepCompiledIn
   int viewTableWidth_ = kViewTableWidth, viewTableHeight_ = kViewTableHeight;  // asked for
   bool viewTableOnly_ = false;
   unsigned viewProgram_ = 0, viewFbo_ = 0, viewTextures_[3] = {0, 0, 0};  // the lut tier's view table

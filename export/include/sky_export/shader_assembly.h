@@ -4,6 +4,8 @@
 
 #include <string>
 
+#include <glm/glm.hpp>
+
 #include "sky_core/style.h"
 
 namespace sky {
@@ -15,12 +17,22 @@ struct ShaderFeatures {
   bool mie = true;    // false: the style has no Mie scattering or absorption (compiled out)
   bool ozone = true;  // false: no ozone layer (compiled out)
   int groundMode = -1;  // the style's gpu::kGround* compiled in; -1: switched by SkyParams.groundMode
+  bool planetShadow = true;  // false: the sun is too high for the planet's shadow to reach any view
+                             // ray (planetShadowPossible), its tests compiled out
   bool viewTable = false;  // lut drawn from its view table (GpuSkyRenderer::setViewTableSize)
   bool viewTableOnly = false;  // ... filtered everywhere, never integrated (interactive previews)
   bool operator==(const ShaderFeatures&) const = default;
 };
 
 ShaderFeatures shaderFeaturesFor(const Style& style, ModelTier tier);
+
+// Whether any point of any view ray (or the ground under it) can be in the planet's shadow:
+// false when r mu_s exceeds the longest ray through the atmosphere, sqrt(r^2 - R^2) +
+// sqrt(top^2 - R^2) (the one grazing the ground), with a margin for float rounding.
+bool planetShadowPossible(const Style& style);
+// Whether a square view by basis (a cube face, a camera) can show the ground: false when every
+// corner of its image looks above the horizontal (+Y), so every pixel does.
+bool groundPossibleInView(const glm::dvec3& forward, const glm::dvec3& right, const glm::dvec3& down);
 
 // How the lut tier's view table is read in one sky pass (AOAS_VIEW_TABLE, sky_model.glsl).
 enum class ViewTableRead {
@@ -38,6 +50,7 @@ struct SkyPassVariant {
   bool srgb = false;   // tone-mapped sRGB (previews) instead of linear radiance
   int toneOperator = -1;  // with srgb: the operator compiled in (toneOperatorId); -1 switched by a uniform
   ViewTableRead viewTable = ViewTableRead::FromFeatures;
+  bool groundInView = true;  // false: no pixel of the draw looks below the horizon (groundPossibleInView)
   bool operator==(const SkyPassVariant&) const = default;
 };
 

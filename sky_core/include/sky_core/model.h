@@ -70,6 +70,8 @@
   Real3 horizonDirection(IN(Real3) d, IN(Real3) up, Real muHorizon);                        \
   Real tierPlanetRadius(IN(SkyParams) p);                                                   \
   int groundModeOf(IN(SkyParams) p);                                                        \
+  bool groundInView();                                                                      \
+  bool planetShadowInView();                                                                \
   Real3 composeRadiance(IN(SkyParams) p, IN(Real3) d, IN(SkySample) s, IN(Real3) horizonInscatter); \
   Real3 skyRadiance(IN(SkyParams) p, IN(Real3) d, IN(Real3) up);                            \
   Real toneCurve(Real x, int op);                                                           \
