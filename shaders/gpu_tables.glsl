@@ -10,11 +10,16 @@ vec3 transmittanceTexel(int x, int y) { return texelFetch(uTransmittance, ivec2(
 uniform sampler2D uViewRayleigh;
 uniform sampler2D uViewMie;
 uniform sampler2D uViewTransmittance;
+uniform sampler2D uViewMultiple;
 vec3 viewTableTexel(int plane, int x, int y) {
   if (plane == 0) return texelFetch(uViewRayleigh, ivec2(x, y), 0).rgb;
   if (plane == 1) return texelFetch(uViewMie, ivec2(x, y), 0).rgb;
+  if (plane == 3) return texelFetch(uViewMultiple, ivec2(x, y), 0).rgb;
   return texelFetch(uViewTransmittance, ivec2(x, y), 0).rgb;
 }
+
+uniform sampler2D uMultipleScattering;
+vec3 multipleScatteringTexel(int x, int y) { return texelFetch(uMultipleScattering, ivec2(x, y), 0).rgb; }
 #if defined(AOAS_VIEW_TABLE) && AOAS_VIEW_TABLE >= 2
 vec3 transmittanceTableFiltered(vec2 uv) { return texture(uTransmittance, uv).rgb; }
 #endif
@@ -22,6 +27,7 @@ vec3 transmittanceTableFiltered(vec2 uv) { return texture(uTransmittance, uv).rg
 vec3 viewTableFilteredTexel(int plane, vec2 uv) {
   if (plane == 0) return texture(uViewRayleigh, uv).rgb;
   if (plane == 1) return texture(uViewMie, uv).rgb;
+  if (plane == 3) return texture(uViewMultiple, uv).rgb;
   return texture(uViewTransmittance, uv).rgb;
 }
 #endif

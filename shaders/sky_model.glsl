@@ -401,6 +401,124 @@ Real3 lutSunTransmittance(IN(SkyParams) p, Real h, Real mu_s) {
   return transmittanceTableLookup(p, transmittanceTableUv(p, h, mu_s));
 }
 
+// ---------------------------------------------------------------------------------------
+// Multiple scattering (Hillaire 2020, "A Scalable and Production Ready Sky and Atmosphere
+// Rendering Technique", 5.5). Light scattered two or more times is nearly isotropic and
+// varies slowly, so it is tabulated per style as psi_ms(mu_s, h): the radiance that all
+// orders >= 2 add at altitude h with the sun at zenith cosine mu_s, per unit sun illuminance.
+// Each texel gathers, over 64 directions of equal solid angle, the second order (the sun's
+// light scattered once more, isotropically, plus the ground's Lambertian bounce of the sun
+// with its albedo) and the fraction f_ms of light that a point's surroundings scatter back
+// to it; the orders above form a geometric series, psi = L2 / (1 - f_ms). Every tier then adds
+// k sigma_s(x) psi_ms(mu_s(x), h(x)) E at each view sample x (k: p.multipleScattering).
+// Sun zenith cosines below the horizon are stored: they carry twilight.
+//
+// The host provides the texels (multipleScatteringTexel, row y along altitude), baked from
+// multipleScatteringBakeTexel, which reads the transmittance table.
+Real3 multipleScatteringTexel(int x, int y);
+
+// The largest f_ms the series is summed for: an absurdly dense, purely scattering atmosphere
+// (f_ms -> 1) saturates at 1000 times the second order instead of diverging.
+const Real kMaxMsFraction = Real(0.999);
+
+Real2 multipleScatteringUv(IN(SkyParams) p, Real h, Real mu_s) {
+  Real xMu = clamp(Real(0.5) + Real(0.5) * mu_s, Real(0), Real(1));
+  Real xH = clamp(h / max(p.atmosphereHeight, Real(1e-6)), Real(0), Real(1));
+  return Real2(tableCoordFromUnit(xMu, p.msTableWidth), tableCoordFromUnit(xH, p.msTableHeight));
+}
+
+// psi_ms at altitude h, sun zenith cosine mu_s: bilinear, as transmittanceTableLookup.
+Real3 multipleScatteringLookup(IN(SkyParams) p, Real h, Real mu_s) {
+  int w = p.msTableWidth;
+  int n = p.msTableHeight;
+  if (w <= 0 || n <= 0) return Real3(0);
+  Real2 uv = multipleScatteringUv(p, h, mu_s);
+  Real fx = clamp(uv.x * Real(w) - Real(0.5), Real(0), Real(w - 1));
+  Real fy = clamp(uv.y * Real(n) - Real(0.5), Real(0), Real(n - 1));
+  int x0 = min(int(floor(fx)), w - 1);
+  int y0 = min(int(floor(fy)), n - 1);
+  int x1 = min(x0 + 1, w - 1);
+  int y1 = min(y0 + 1, n - 1);
+  Real ax = fx - Real(x0);
+  Real ay = fy - Real(y0);
+  Real3 bottom = mix(multipleScatteringTexel(x0, y0), multipleScatteringTexel(x1, y0), ax);
+  Real3 upper = mix(multipleScatteringTexel(x0, y1), multipleScatteringTexel(x1, y1), ax);
+  return mix(bottom, upper, ay);
+}
+
+// Whether the tiers add multiple scattering: the style asks for it and the host baked the table.
+// GPU builds of a style without it compile it out (AOAS_MULTIPLE_SCATTERING 0).
+bool multipleScatteringOn(IN(SkyParams) p) {
+#if defined(AOAS_MULTIPLE_SCATTERING) && AOAS_MULTIPLE_SCATTERING == 0
+  return false;
+#else
+  return p.multipleScattering > Real(0) && p.msTableWidth > 0 && p.msTableHeight > 0;
+#endif
+}
+
+// The scattering coefficient (1/km) at altitude h: what re-scatters the isotropic field.
+Real3 scatteringAt(IN(SkyParams) p, Real h) {
+  return p.rayleighScattering * rayleighDensity(p, h) + p.mieScattering * mieDensity(p, h);
+}
+
+// What a point at altitude h gathers with the sun at zenith cosine mu_s: the second order
+// (per unit sun illuminance) and f_ms, over kMsZeniths x kMsAzimuths directions.
+void multipleScatteringGather(IN(SkyParams) p, Real h, Real mu_s, OUT(Real3) second, OUT(Real3) fraction) {
+  Real R = p.planetRadius;
+  second = Real3(0);    // L2: the mean over directions of what arrives from each
+  fraction = Real3(0);  // f_ms: the mean of the scattering seen along each
+  Real sinS = safeSqrt(Real(1) - mu_s * mu_s);
+  for (int i = 0; i < kMsZeniths; ++i) {
+    Real mu = Real(1) - Real(2) * (Real(i) + Real(0.5)) / Real(kMsZeniths);  // equal solid angles
+    Real sinV = safeSqrt(Real(1) - mu * mu);
+    RaySegment seg = atmosphereSegment(R, p.atmosphereHeight, h, mu);
+    for (int j = 0; j < kMsAzimuths; ++j) {
+      Real phi = kPi * (Real(2) * Real(j) + Real(1)) / Real(kMsAzimuths);
+      Real nu = clampCosine(mu * mu_s + sinV * sinS * cos(phi));
+      if (!seg.valid || !(seg.tEnd > seg.tStart)) continue;
+      Real span = seg.tEnd - seg.tStart;
+      Real3 column = Real3(0);  // optical depth from the point to the current step's start
+      Real3 light = Real3(0);
+      Real3 seen = Real3(0);
+      for (int k = 0; k < kMsSteps; ++k) {
+        Real u0 = Real(k) / Real(kMsSteps);
+        Real u1 = Real(k + 1) / Real(kMsSteps);
+        Real um = (Real(k) + Real(0.5)) / Real(kMsSteps);
+        Real ta = seg.tStart + u0 * u0 * span;
+        Real t = seg.tStart + um * um * span;
+        Real dt = (u1 * u1 - u0 * u0) * span;
+        RayPoint q = rayPointAt(R, h, mu, mu_s, nu, t);
+        Real3 extinction = extinctionAt(p, q.h);
+        Real3 scattering = scatteringAt(p, q.h);
+        Real3 tr = exp(-(column + extinction * (t - ta)));
+        light += tr * scattering * lutSunTransmittance(p, q.h, q.mu_s) * dt;
+        seen += tr * scattering * dt;
+        column += extinction * dt;
+      }
+      light *= Real(1) / (Real(4) * kPi);  // the isotropic phase
+      if (seg.hitsGround) {
+        Real mu_s_g = cosineAlongRay(R, h, mu, mu_s, nu, seg.tEnd);
+        light += exp(-column) * lutSunTransmittance(p, Real(0), mu_s_g) * max(mu_s_g, Real(0)) * p.groundAlbedo / kPi;
+      }
+      second += light;
+      fraction += seen;
+    }
+  }
+  Real count = Real(kMsZeniths * kMsAzimuths);
+  second /= count;
+  fraction /= count;
+}
+
+// One texel of the bake: psi_ms for the (mu_s, h) its centre stands for.
+Real3 multipleScatteringBakeTexel(IN(SkyParams) p, int x, int y) {
+  Real mu_s = clampCosine(Real(-1) + Real(2) * Real(x) / Real(max(p.msTableWidth - 1, 1)));
+  Real h = p.atmosphereHeight * Real(y) / Real(max(p.msTableHeight - 1, 1));
+  Real3 second;
+  Real3 fraction;
+  multipleScatteringGather(p, h, mu_s, second, fraction);
+  return second / (Real3(1) - min(fraction, Real3(kMaxMsFraction)));
+}
+
 // What a tier returns for a ray that sees nothing: no light, full transmittance, no ground.
 SkySample emptySkySample() {
   SkySample s;
@@ -428,6 +546,7 @@ SkySample integratedSky(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
   Real columnO = Real(0);
   Real3 sumR = Real3(0);
   Real3 sumM = Real3(0);
+  Real3 sumMs = Real3(0);
   for (int i = 0; i < n; ++i) {
     Real u0 = Real(i) * invN;
     Real u1 = Real(i + 1) * invN;
@@ -446,12 +565,16 @@ SkySample integratedSky(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
     columnR += rhoR * dt;
     columnM += rhoM * dt;
     columnO += rhoO * dt;
-    Real3 tr = exp(-depthHere) * integratedSunTransmittance(p, hi, q.mu_s);
+    Real3 viewT = exp(-depthHere);
+    Real3 tr = viewT * integratedSunTransmittance(p, hi, q.mu_s);
     sumR += tr * (rhoR * dt);
     sumM += tr * (rhoM * dt);
+    if (multipleScatteringOn(p))
+      sumMs += viewT * (p.rayleighScattering * rhoR + p.mieScattering * rhoM) * multipleScatteringLookup(p, hi, q.mu_s) * dt;
   }
   s.inscatter = p.sunIlluminance * (p.rayleighScattering * sumR * rayleighPhase(nu) +
-                                    p.mieScattering * sumM * cornetteShanksPhase(p.mieG, nu));
+                                    p.mieScattering * sumM * cornetteShanksPhase(p.mieG, nu) +
+                                    p.multipleScattering * sumMs);
   s.transmittance = exp(-columnsToDepth(p, columnR, columnM, columnO));
   if (seg.hitsGround && groundModeOf(p) == kGroundLit) {  // only the lit ground reads it
     Real mu_s_g = cosineAlongRay(R, h, mu, mu_s, nu, seg.tEnd);
@@ -546,6 +669,30 @@ void lutInscatterSums(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu, Real
   }
 }
 
+// The multiple-scattering sum over [a, b] (the whole ray: the isotropic field lights the planet's
+// shadow too), n warped midpoints: the integral of sigma_s T psi_ms, times E and the artist's k.
+Real3 lutMultipleSum(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu, Real a, Real b, int n) {
+  Real3 sum = Real3(0);
+  Real span = b - a;
+  if (!multipleScatteringOn(p) || !(span > Real(0))) return sum;
+  Real R = p.planetRadius;
+  Real3 column = Real3(0);
+  Real du = Real(1) / Real(n);
+  for (int i = 0; i < n; ++i) {
+    Real u0 = Real(i) * du;
+    Real u1 = Real(i + 1) * du;
+    Real um = (Real(i) + Real(0.5)) * du;
+    Real ta = a + u0 * u0 * span;
+    Real t = a + um * um * span;
+    Real dt = (u1 * u1 - u0 * u0) * span;
+    RayPoint q = rayPointAt(R, h, mu, mu_s, nu, t);
+    Real3 extinction = extinctionAt(p, q.h);
+    sum += exp(-(column + extinction * (t - ta))) * scatteringAt(p, q.h) * multipleScatteringLookup(p, q.h, q.mu_s) * dt;
+    column += extinction * dt;
+  }
+  return p.sunIlluminance * p.multipleScattering * sum;
+}
+
 // The phase-less sums along one view ray; the viewer outside the atmosphere looking past it
 // sees nothing (zero sums, full transmittance).
 LutView lutView(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
@@ -553,6 +700,7 @@ LutView lutView(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
   v.rayleigh = Real3(0);
   v.mie = Real3(0);
   v.transmittance = Real3(1);
+  v.multiple = Real3(0);
   Real R = p.planetRadius;
   RaySegment seg = atmosphereSegment(R, p.atmosphereHeight, h, mu);
   if (!seg.valid) return v;
@@ -596,6 +744,7 @@ LutView lutView(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
   v.rayleigh = p.sunIlluminance * p.rayleighScattering * sumR;
   v.mie = p.sunIlluminance * p.mieScattering * sumM;
   v.transmittance = exp(-columnsToDepth(p, col.x, col.y, col.z));
+  v.multiple = lutMultipleSum(p, h, mu, mu_s, nu, a, b, max(n, 8));
   return v;
 }
 
@@ -606,7 +755,7 @@ SkySample lutSample(IN(SkyParams) p, IN(LutView) v, Real h, Real mu, Real mu_s, 
   Real R = p.planetRadius;
   RaySegment seg = atmosphereSegment(R, p.atmosphereHeight, h, mu);
   if (!seg.valid) return s;
-  s.inscatter = v.rayleigh * rayleighPhase(nu) + v.mie * cornetteShanksPhase(p.mieG, nu);
+  s.inscatter = v.rayleigh * rayleighPhase(nu) + v.mie * cornetteShanksPhase(p.mieG, nu) + v.multiple;
   s.transmittance = v.transmittance;
   s.hitsGround = seg.hitsGround;
   if (seg.hitsGround && groundModeOf(p) == kGroundLit) {  // only the lit ground reads it
@@ -714,6 +863,7 @@ SkySample oneilSky(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
   Real span = seg.tEnd - seg.tStart;
   Real invN = Real(1) / Real(n);
   Real3 sum = Real3(0);
+  Real3 sumMs = Real3(0);
   for (int i = 0; i < n; ++i) {
     Real u0 = Real(i) * invN;
     Real u1 = Real(i + 1) * invN;
@@ -725,9 +875,14 @@ SkySample oneilSky(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
     Real depthView = oneilDepthBetween(T, mu0, depth0, depthPerigee2, density, q.mu);
     Real depthSun = oneilDepthToSpace(T, q.h, density, q.mu_s);
     sum += exp(-p.oneilExtinction * (depthView + depthSun)) * (density * dt);
+    // Multiple scattering from the style's own table (physical altitude = this altitude above
+    // the equivalent planet's ground, the same km), re-scattered by O'Neil's coefficients.
+    if (multipleScatteringOn(p))
+      sumMs += exp(-p.oneilExtinction * depthView) * multipleScatteringLookup(p, q.h, q.mu_s) * (density * dt);
   }
-  s.inscatter = p.sunIlluminance * (p.oneilRayleigh * rayleighPhase(nu) +
-                                    p.oneilMieScattering * cornetteShanksPhase(p.mieG, nu)) * sum;
+  s.inscatter = p.sunIlluminance * ((p.oneilRayleigh * rayleighPhase(nu) +
+                                     p.oneilMieScattering * cornetteShanksPhase(p.mieG, nu)) * sum +
+                                    p.multipleScattering * (p.oneilRayleigh + p.oneilMieScattering) * sumMs);
 
   // The view transmittance is only read for the ground and the sun disk; elsewhere it
   // would cost five exponentials a pixel for nothing (SkySample documents the 0).
@@ -868,7 +1023,8 @@ Real3 skyRadiance(IN(SkyParams) p, IN(Real3) d, IN(Real3) up) {
 //    is off by tens of percent and the logarithm's is exact for the exponential fall-off.
 // A direction is then one filtered read of three planes instead of an integration. The host
 // bakes it (CPU: sky_core/src/lut.cpp; GPU: view_table_bake.frag.glsl), sets p.viewTableWidth,
-// and provides the texels: Real3 viewTableTexel(int plane, int x, int y), plane 0 the
+// and provides the texels: Real3 viewTableTexel(int plane, int x, int y), plane 3 the
+// multiple-scattering sums (read only when multipleScatteringOn), plane 0 the
 // Rayleigh sums, 1 the Mie sums, 2 the transmittance.
 Real3 viewTableTexel(int plane, int x, int y);
 
@@ -883,6 +1039,7 @@ const Real kViewTableMaxLogStep = Real(1.0);
 Real3 viewTableSoftening(IN(SkyParams) p, int plane) {
   if (plane == 0) return kViewTableSoftness * p.sunIlluminance * p.rayleighScattering * p.rayleighScaleHeight;
   if (plane == 1) return kViewTableSoftness * p.sunIlluminance * p.mieScattering * p.mieScaleHeight;
+  if (plane == 3) return kViewTableSoftness * p.sunIlluminance * p.rayleighScattering * p.rayleighScaleHeight;
   return Real3(kViewTableSoftness);
 }
 Real3 viewTableEncode(IN(SkyParams) p, int plane, IN(Real3) v) {
@@ -936,6 +1093,7 @@ LutView viewTableBakeTexel(IN(SkyParams) p, int x, int y) {
   v.rayleigh = viewTableEncode(p, 0, v.rayleigh);
   v.mie = viewTableEncode(p, 1, v.mie);
   v.transmittance = viewTableEncode(p, 2, v.transmittance);
+  v.multiple = viewTableEncode(p, 3, v.multiple);
   return v;
 }
 
@@ -1012,6 +1170,7 @@ LutView viewTableFiltered(IN(SkyParams) p, IN(ViewTableCell) c, IN(ViewTableQuad
   v.rayleigh = viewTableBlend(p, 0, c, rayleigh);
   v.mie = viewTableBlend(p, 1, c, viewTableQuad(1, c));
   v.transmittance = viewTableBlend(p, 2, c, viewTableQuad(2, c));
+  v.multiple = multipleScatteringOn(p) ? viewTableBlend(p, 3, c, viewTableQuad(3, c)) : Real3(0);
   return v;
 }
 
@@ -1038,6 +1197,7 @@ LutView viewTableLookup(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
   v.rayleigh = viewTableDecode(p, 0, viewTableFilteredTexel(0, uv));
   v.mie = viewTableDecode(p, 1, viewTableFilteredTexel(1, uv));
   v.transmittance = viewTableDecode(p, 2, viewTableFilteredTexel(2, uv));
+  v.multiple = multipleScatteringOn(p) ? viewTableDecode(p, 3, viewTableFilteredTexel(3, uv)) : Real3(0);
   return v;
 }
 #else

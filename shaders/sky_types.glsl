@@ -13,6 +13,11 @@ const int kModelLut = 2;        // single scattering, the sun's transmittance fr
 
 // Quadrature samples per texel of the lut tier's transmittance bake.
 const int kTransmittanceBakeSamples = 32;
+// The multiple-scattering bake (Hillaire 2020, 5.5): directions per texel (kMsZeniths x
+// kMsAzimuths, equal solid angles) and steps along each.
+const int kMsZeniths = 8;
+const int kMsAzimuths = 8;
+const int kMsSteps = 20;
 
 
 // Ground modes (SkyParams.groundMode).
@@ -38,6 +43,9 @@ struct SkyParams {
   int viewTableWidth;         // the lut tier's view table (azimuth from the sun); 0: none,
   int viewTableHeight;        // each direction integrated instead (zenith angle; even)
   Real viewTableMuS;          // the sun's zenith cosine the view table was baked for
+  int msTableWidth;           // the multiple-scattering table psi_ms(mu_s, h): texels along
+  int msTableHeight;          // the sun's zenith cosine, along altitude; 0: none
+  Real multipleScattering;    // the artist's factor on psi_ms: 0 single scattering, 1 physical
 
   Real planetRadius;          // R, km, > 0
   Real atmosphereHeight;      // top radius = R + atmosphereHeight, km, > 0
@@ -66,6 +74,7 @@ struct SkyParams {
   Real3 sunDiskRadiance;      // E * disk intensity; 0 hides the disk
 
   Real3 groundColor;          // albedo (lit) or flat colour (color mode)
+  Real3 groundAlbedo;         // the ground's reflectance in the multiple-scattering bounce
   Real3 groundAmbient;        // irradiance from the sky on the ground (host: zenith radiance * pi)
 };
 
@@ -85,6 +94,7 @@ struct LutView {
   Real3 rayleigh;             // E beta_R * integral; times the Rayleigh phase: radiance
   Real3 mie;                  // E beta_M,s * integral; times the Mie phase: radiance
   Real3 transmittance;        // along the ray (to the ground if hit)
+  Real3 multiple;             // E k integral of sigma_s T psi_ms: radiance (isotropic, no phase)
 };
 
 // The part of a view ray inside the atmosphere: [tStart, tEnd], and whether it ends on the

@@ -897,7 +897,8 @@ TEST_CASE("a lut renderer edited in place draws what a fresh one draws, keeping 
   base.render.model = ModelTier::Lut;
   base.sun.elevationDeg = 4.0;
   for (const Edit& edit : edits) {
-    CAPTURE(edit.what);
+    const std::string what = edit.what;
+    CAPTURE(what);
     Style edited = base;
     edit.apply(edited);
     const gpu::SkyParams a = toFloat(makeSkyParams(base, ModelTier::Lut)), b = toFloat(makeSkyParams(edited, ModelTier::Lut));
@@ -967,4 +968,51 @@ TEST_CASE("the shadow test and the ground are compiled out only where no view ra
   up.fovYDeg = 60.0;
   const ViewBasis b = cameraBasis(up, 160, 90);
   CHECK_FALSE(groundPossibleInView(b.forward, b.right, b.down));
+}
+
+// Multiple scattering on the GPU: psi_ms baked in its own pass from the same model code agrees
+// with the CPU's bake, and every tier draws what the CPU draws with it on.
+TEST_CASE("multiple scattering: the GPU's psi_ms bake agrees with the CPU's; GPU and CPU draw the same sky with it") {
+  for (double elevation : {30.0, -4.0}) {
+    CAPTURE(elevation);
+    Style style = defaultStyle();
+    style.sun.elevationDeg = elevation;
+    style.atmosphere.multipleScattering = 1.0;
+    style.ground.albedo = Rgb{0.3, 0.3, 0.3};
+    for (ModelTier tier : {ModelTier::ONeil, ModelTier::Integrated, ModelTier::Lut}) {
+      const std::string tierName = toString(tier);
+      CAPTURE(tierName);
+      CHECK(shaderFeaturesFor(style, tier).multipleScattering);
+      std::string error;
+      auto g = GpuSkyRenderer::createHeadless(style, tier, &error);
+      REQUIRE_MESSAGE(g != nullptr, error);
+      auto c = makeCpuRenderer(style, tier, 0);
+      if (tier == ModelTier::Lut) {
+        const SkyEvaluator cpu(style, tier);
+        REQUIRE(cpu.multipleScatteringTable() != nullptr);
+        const MultipleScatteringTable& m = *cpu.multipleScatteringTable();
+        const MultipleScatteringTable gm = g->readMultipleScatteringTable();
+        REQUIRE(gm.texels.size() == m.texels.size());
+        double worst = 0;
+        for (size_t i = 0; i < m.texels.size(); ++i)
+          for (int k = 0; k < 3; ++k) {
+            REQUIRE(std::isfinite(gm.texels[i][k]));
+            worst = std::max(worst, std::abs(double(gm.texels[i][k]) - m.texels[i][k]) / std::max(double(m.texels[i][k]), 1e-6));
+          }
+        CHECK(worst <= 1e-3);
+        MESSAGE("psi_ms: GPU vs CPU bake, largest relative difference " << worst);
+      }
+      for (int face : {1, 2, 3}) {
+        const RgbImage a = g->renderView(glFaceBasis(face), 20, 20), b = c->renderView(glFaceBasis(face), 20, 20);
+        REQUIRE(a.pixels.size() == b.pixels.size());
+        size_t within = 0;
+        const double bound = tier != ModelTier::Lut ? 1e-4 : elevation < 0.0 ? 5e-3 : 1e-3;
+        for (size_t i = 0; i < a.pixels.size(); ++i) {
+          REQUIRE(std::isfinite(a.pixels[i]));
+          within += std::abs(double(a.pixels[i]) - b.pixels[i]) / std::max(std::abs(double(b.pixels[i])), 1e-6) <= bound;
+        }
+        CHECK(double(within) >= 0.995 * double(a.pixels.size()));
+      }
+    }
+  }
 }

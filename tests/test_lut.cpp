@@ -268,3 +268,117 @@ TEST_CASE("lut tier: sunset clouds lit through lut's own transmittance, within 1
   CAPTURE(e.rms);
   CHECK(e.rms <= 0.01);
 }
+
+// ---------------------------------------------------------------------------------------
+// Multiple scattering (issue 11): psi_ms, the style keys, their defaults for old files.
+
+TEST_CASE("multiple scattering: Earth's f_ms within Hillaire 2020's figures at 0-15 km") {
+  // Hillaire (2020, fig. 9) computes f_ms for Earth from 0 to 15 km: about 0.08-0.10 (red),
+  // 0.15-0.18 (green), 0.25-0.33 (blue). The sun's elevation does not enter f_ms.
+  gpu::SkyParams p = toFloat(makeSkyParams(defaultStyle(), ModelTier::Lut));
+  const TransmittanceTable t = bakeTransmittanceTable(p);
+  const TransmittanceTableScope scope(&t);
+  for (float h : {0.0f, 5.0f, 10.0f, 15.0f}) {
+    CAPTURE(h);
+    glm::vec3 second, fraction;
+    gpu::multipleScatteringGather(p, h, 0.5f, second, fraction);
+    MESSAGE("f_ms at " << h << " km: " << fraction.x << ", " << fraction.y << ", " << fraction.z);
+    CHECK(fraction.x >= 0.06f);
+    CHECK(fraction.x <= 0.11f);
+    CHECK(fraction.y >= 0.12f);
+    CHECK(fraction.y <= 0.19f);
+    CHECK(fraction.z >= 0.21f);
+    CHECK(fraction.z <= 0.34f);
+    CHECK(fraction.x < fraction.y);
+    CHECK(fraction.y < fraction.z);
+  }
+}
+
+TEST_CASE("multiple scattering: a file without the key is single scattering, to the bit; the keys round-trip") {
+  const Style old = preset("earth-sunset.json");  // written before the key existed
+  CHECK(old.atmosphere.multipleScattering == 0.0);
+  CHECK_FALSE(old.ground.albedo.has_value());
+  Style explicitZero = old;
+  explicitZero.atmosphere.multipleScattering = 0.0;
+  explicitZero.ground.albedo = old.ground.color;  // the lit ground reflected its colour
+  for (ModelTier tier : {ModelTier::ONeil, ModelTier::Integrated, ModelTier::Lut}) {
+    const SkyEvaluator a(old, tier), b(explicitZero, tier);
+    CHECK(a.multipleScatteringTable() == nullptr);
+    for (const glm::dvec3& d : {azEl(0, 90), azEl(0, 2), azEl(180, 10), azEl(30, -20)}) CHECK(a.radiance(d) == b.radiance(d));
+  }
+  Style s = defaultStyle();
+  s.atmosphere.multipleScattering = 1.25;
+  s.ground.albedo = Rgb{0.3, 0.25, 0.2};
+  const StyleLoadResult back = parseStyle(styleToJson(s).dump(), "<round trip>");
+  REQUIRE(back.ok());
+  CHECK(back.style->atmosphere.multipleScattering == 1.25);
+  REQUIRE(back.style->ground.albedo.has_value());
+  CHECK(*back.style->ground.albedo == Rgb{0.3, 0.25, 0.2});
+  // Out of range: one line naming the source, the field and the value.
+  nlohmann::json j = styleToJson(defaultStyle());
+  j["atmosphere"]["multipleScattering"] = 2.5;
+  const StyleLoadResult bad = parseStyle(j.dump(), "boost.json");
+  REQUIRE(bad.errors.size() == 1);
+  CHECK(bad.errors[0].find("boost.json: /atmosphere/multipleScattering") == 0);
+  CHECK(bad.errors[0].find("2.5") != std::string::npos);
+}
+
+TEST_CASE("multiple scattering: finite when f_ms -> 1 (an absurdly dense, purely scattering atmosphere)") {
+  Style s = defaultStyle();
+  s.atmosphere.rayleighScaleHeightKm = 1e4;  // uniform to the top
+  s.atmosphere.mieScaleHeightKm = 1e4;
+  s.atmosphere.ozone.enabled = false;
+  s.scattering.rayleighPerKm = {10, 10, 10};
+  s.scattering.miePerKm = {10, 10, 10};
+  s.scattering.mieAbsorptionPerKm = {0, 0, 0};
+  s.atmosphere.multipleScattering = 2.0;
+  s.ground.albedo = Rgb{1, 1, 1};
+  gpu::SkyParams p = toFloat(makeSkyParams(s, ModelTier::Lut));
+  const TransmittanceTable t = bakeTransmittanceTable(p);
+  {
+    const TransmittanceTableScope scope(&t);
+    glm::vec3 second, fraction;
+    gpu::multipleScatteringGather(p, 1.0f, 0.5f, second, fraction);
+    CHECK(fraction.x > 0.9f);  // the series is near its pole
+  }
+  const MultipleScatteringTable m = bakeMultipleScatteringTable(p, t);
+  for (const glm::vec3& v : m.texels)
+    for (int c = 0; c < 3; ++c) REQUIRE((std::isfinite(v[c]) && v[c] >= 0.0f));
+  for (ModelTier tier : {ModelTier::ONeil, ModelTier::Integrated, ModelTier::Lut})
+    for (double e : {60.0, 0.0, -10.0}) {
+      const SkyEvaluator ev(sunAt(s, e), tier);
+      for (const glm::dvec3& d : {azEl(0, 90), azEl(0, 1), azEl(90, -30)}) {
+        const glm::dvec3 L = ev.radiance(d);
+        for (int c = 0; c < 3; ++c) REQUIRE((std::isfinite(L[c]) && L[c] >= 0.0));
+      }
+    }
+}
+
+TEST_CASE("multiple scattering: it adds light to every tier, most in twilight; the total to single ratios") {
+  // Recorded for the README: total / single scattering at the zenith and 2 degrees above the
+  // horizon opposite the sun, Earth, with the lut tier.
+  for (double e : {60.0, 10.0, 2.0, -2.0, -6.0}) {
+    CAPTURE(e);
+    Style single = sunAt(defaultStyle(), e), multiple = single;
+    multiple.atmosphere.multipleScattering = 1.0;
+    std::string line;
+    for (ModelTier tier : {ModelTier::ONeil, ModelTier::Integrated, ModelTier::Lut}) {
+      const SkyEvaluator a(single, tier), b(multiple, tier);
+      REQUIRE(b.multipleScatteringTable() != nullptr);
+      for (const glm::dvec3& d : {azEl(0, 90), azEl(180, 2)}) {
+        const glm::dvec3 s1 = a.radiance(d), s2 = b.radiance(d);
+        for (int c = 0; c < 3; ++c) CHECK(s2[c] > s1[c]);
+        if (tier == ModelTier::Lut) {
+          char buf[128];
+          if (s1.z > 1e-6 * s2.z)
+            std::snprintf(buf, sizeof buf, " %s %.2f/%.2f/%.2f", d.y > 0.9 ? "zenith" : "2°", s2.x / s1.x, s2.y / s1.y,
+                          s2.z / s1.z);
+          else  // in the planet's shadow: single scattering is ~0, all of it is multiple
+            std::snprintf(buf, sizeof buf, " %s multiple only (single %.1e of it)", d.y > 0.9 ? "zenith" : "2°", s1.z / s2.z);
+          line += buf;
+        }
+      }
+    }
+    MESSAGE("sun " << e << "°: total/single (R/G/B)" << line);
+  }
+}

@@ -668,7 +668,9 @@ class SchemaAgreement {
       visited.insert(pattern(pointer));
       return;
     }
-    const bool sampleCount = pointer == "/render/viewSamples" || pointer == "/render/lightSamples";
+    // Keys whose absence means something of its own (the tier's samples; the ground's colour).
+    const bool sampleCount = pointer == "/render/viewSamples" || pointer == "/render/lightSamples" ||
+                             pointer == "/ground/albedo";
     if (!required && !sampleCount) CHECK_MESSAGE(property.contains("default"), pointer << " has no default");
     const std::string type = t.value("type", "");
     if (type == "object" && t.contains("properties")) {
@@ -703,8 +705,8 @@ class SchemaAgreement {
       walkObject(resolve(t["items"]), pointer + "/0", base);
     } else if (type == "array") {  // colours: three bounded numbers
       const json& items = t.at("items");
-      json values = json(base.contains(json::json_pointer(pointer)) ? base.at(json::json_pointer(pointer))
-                                                                     : defaults_.at(json::json_pointer(pointer)));
+      const json::json_pointer at(pointer);
+      json values = base.contains(at) ? base.at(at) : defaults_.contains(at) ? defaults_.at(at) : json::array({0.5, 0.5, 0.5});
       json withBase = base;
       withBase[json::json_pointer(pointer)] = values;
       checkArrayLength(t, withBase, pointer);
@@ -773,6 +775,7 @@ TEST_CASE("style: the schema and the loader agree on every key, range, choice an
   sky::Style full;
   full.render.viewSamples = 32;
   full.render.lightSamples = 8;
+  full.ground.albedo = sky::Rgb{0.3, 0.3, 0.3};
   full.clouds.shapes.push_back({sky::CloudShapeKind::Points, {{0.0, 20.0}}});
   full.clouds.shapes.push_back({sky::CloudShapeKind::Spline, {{0.0, 20.0}, {5.0, 20.0}}});
   std::set<std::string> written;

@@ -15,9 +15,12 @@ constexpr int kTileSize = 512;
 // The texture unit the transmittance table is bound to: not 0, which a host's own drawing
 // (the editor's ImGui) rebinds between our draws.
 constexpr int kTableUnit = 5;
-// The view table's three planes (Rayleigh sums, Mie sums, transmittance), on units 6, 7, 8.
+// The view table's four planes (Rayleigh sums, Mie sums, transmittance, multiple scattering),
+// on units 6 to 9; the multiple-scattering table on unit 10.
 constexpr int kViewUnit = 6;
-constexpr const char* kViewSamplers[3] = {"uViewRayleigh", "uViewMie", "uViewTransmittance"};
+constexpr int kViewPlanes = 4;
+constexpr const char* kViewSamplers[kViewPlanes] = {"uViewRayleigh", "uViewMie", "uViewTransmittance", "uViewMultiple"};
+constexpr int kMsUnit = 10;
 
 GLuint compileShader(GLenum type, const std::string& source, std::string* error) {
   GLuint shader = glCreateShader(type);
@@ -87,7 +90,7 @@ bool drawIntoTextures(GLuint fbo, const GLuint* textures, int count, GLuint vao,
   GLint viewport[4] = {0, 0, 0, 0};
   glGetIntegerv(GL_VIEWPORT, viewport);
   glBindFramebuffer(GL_FRAMEBUFFER, fbo);
-  GLenum buffers[3] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
+  GLenum buffers[4] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2, GL_COLOR_ATTACHMENT3};
   for (int i = 0; i < count; ++i)
     glFramebufferTexture2D(GL_FRAMEBUFFER, buffers[i], GL_TEXTURE_2D, textures[i], 0);
   glDrawBuffers(count, buffers);
@@ -144,7 +147,10 @@ GpuSkyRenderer::~GpuSkyRenderer() {
   if (tableTexture_) glDeleteTextures(1, &tableTexture_);
   if (viewProgram_) glDeleteProgram(viewProgram_);
   if (viewFbo_) glDeleteFramebuffers(1, &viewFbo_);
-  if (viewTextures_[0]) glDeleteTextures(3, viewTextures_);
+  if (viewTextures_[0]) glDeleteTextures(kViewPlanes, viewTextures_);
+  if (msProgram_) glDeleteProgram(msProgram_);
+  if (msFbo_) glDeleteFramebuffers(1, &msFbo_);
+  if (msTexture_) glDeleteTextures(1, &msTexture_);
 }
 
 std::string GpuSkyRenderer::description() const {
@@ -216,14 +222,15 @@ bool GpuSkyRenderer::setStyle(const Style& style, std::optional<ModelTier> tier,
   const bool rebuild = passes_.empty() || !(features == features_);
   // What the tables were baked from, before this edit (an edit that touches none of their
   // inputs keeps them: sameTransmittanceInputs, sameViewTableInputs).
-  const bool hadTables = sky_ && !rebuild && tableTexture_ && sky_->tier() == ModelTier::Lut;
+  const bool hadTables = sky_ && !rebuild && tableTexture_;
   const gpu::SkyParams before = sky_ ? sky_->floatParams() : gpu::SkyParams{};
   sky_ = std::move(next);
   features_ = features;
   tonemap_ = style.tonemap;
-  if (rebuild && viewProgram_) {  // the view-table bake is compiled for the features too
-    glDeleteProgram(viewProgram_);
-    viewProgram_ = 0;
+  if (rebuild) {  // the bakes are compiled for the features too
+    if (viewProgram_) glDeleteProgram(viewProgram_);
+    if (msProgram_) glDeleteProgram(msProgram_);
+    viewProgram_ = msProgram_ = 0;
   }
   if (rebuild) {
     for (const SkyPass& pass : passes_) glDeleteProgram(pass.program);
@@ -234,7 +241,10 @@ bool GpuSkyRenderer::setStyle(const Style& style, std::optional<ModelTier> tier,
   const bool keepTransmittance = hadTables && sameTransmittanceInputs(before, now);
   const bool keepView = keepTransmittance && viewTextures_[0] && viewBakedWidth_ == viewTableWidth_ &&
                         viewBakedHeight_ == viewTableHeight_ && sameViewTableInputs(before, now);
-  if (features_.tier == gpu::kModelLut && !keepTransmittance && !bakeTransmittance(error)) return false;
+  const bool keepMultiple = keepTransmittance && msTexture_ && sameMultipleScatteringInputs(before, now);
+  const bool tables = features_.tier == gpu::kModelLut || features_.multipleScattering;
+  if (tables && !keepTransmittance && !bakeTransmittance(error)) return false;
+  if (features_.multipleScattering && !keepMultiple && !bakeMultipleScattering(error)) return false;
   if (features_.viewTable && !keepView && !bakeViewTable(error)) return false;
   ++paramsVersion_;  // each pass takes the new parameters when next used (after the bakes: they
                      // carry the view table's size)
@@ -307,11 +317,11 @@ bool GpuSkyRenderer::bakeViewTable(std::string* error) {
   }
   const int w = std::max(viewTableWidth_, 2), h = std::max(viewTableHeight_ + (viewTableHeight_ & 1), 2);
   if (!viewTextures_[0] || viewWidth_ != w || viewHeight_ != h) {
-    if (!viewTextures_[0]) glGenTextures(3, viewTextures_);
+    if (!viewTextures_[0]) glGenTextures(kViewPlanes, viewTextures_);
     if (!viewFbo_) glGenFramebuffers(1, &viewFbo_);
     viewWidth_ = w;
     viewHeight_ = h;
-    for (int i = 0; i < 3; ++i) allocateTableTexture(viewTextures_[i], kViewUnit + i, w, h, GL_LINEAR);  // fetched, or filtered by previews
+    for (int i = 0; i < kViewPlanes; ++i) allocateTableTexture(viewTextures_[i], kViewUnit + i, w, h, GL_LINEAR);  // fetched, or filtered by previews
   }
   uploadSkyParams(viewProgram_);
   glUniform1i(uniformOf(viewProgram_, "uTransmittance"), kTableUnit);
@@ -319,9 +329,11 @@ bool GpuSkyRenderer::bakeViewTable(std::string* error) {
   glGetIntegerv(GL_ACTIVE_TEXTURE, &active);
   glActiveTexture(GL_TEXTURE0 + kTableUnit);
   glBindTexture(GL_TEXTURE_2D, tableTexture_);
+  glActiveTexture(GL_TEXTURE0 + kMsUnit);
+  glBindTexture(GL_TEXTURE_2D, msTexture_);
   glActiveTexture(GLenum(active));
-  if (!drawIntoTextures(viewFbo_, viewTextures_, 3, vao_, w, h)) {
-    *error = "three RGBA32F render targets for the view table are not supported";
+  if (!drawIntoTextures(viewFbo_, viewTextures_, kViewPlanes, vao_, w, h)) {
+    *error = "four RGBA32F render targets for the view table are not supported";
     return false;
   }
   viewBakedWidth_ = viewTableWidth_;
@@ -329,14 +341,45 @@ bool GpuSkyRenderer::bakeViewTable(std::string* error) {
   return true;
 }
 
-void GpuSkyRenderer::bindTables() {
-  if (features_.tier != gpu::kModelLut || !tableTexture_) return;
+// psi_ms, baked on the GPU by the model's multipleScatteringBakeTexel (which reads the
+// transmittance table), then bound for the sky pass and the view-table bake.
+bool GpuSkyRenderer::bakeMultipleScattering(std::string* error) {
+  if (!msProgram_) {
+    msProgram_ = linkProgram(glslVersion_, assembleMultipleScatteringBakeShader(features_, glslVersion_), error);
+    if (!msProgram_) return false;
+  }
+  if (!msTexture_) {
+    glGenTextures(1, &msTexture_);
+    glGenFramebuffers(1, &msFbo_);
+    allocateTableTexture(msTexture_, kMsUnit, kMsTableWidth, kMsTableHeight, GL_NEAREST);
+  }
+  uploadSkyParams(msProgram_);
+  glUniform1i(uniformOf(msProgram_, "uTransmittance"), kTableUnit);
   GLint active = GL_TEXTURE0;
   glGetIntegerv(GL_ACTIVE_TEXTURE, &active);
   glActiveTexture(GL_TEXTURE0 + kTableUnit);
   glBindTexture(GL_TEXTURE_2D, tableTexture_);
+  glActiveTexture(GLenum(active));
+  const GLuint target[1] = {msTexture_};
+  if (!drawIntoTextures(msFbo_, target, 1, vao_, kMsTableWidth, kMsTableHeight)) {
+    *error = "an RGBA32F framebuffer for the multiple-scattering table is not supported";
+    return false;
+  }
+  return true;
+}
+
+void GpuSkyRenderer::bindTables() {
+  if (!tableTexture_ || (features_.tier != gpu::kModelLut && !features_.multipleScattering)) return;
+  GLint active = GL_TEXTURE0;
+  glGetIntegerv(GL_ACTIVE_TEXTURE, &active);
+  glActiveTexture(GL_TEXTURE0 + kTableUnit);
+  glBindTexture(GL_TEXTURE_2D, tableTexture_);
+  if (features_.multipleScattering && msTexture_) {
+    glActiveTexture(GL_TEXTURE0 + kMsUnit);
+    glBindTexture(GL_TEXTURE_2D, msTexture_);
+  }
   if (features_.viewTable && viewTextures_[0]) {
-    for (int i = 0; i < 3; ++i) {
+    for (int i = 0; i < kViewPlanes; ++i) {
       glActiveTexture(GLenum(GL_TEXTURE0 + kViewUnit + i));
       glBindTexture(GL_TEXTURE_2D, viewTextures_[i]);
     }
@@ -374,13 +417,23 @@ TransmittanceTable GpuSkyRenderer::readTransmittanceTable() {
   return t;
 }
 
+MultipleScatteringTable GpuSkyRenderer::readMultipleScatteringTable() {
+  MultipleScatteringTable t;
+  if (!features_.multipleScattering || !msTexture_) return t;
+  if (ownedContext_) ownedContext_->makeCurrent();
+  t.width = kMsTableWidth;
+  t.height = kMsTableHeight;
+  t.texels = readTableTexture(msTexture_, kMsUnit, t.width, t.height);
+  return t;
+}
+
 ViewTable GpuSkyRenderer::readViewTable() {
   ViewTable v;
   if (!features_.viewTable || !viewTextures_[0]) return v;
   if (ownedContext_) ownedContext_->makeCurrent();
   v.width = viewWidth_;
   v.height = viewHeight_;
-  for (int i = 0; i < 3; ++i) v.planes[i] = readTableTexture(viewTextures_[i], kViewUnit + i, v.width, v.height);
+  for (int i = 0; i < kViewPlanes; ++i) v.planes[i] = readTableTexture(viewTextures_[i], kViewUnit + i, v.width, v.height);
   return v;
 }
 
@@ -425,7 +478,12 @@ void GpuSkyRenderer::uploadSkyParams(unsigned program) {
   f1("uSky.viewTableMuS", std::clamp(p.sunDirection.y, -1.0f, 1.0f));
   // The tables' samplers (absent, -1, where a pass does not read them).
   i1("uTransmittance", kTableUnit);
-  for (int i = 0; i < 3; ++i) i1(kViewSamplers[i], kViewUnit + i);
+  for (int i = 0; i < kViewPlanes; ++i) i1(kViewSamplers[i], kViewUnit + i);
+  i1("uMultipleScattering", kMsUnit);
+  i1("uSky.msTableWidth", features_.multipleScattering ? kMsTableWidth : 0);
+  i1("uSky.msTableHeight", features_.multipleScattering ? kMsTableHeight : 0);
+  f1("uSky.multipleScattering", p.multipleScattering);
+  f3("uSky.groundAlbedo", p.groundAlbedo);
   f3("uUp", glm::vec3(0.0f, 1.0f, 0.0f));
   // The pattern layer goes in a uniform buffer (14 KB, std140 == the C++ layout, see
   // pattern.h's static_asserts), bound at point 1.

@@ -19,6 +19,7 @@ ShaderFeatures shaderFeaturesFor(const Style& style, ModelTier tier) {
   for (int c = 0; c < 3; ++c) f.mie = f.mie || s.miePerKm[size_t(c)] != 0.0 || s.mieAbsorptionPerKm[size_t(c)] != 0.0;
   f.ozone = style.atmosphere.ozone.enabled && style.atmosphere.ozone.widthKm > 0.0;
   f.planetShadow = tier != ModelTier::ONeil && planetShadowPossible(style);
+  f.multipleScattering = tier != ModelTier::Reference && style.atmosphere.multipleScattering > 0.0;
   f.groundMode = style.ground.mode == GroundMode::Lit       ? gpu::kGroundLit
                  : style.ground.mode == GroundMode::Horizon ? gpu::kGroundHorizon
                                                             : gpu::kGroundColor;
@@ -50,6 +51,7 @@ std::string assembleSkyFragmentShader(const ShaderFeatures& features, const SkyP
   src += std::string("#define AOAS_ENABLE_MIE ") + (features.mie ? "1" : "0") + "\n";
   src += std::string("#define AOAS_ENABLE_OZONE ") + (features.ozone ? "1" : "0") + "\n";
   src += "#define AOAS_GROUND_MODE " + std::to_string(features.groundMode) + "\n";
+  src += std::string("#define AOAS_MULTIPLE_SCATTERING ") + (features.multipleScattering ? "1" : "0") + "\n";
   src += std::string("#define AOAS_PLANET_SHADOW ") + (features.planetShadow ? "1" : "0") + "\n";
   src += std::string("#define AOAS_GROUND_IN_VIEW ") + (variant.groundInView ? "1" : "0") + "\n";
   ViewTableRead read = variant.viewTable;
@@ -85,11 +87,25 @@ std::string assembleViewTableBakeShader(const ShaderFeatures& features, int glsl
   std::string src = "#version " + std::to_string(glslVersion) + " core\n";
   src += "#define AOAS_TIER " + std::to_string(gpu::kModelLut) + "\n";
   src += "#define AOAS_VIEW_TABLE 0\n";
+  src += std::string("#define AOAS_MULTIPLE_SCATTERING ") + (features.multipleScattering ? "1" : "0") + "\n";
   src += std::string("#define AOAS_PLANET_SHADOW ") + (features.planetShadow ? "1" : "0") + "\n";
   src += std::string("#define AOAS_ENABLE_MIE ") + (features.mie ? "1" : "0") + "\n";
   src += std::string("#define AOAS_ENABLE_OZONE ") + (features.ozone ? "1" : "0") + "\n";
   for (std::string_view part : {aoas::shaders::kGlslPrelude, aoas::shaders::kSkyTypes, aoas::shaders::kSkyModel,
                                 aoas::shaders::kGpuTables, aoas::shaders::kViewTableBake}) {
+    src += part;
+    src += "\n";
+  }
+  return src;
+}
+
+std::string assembleMultipleScatteringBakeShader(const ShaderFeatures& features, int glslVersion) {
+  std::string src = "#version " + std::to_string(glslVersion) + " core\n";
+  src += "#define AOAS_TIER " + std::to_string(gpu::kModelLut) + "\n";
+  src += std::string("#define AOAS_ENABLE_MIE ") + (features.mie ? "1" : "0") + "\n";
+  src += std::string("#define AOAS_ENABLE_OZONE ") + (features.ozone ? "1" : "0") + "\n";
+  for (std::string_view part : {aoas::shaders::kGlslPrelude, aoas::shaders::kSkyTypes, aoas::shaders::kSkyModel,
+                                aoas::shaders::kGpuTables, aoas::shaders::kMultipleScatteringBake}) {
     src += part;
     src += "\n";
   }

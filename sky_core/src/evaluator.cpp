@@ -23,12 +23,24 @@ SkyEvaluator::SkyEvaluator(const Style& style, std::optional<ModelTier> tierOver
   const Style& used = asked == ModelTier::Auto ? resolved : style;
   tier_ = asked == ModelTier::Auto ? resolved.render.model : asked;
   params_ = makeSkyParams(used, tier_);
-  if (tier_ == ModelTier::Lut && cpuTables) {
+  // Multiple scattering needs its table on the CPU whichever tier (and whichever backend: the
+  // ground ambient below reads it), and that table the transmittance table.
+  const bool multiple = tier_ != ModelTier::Reference && params_.multipleScattering > 0.0;
+  if ((tier_ == ModelTier::Lut && cpuTables) || multiple) {
     const gpu::SkyParams f = toFloat(params_);
     if (previous && previous->table_ && sameTransmittanceInputs(previous->floatParams_, f))
       table_ = previous->table_;
     else
       table_ = std::make_shared<const TransmittanceTable>(bakeTransmittanceTable(f));
+  }
+  if (multiple) {
+    gpu::SkyParams f = toFloat(params_);
+    if (previous && previous->multiple_ && sameMultipleScatteringInputs(previous->floatParams_, f))
+      multiple_ = previous->multiple_;
+    else
+      multiple_ = std::make_shared<const MultipleScatteringTable>(bakeMultipleScatteringTable(f, *table_));
+    params_.msTableWidth = multiple_->width;
+    params_.msTableHeight = multiple_->height;
   }
   // Ground ambient: the irradiance of a sky as bright as its zenith everywhere, pi L_zenith
   // (a deliberately simple stand-in for the hemisphere integral). The zenith ray never
@@ -45,6 +57,7 @@ SkyEvaluator::SkyEvaluator(const Style& style, std::optional<ModelTier> tierOver
     gpu::SkyParams zenith = floatParams_;
     zenith.model = gpu::kModelIntegrated;
     zenith.lightSamples = 128;
+    const TransmittanceTableScope scope(table_.get(), nullptr, multiple_.get());
     params_.groundAmbient = glm::dvec3(gpu::skyRadiance(zenith, glm::vec3(up), glm::vec3(up))) * kPi;
   } else {
     params_.groundAmbient = radianceWithUp(up, up) * kPi;
@@ -61,6 +74,7 @@ SkyEvaluator::SkyEvaluator(const Style& style, std::optional<ModelTier> tierOver
 
 void SkyEvaluator::enableViewTable(int width, int height) {
   if (tier_ != ModelTier::Lut || !table_) return;
+  const TransmittanceTableScope scope(table_.get(), nullptr, multiple_.get());  // the bake reads psi_ms
   view_ = std::make_shared<const ViewTable>(bakeViewTable(floatParams_, *table_, width, height));
 }
 
@@ -80,7 +94,7 @@ glm::dvec3 SkyEvaluator::referenceWithPattern(const glm::dvec3& d, const glm::dv
 }
 
 glm::dvec3 SkyEvaluator::radianceWithUp(const glm::dvec3& d, const glm::dvec3& up) const {
-  const TransmittanceTableScope scope(table_.get(), view_.get());
+  const TransmittanceTableScope scope(table_.get(), view_.get(), multiple_.get());
   if (tier_ == ModelTier::Reference)
     return pattern_ ? referenceWithPattern(d, up) : referenceRadiance(params_, d, up, referenceOptions_);
   if (floatPattern_)
@@ -95,7 +109,7 @@ glm::dvec3 SkyEvaluator::radiance(const glm::dvec3& direction) const {
 glm::vec3 SkyEvaluator::radianceFloat(const glm::vec3& unitDirection) const {
   if (tier_ == ModelTier::Reference) return glm::vec3(radianceWithUp(glm::dvec3(unitDirection), {0.0, 1.0, 0.0}));
   const glm::vec3 up(0.0f, 1.0f, 0.0f);
-  const TransmittanceTableScope scope(table_.get(), view_.get());
+  const TransmittanceTableScope scope(table_.get(), view_.get(), multiple_.get());
   if (floatPattern_) return gpu::patternedSkyRadiance(floatParams_, *floatPattern_, unitDirection, up);
   return gpu::skyRadiance(floatParams_, unitDirection, up);
 }

@@ -22,10 +22,16 @@ bool sameTransmittanceInputs(const gpu::SkyParams& a, const gpu::SkyParams& b) {
          a.ozoneAbsorption == b.ozoneAbsorption;
 }
 
+bool sameMultipleScatteringInputs(const gpu::SkyParams& a, const gpu::SkyParams& b) {
+  return sameTransmittanceInputs(a, b) && a.mieScattering == b.mieScattering && a.groundAlbedo == b.groundAlbedo;
+}
+
 bool sameViewTableInputs(const gpu::SkyParams& a, const gpu::SkyParams& b) {
   return sameTransmittanceInputs(a, b) && a.model == b.model && a.viewSamples == b.viewSamples &&
          a.viewerAltitude == b.viewerAltitude && a.mieScattering == b.mieScattering &&
-         a.sunIlluminance == b.sunIlluminance && a.sunDirection.y == b.sunDirection.y;
+         a.sunIlluminance == b.sunIlluminance && a.sunDirection.y == b.sunDirection.y &&
+         a.multipleScattering == b.multipleScattering &&
+         (a.multipleScattering == 0.0f || sameMultipleScatteringInputs(a, b));
 }
 
 TransmittanceTable bakeTransmittanceTable(const gpu::SkyParams& p) {
@@ -49,8 +55,9 @@ ViewTable bakeViewTable(gpu::SkyParams& p, const TransmittanceTable& transmittan
   const size_t count = size_t(v.width) * size_t(v.height);
   for (auto& plane : v.planes) plane.resize(count);
   const gpu::SkyParams bake = p;
+  const MultipleScatteringTable* multiple = detail::currentMultiple;  // the caller's, if any
   auto rows = [&](int first, int step) {
-    const TransmittanceTableScope scope(&transmittance);
+    const TransmittanceTableScope scope(&transmittance, nullptr, multiple);
     for (int y = first; y < v.height; y += step)
       for (int x = 0; x < v.width; ++x) {
         const gpu::LutView t = gpu::viewTableBakeTexel(bake, x, y);
@@ -58,6 +65,7 @@ ViewTable bakeViewTable(gpu::SkyParams& p, const TransmittanceTable& transmittan
         v.planes[0][i] = finiteOrZero(t.rayleigh);
         v.planes[1][i] = finiteOrZero(t.mie);
         v.planes[2][i] = finiteOrZero(t.transmittance);
+        v.planes[3][i] = finiteOrZero(t.multiple);
       }
   };
   const int threads = int(std::clamp(std::thread::hardware_concurrency(), 1u, 16u));
@@ -68,14 +76,41 @@ ViewTable bakeViewTable(gpu::SkyParams& p, const TransmittanceTable& transmittan
   return v;
 }
 
-TransmittanceTableScope::TransmittanceTableScope(const TransmittanceTable* table, const ViewTable* view)
-    : previous_(detail::currentTransmittance), previousView_(detail::currentView) {
+TransmittanceTableScope::TransmittanceTableScope(const TransmittanceTable* table, const ViewTable* view,
+                                                 const MultipleScatteringTable* multiple)
+    : previous_(detail::currentTransmittance), previousView_(detail::currentView),
+      previousMultiple_(detail::currentMultiple) {
   detail::currentTransmittance = table;
   detail::currentView = view;
+  detail::currentMultiple = multiple;
 }
 TransmittanceTableScope::~TransmittanceTableScope() {
   detail::currentTransmittance = previous_;
   detail::currentView = previousView_;
+  detail::currentMultiple = previousMultiple_;
+}
+
+MultipleScatteringTable bakeMultipleScatteringTable(gpu::SkyParams& p, const TransmittanceTable& transmittance,
+                                                    int width, int height) {
+  MultipleScatteringTable t;
+  t.width = std::max(width, 2);
+  t.height = std::max(height, 2);
+  p.msTableWidth = t.width;
+  p.msTableHeight = t.height;
+  t.texels.resize(size_t(t.width) * size_t(t.height));
+  const gpu::SkyParams bake = p;
+  auto rows = [&](int first, int step) {
+    const TransmittanceTableScope scope(&transmittance);
+    for (int y = first; y < t.height; y += step)
+      for (int x = 0; x < t.width; ++x)
+        t.texels[size_t(y) * size_t(t.width) + size_t(x)] = finiteOrZero(gpu::multipleScatteringBakeTexel(bake, x, y));
+  };
+  const int threads = int(std::clamp(std::thread::hardware_concurrency(), 1u, 16u));
+  std::vector<std::thread> pool;
+  for (int k = 1; k < threads; ++k) pool.emplace_back(rows, k, threads);
+  rows(0, threads);
+  for (auto& th : pool) th.join();
+  return t;
 }
 
 const TransmittanceTable* currentTransmittanceTable() { return detail::currentTransmittance; }

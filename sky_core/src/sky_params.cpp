@@ -109,7 +109,10 @@ dbl::SkyParams makeSkyParams(const Style& style, ModelTier tier) {
   p.sunLimbDarkening = std::clamp(style.sun.disk.limbDarkening, 0.0, 1.0);
   p.sunDiskRadiance = style.sun.disk.visible ? p.sunIlluminance * style.sun.disk.intensity : glm::dvec3(0.0);
 
-  p.groundColor = toVec(style.ground.color);
+  // The lit ground reflects its albedo (its colour in files from before ground.albedo).
+  p.groundColor = toVec(style.ground.mode == GroundMode::Lit ? style.ground.reflectance() : style.ground.color);
+  p.groundAlbedo = toVec(style.ground.reflectance());
+  p.multipleScattering = std::clamp(style.atmosphere.multipleScattering, 0.0, 2.0);
   p.groundAmbient = glm::dvec3(0.0);
   return p;
 }
@@ -135,6 +138,9 @@ gpu::SkyParams toFloat(const dbl::SkyParams& d) {
   f.viewTableWidth = d.viewTableWidth;
   f.viewTableHeight = d.viewTableHeight;
   f.viewTableMuS = float(d.viewTableMuS);
+  f.msTableWidth = d.msTableWidth;
+  f.msTableHeight = d.msTableHeight;
+  f.multipleScattering = float(d.multipleScattering);
   f.planetRadius = float(d.planetRadius);
   f.atmosphereHeight = float(d.atmosphereHeight);
   f.rayleighScaleHeight = float(d.rayleighScaleHeight);
@@ -156,6 +162,7 @@ gpu::SkyParams toFloat(const dbl::SkyParams& d) {
   f.sunLimbDarkening = float(d.sunLimbDarkening);
   f.sunDiskRadiance = glm::vec3(d.sunDiskRadiance);
   f.groundColor = glm::vec3(d.groundColor);
+  f.groundAlbedo = glm::vec3(d.groundAlbedo);
   f.groundAmbient = glm::vec3(d.groundAmbient);
   return f;
 }

@@ -141,6 +141,7 @@ constexpr Range kCoefficientPerKm = closedRange(0.0, 10.0);
 constexpr Range kOzonePeakAltitudeKm = closedRange(0.0, 1e5);
 constexpr Range kOzoneWidthKm = aboveZeroTo(1e5);
 constexpr Range kAnisotropy = closedRange(-1.0, 1.0);
+constexpr Range kMultipleScattering = closedRange(0.0, 2.0);
 constexpr Range kAzimuthDeg = closedRange(-360.0, 360.0);
 constexpr Range kElevationDeg = closedRange(-90.0, 90.0);
 constexpr Range kLightColor = closedRange(0.0, 1e4);   // sun colour: a tint, may exceed 1
@@ -586,6 +587,7 @@ class StyleReader {
       oz.number("widthKm", a.ozone.widthKm, kOzoneWidthKm);
       oz.keepUnknownKeys();
     }
+    o.number("multipleScattering", a.multipleScattering, kMultipleScattering);
     o.keepUnknownKeys();
   }
 
@@ -717,6 +719,10 @@ class StyleReader {
   void readGround(ObjectReader o) {
     o.choice<GroundMode>("mode", style_.ground.mode, kGroundModes);
     o.rgb("color", style_.ground.color, kUnit);
+    if (const json* v = o.take("albedo")) {
+      Rgb albedo = style_.ground.reflectance();
+      if (readRgb(d_, *v, o.at("albedo"), kUnit, albedo)) style_.ground.albedo = albedo;
+    }
     o.keepUnknownKeys();
   }
 
@@ -1061,6 +1067,7 @@ nlohmann::ordered_json styleToJson(const Style& style) {
   ozone["absorptionPerKm"] = rgbJson(a.ozone.absorptionPerKm);
   ozone["peakAltitudeKm"] = a.ozone.peakAltitudeKm;
   ozone["widthKm"] = a.ozone.widthKm;
+  atmosphere["multipleScattering"] = a.multipleScattering;
 
   const Scattering& s = style.scattering;
   ordered_json& scattering = j["scattering"] = ordered_json::object();
@@ -1105,6 +1112,7 @@ nlohmann::ordered_json styleToJson(const Style& style) {
   ordered_json& ground = j["ground"] = ordered_json::object();
   ground["mode"] = enumName<GroundMode>(kGroundModes, style.ground.mode);
   ground["color"] = rgbJson(style.ground.color);
+  if (style.ground.albedo) ground["albedo"] = rgbJson(*style.ground.albedo);
 
   ordered_json& render = j["render"] = ordered_json::object();
   const ModelTier tier = style.render.model == ModelTier::Reference ? ModelTier::Integrated : style.render.model;

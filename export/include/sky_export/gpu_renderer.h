@@ -59,6 +59,8 @@ class GpuSkyRenderer final : public SkyRenderer {
   TransmittanceTable readTransmittanceTable();
   // Its view table as the GPU baked it, planes encoded as stored (empty when not drawn from one).
   ViewTable readViewTable();
+  // psi_ms as the GPU baked it (empty when the style has no multiple scattering).
+  MultipleScatteringTable readMultipleScatteringTable();
 
   Backend backend() const override { return Backend::Gpu; }
   std::string description() const override;
@@ -82,6 +84,7 @@ class GpuSkyRenderer final : public SkyRenderer {
   unsigned useSkyPass(const SkyPassVariant& variant, std::string* error = nullptr);
   bool bakeTransmittance(std::string* error);
   bool bakeViewTable(std::string* error);
+  bool bakeMultipleScattering(std::string* error);
   void bindTables();
   void uploadSkyParams(unsigned program);
   int uniform(const char* name) const;
@@ -112,7 +115,8 @@ class GpuSkyRenderer final : public SkyRenderer {
   unsigned keep_ = 0;  // KeepCompiledIn
   int viewTableWidth_ = kViewTableWidth, viewTableHeight_ = kViewTableHeight;  // asked for
   bool viewTableOnly_ = false;
-  unsigned viewProgram_ = 0, viewFbo_ = 0, viewTextures_[3] = {0, 0, 0};  // the lut tier's view table
+  unsigned viewProgram_ = 0, viewFbo_ = 0, viewTextures_[4] = {0, 0, 0, 0};  // the lut tier's view table
+  unsigned msProgram_ = 0, msFbo_ = 0, msTexture_ = 0;                      // psi_ms
   int viewWidth_ = 0, viewHeight_ = 0;                                      // as allocated
   int viewBakedWidth_ = 0, viewBakedHeight_ = 0;                            // as asked when baked
   int glslVersion_ = 450;

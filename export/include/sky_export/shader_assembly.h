@@ -17,6 +17,7 @@ struct ShaderFeatures {
   bool mie = true;    // false: the style has no Mie scattering or absorption (compiled out)
   bool ozone = true;  // false: no ozone layer (compiled out)
   int groundMode = -1;  // the style's gpu::kGround* compiled in; -1: switched by SkyParams.groundMode
+  bool multipleScattering = false;  // the style's atmosphere.multipleScattering > 0 (else compiled out)
   bool planetShadow = true;  // false: the sun is too high for the planet's shadow to reach any view
                              // ray (planetShadowPossible), its tests compiled out
   bool viewTable = false;  // lut drawn from its view table (GpuSkyRenderer::setViewTableSize)
@@ -61,6 +62,8 @@ std::string assembleSkyFragmentShader(const ShaderFeatures& features, const SkyP
 std::string assembleTransmittanceBakeShader(int glslVersion = 450);
 // The lut tier's view-table bake: three outputs, one per plane (draw it over the table's W x H).
 std::string assembleViewTableBakeShader(const ShaderFeatures& features, int glslVersion = 450);
+// The multiple-scattering bake: one fragment per texel of psi_ms.
+std::string assembleMultipleScatteringBakeShader(const ShaderFeatures& features, int glslVersion = 450);
 // The matching vertex shader (a full-screen triangle from gl_VertexID).
 std::string skyVertexShader(int glslVersion = 450);
 

@@ -38,6 +38,8 @@ class SkyEvaluator {
   // renderer reads one only for a clear sky (no ambiguity, no clouds): so does the CPU renderer.
   void enableViewTable(int width = kViewTableWidth, int height = kViewTableHeight);
   const ViewTable* viewTable() const { return view_.get(); }
+  // psi_ms, baked at construction when the style asks for multiple scattering, else null.
+  const MultipleScatteringTable* multipleScatteringTable() const { return multiple_.get(); }
   // The packed pattern layer, or null when the style uses none.
   const gpu::PatternParams* floatPattern() const { return floatPattern_.get(); }
 
@@ -63,6 +65,7 @@ class SkyEvaluator {
   gpu::SkyParams floatParams_;
   std::shared_ptr<const TransmittanceTable> table_;         // lut tier only; shared by copies
   std::shared_ptr<const ViewTable> view_;                   // lut tier, on request
+  std::shared_ptr<const MultipleScatteringTable> multiple_;  // when the style asks for it
   std::shared_ptr<const dbl::PatternParams> pattern_;       // null: no pattern layer
   std::shared_ptr<const gpu::PatternParams> floatPattern_;  // shared: copies stay cheap (14 KB)
 };

@@ -39,13 +39,24 @@ inline constexpr int kPreviewViewTableWidth = 128, kPreviewViewTableHeight = 128
 struct ViewTable {
   int width = 0;
   int height = 0;
-  std::vector<glm::vec3> planes[3];  // Rayleigh sums, Mie sums, transmittance; row-major
+  std::vector<glm::vec3> planes[4];  // Rayleigh sums, Mie sums, transmittance, multiple scattering; row-major
 };
 
 // Every texel through gpu::viewTableBakeTexel, on every core; reads `transmittance`. p gets
 // the table's size and sun (p.viewTableWidth/Height/MuS) so that the model reads it.
 ViewTable bakeViewTable(gpu::SkyParams& p, const TransmittanceTable& transmittance, int width = kViewTableWidth,
                         int height = kViewTableHeight);
+
+// The multiple-scattering table psi_ms (sky_model.glsl, "Multiple scattering"): 32 x 32 as
+// Hillaire's, along the sun's zenith cosine (-1 .. 1) and altitude (0 .. top); the same layout
+// as the transmittance table.
+inline constexpr int kMsTableWidth = 32, kMsTableHeight = 32;
+using MultipleScatteringTable = TransmittanceTable;
+
+// Every texel through gpu::multipleScatteringBakeTexel on every core; reads `transmittance`.
+// p gets the table's size (p.msTableWidth/Height) so that the model reads it.
+MultipleScatteringTable bakeMultipleScatteringTable(gpu::SkyParams& p, const TransmittanceTable& transmittance,
+                                                    int width = kMsTableWidth, int height = kMsTableHeight);
 
 // Whether two parameter sets bake the same transmittance table (every field its bake reads is
 // equal, the size included), and the same view table (those and the view table's own inputs:
@@ -54,11 +65,13 @@ ViewTable bakeViewTable(gpu::SkyParams& p, const TransmittanceTable& transmittan
 // pattern layer) keeps the tables instead of re-baking them.
 bool sameTransmittanceInputs(const gpu::SkyParams& a, const gpu::SkyParams& b);
 bool sameViewTableInputs(const gpu::SkyParams& a, const gpu::SkyParams& b);
+bool sameMultipleScatteringInputs(const gpu::SkyParams& a, const gpu::SkyParams& b);
 
 // Makes the tables the ones the model reads on this thread while the scope lives (nests).
 class TransmittanceTableScope {
  public:
-  explicit TransmittanceTableScope(const TransmittanceTable* table, const ViewTable* view = nullptr);
+  explicit TransmittanceTableScope(const TransmittanceTable* table, const ViewTable* view = nullptr,
+                                   const MultipleScatteringTable* multiple = nullptr);
   ~TransmittanceTableScope();
   TransmittanceTableScope(const TransmittanceTableScope&) = delete;
   TransmittanceTableScope& operator=(const TransmittanceTableScope&) = delete;
@@ -66,6 +79,7 @@ class TransmittanceTableScope {
  private:
   const TransmittanceTable* previous_;
   const ViewTable* previousView_;
+  const MultipleScatteringTable* previousMultiple_;
 };
 
 namespace detail {
@@ -73,6 +87,7 @@ namespace detail {
 // there so that each texel fetch is a load, not a call.
 inline thread_local const TransmittanceTable* currentTransmittance = nullptr;
 inline thread_local const ViewTable* currentView = nullptr;
+inline thread_local const MultipleScatteringTable* currentMultiple = nullptr;
 
 // A texel clamped to the table; with no table (a bug: the lut tier outside an evaluator) 0.
 inline glm::vec3 transmittanceTexelOfCurrent(int x, int y) {
@@ -84,10 +99,17 @@ inline glm::vec3 transmittanceTexelOfCurrent(int x, int y) {
 }
 inline glm::vec3 viewTexelOfCurrent(int plane, int x, int y) {
   const ViewTable* t = currentView;
-  if (!t || plane < 0 || plane > 2 || t->planes[plane].empty()) return glm::vec3(0.0f);
+  if (!t || plane < 0 || plane > 3 || t->planes[plane].empty()) return glm::vec3(0.0f);
   x = x < 0 ? 0 : (x >= t->width ? t->width - 1 : x);
   y = y < 0 ? 0 : (y >= t->height ? t->height - 1 : y);
   return t->planes[plane][size_t(y) * size_t(t->width) + size_t(x)];
+}
+inline glm::vec3 multipleTexelOfCurrent(int x, int y) {
+  const MultipleScatteringTable* t = currentMultiple;
+  if (!t || t->texels.empty()) return glm::vec3(0.0f);
+  x = x < 0 ? 0 : (x >= t->width ? t->width - 1 : x);
+  y = y < 0 ? 0 : (y >= t->height ? t->height - 1 : y);
+  return t->texels[size_t(y) * size_t(t->width) + size_t(x)];
 }
 }  // namespace detail
 

@@ -70,6 +70,10 @@
   Real3 horizonDirection(IN(Real3) d, IN(Real3) up, Real muHorizon);                        \
   Real tierPlanetRadius(IN(SkyParams) p);                                                   \
   int groundModeOf(IN(SkyParams) p);                                                        \
+  Real3 multipleScatteringBakeTexel(IN(SkyParams) p, int x, int y);                         \
+  void multipleScatteringGather(IN(SkyParams) p, Real h, Real mu_s, OUT(Real3) second, OUT(Real3) fraction); \
+  Real3 multipleScatteringLookup(IN(SkyParams) p, Real h, Real mu_s);                       \
+  bool multipleScatteringOn(IN(SkyParams) p);                                               \
   bool groundInView();                                                                      \
   bool planetShadowInView();                                                                \
   Real3 composeRadiance(IN(SkyParams) p, IN(Real3) d, IN(SkySample) s, IN(Real3) horizonInscatter); \

@@ -36,6 +36,9 @@ struct Atmosphere {
   double rayleighScaleHeightKm = 8.0;    // (0, 1e4]
   double mieScaleHeightKm = 1.2;         // (0, 1e4]
   OzoneLayer ozone;
+  // Light scattered more than once (sky_model.glsl, "Multiple scattering"): 0 single
+  // scattering (what a file without the key means), 1 physical, up to 2 an artistic boost.
+  double multipleScattering = 0.0;       // [0, 2]
 };
 
 // The hue: scattering constants, any colour allowed (non-photoreal included).
@@ -104,6 +107,10 @@ struct Clouds {
 struct Ground {
   GroundMode mode = GroundMode::Lit;
   Rgb color{0.12, 0.11, 0.10};  // albedo (lit) or flat colour
+  // The ground's reflectance: the lit ground and the multiple-scattering bounce. Absent (files
+  // from before it): `color`, which is what the lit ground always reflected.
+  std::optional<Rgb> albedo;
+  Rgb reflectance() const { return albedo.value_or(color); }
 };
 
 struct RenderSettings {
