@@ -461,62 +461,112 @@ Real3 scatteringAt(IN(SkyParams) p, Real h) {
   return p.rayleighScattering * rayleighDensity(p, h) + p.mieScattering * mieDensity(p, h);
 }
 
-// What a point at altitude h gathers with the sun at zenith cosine mu_s: the second order
-// (per unit sun illuminance) and f_ms, over kMsZeniths x kMsAzimuths directions.
-void multipleScatteringGather(IN(SkyParams) p, Real h, Real mu_s, OUT(Real3) second, OUT(Real3) fraction) {
+// One of the bake's directions from altitude h (zenith cosine mu), with all that does not
+// depend on the sun, so that a row of texels (one altitude, every sun) shares it: per step the
+// altitude, the distance and 1 / r there, and T sigma_s dt; the ray's share of f_ms; the ground.
+// (MsRay: sky_types.glsl.)
+
+MsRay multipleScatteringRay(IN(SkyParams) p, Real h, Real mu) {
+  MsRay ray;
   Real R = p.planetRadius;
-  second = Real3(0);    // L2: the mean over directions of what arrives from each
-  fraction = Real3(0);  // f_ms: the mean of the scattering seen along each
+  RaySegment seg = atmosphereSegment(R, p.atmosphereHeight, h, mu);
+  ray.valid = seg.valid && seg.tEnd > seg.tStart;
+  ray.hitsGround = seg.hitsGround;
+  ray.tEnd = seg.tEnd;
+  ray.seen = Real3(0);
+  Real3 column = Real3(0);  // optical depth from the point to the current step's start
+  Real span = seg.tEnd - seg.tStart;
+  Real r = R + h;
+  for (int k = 0; k < kMsSteps; ++k) {
+    Real u0 = Real(k) / Real(kMsSteps);
+    Real u1 = Real(k + 1) / Real(kMsSteps);
+    Real um = (Real(k) + Real(0.5)) / Real(kMsSteps);
+    Real ta = seg.tStart + u0 * u0 * span;
+    Real t = seg.tStart + um * um * span;
+    Real dt = (u1 * u1 - u0 * u0) * span;
+    Real rt = sqrt(max(r * r + Real(2) * r * mu * t + t * t, R * R));
+    Real hq = max((t * t + Real(2) * r * mu * t + radiusSquaredExcess(R, h)) / (rt + R), Real(0));
+    Real3 extinction = extinctionAt(p, hq);
+    Real3 weight = exp(-(column + extinction * (t - ta))) * scatteringAt(p, hq) * dt;
+    ray.stepH[k] = hq;
+    ray.stepT[k] = t;
+    ray.stepInvR[k] = Real(1) / rt;
+    ray.stepWeight[k] = ray.valid ? weight : Real3(0);
+    ray.seen += ray.stepWeight[k];
+    column += extinction * dt;
+  }
+  ray.toGround = exp(-column);
+  return ray;
+}
+
+// A ray's light for the sun at zenith cosine mu_s, summed over kMsAzimuths azimuths about the
+// zenith (in mirror pairs: the azimuths phi and 2 pi - phi see the same sun), added to the
+// second order and f_ms.
+void multipleScatteringAccumulate(IN(SkyParams) p, IN(MsRay) ray, Real h, Real mu, Real mu_s, INOUT(Real3) second,
+                                  INOUT(Real3) fraction) {
+  if (!ray.valid) return;
+  Real R = p.planetRadius;
+  Real r = R + h;
   Real sinS = safeSqrt(Real(1) - mu_s * mu_s);
-  for (int i = 0; i < kMsZeniths; ++i) {
-    Real mu = Real(1) - Real(2) * (Real(i) + Real(0.5)) / Real(kMsZeniths);  // equal solid angles
-    Real sinV = safeSqrt(Real(1) - mu * mu);
-    RaySegment seg = atmosphereSegment(R, p.atmosphereHeight, h, mu);
-    for (int j = 0; j < kMsAzimuths; ++j) {
-      Real phi = kPi * (Real(2) * Real(j) + Real(1)) / Real(kMsAzimuths);
-      Real nu = clampCosine(mu * mu_s + sinV * sinS * cos(phi));
-      if (!seg.valid || !(seg.tEnd > seg.tStart)) continue;
-      Real span = seg.tEnd - seg.tStart;
-      Real3 column = Real3(0);  // optical depth from the point to the current step's start
-      Real3 light = Real3(0);
-      Real3 seen = Real3(0);
-      for (int k = 0; k < kMsSteps; ++k) {
-        Real u0 = Real(k) / Real(kMsSteps);
-        Real u1 = Real(k + 1) / Real(kMsSteps);
-        Real um = (Real(k) + Real(0.5)) / Real(kMsSteps);
-        Real ta = seg.tStart + u0 * u0 * span;
-        Real t = seg.tStart + um * um * span;
-        Real dt = (u1 * u1 - u0 * u0) * span;
-        RayPoint q = rayPointAt(R, h, mu, mu_s, nu, t);
-        Real3 extinction = extinctionAt(p, q.h);
-        Real3 scattering = scatteringAt(p, q.h);
-        Real3 tr = exp(-(column + extinction * (t - ta)));
-        light += tr * scattering * lutSunTransmittance(p, q.h, q.mu_s) * dt;
-        seen += tr * scattering * dt;
-        column += extinction * dt;
-      }
-      light *= Real(1) / (Real(4) * kPi);  // the isotropic phase
-      if (seg.hitsGround) {
-        Real mu_s_g = cosineAlongRay(R, h, mu, mu_s, nu, seg.tEnd);
-        light += exp(-column) * lutSunTransmittance(p, Real(0), mu_s_g) * max(mu_s_g, Real(0)) * p.groundAlbedo / kPi;
-      }
-      second += light;
-      fraction += seen;
+  Real sinV = safeSqrt(Real(1) - mu * mu);
+  for (int j = 0; j < kMsAzimuths / 2; ++j) {
+    Real phi = kPi * (Real(2) * Real(j) + Real(1)) / Real(kMsAzimuths);
+    Real nu = clampCosine(mu * mu_s + sinV * sinS * cos(phi));
+    Real3 light = Real3(0);
+    for (int k = 0; k < kMsSteps; ++k) {
+      Real muS = clampCosine((r * mu_s + ray.stepT[k] * nu) * ray.stepInvR[k]);
+      light += ray.stepWeight[k] * lutSunTransmittance(p, ray.stepH[k], muS);
     }
+    light *= Real(1) / (Real(4) * kPi);  // the isotropic phase
+    if (ray.hitsGround) {
+      Real mu_s_g = cosineAlongRay(R, h, mu, mu_s, nu, ray.tEnd);
+      light += ray.toGround * lutSunTransmittance(p, Real(0), mu_s_g) * max(mu_s_g, Real(0)) * p.groundAlbedo / kPi;
+    }
+    second += Real(2) * light;
+  }
+  fraction += Real(kMsAzimuths) * ray.seen;
+}
+
+// The zenith cosine of the bake's i-th direction (equal solid angles).
+Real multipleScatteringZenith(int i) { return Real(1) - Real(2) * (Real(i) + Real(0.5)) / Real(kMsZeniths); }
+
+// psi_ms from the sums over every direction: the means, and the series over all orders.
+Real3 multipleScatteringFinish(IN(Real3) second, IN(Real3) fraction) {
+  Real count = Real(kMsZeniths * kMsAzimuths);
+  return (second / count) / (Real3(1) - min(fraction / count, Real3(kMaxMsFraction)));
+}
+
+// What a point at altitude h gathers with the sun at zenith cosine mu_s: the second order
+// (per unit sun illuminance) and f_ms, each the mean over the bake's directions.
+void multipleScatteringGather(IN(SkyParams) p, Real h, Real mu_s, OUT(Real3) second, OUT(Real3) fraction) {
+  second = Real3(0);
+  fraction = Real3(0);
+  for (int i = 0; i < kMsZeniths; ++i) {
+    Real mu = multipleScatteringZenith(i);
+    multipleScatteringAccumulate(p, multipleScatteringRay(p, h, mu), h, mu, mu_s, second, fraction);
   }
   Real count = Real(kMsZeniths * kMsAzimuths);
   second /= count;
   fraction /= count;
 }
 
-// One texel of the bake: psi_ms for the (mu_s, h) its centre stands for.
+// The (mu_s, h) of a texel of the bake.
+Real2 multipleScatteringTexelRay(IN(SkyParams) p, int x, int y) {
+  return Real2(clampCosine(Real(-1) + Real(2) * Real(x) / Real(max(p.msTableWidth - 1, 1))),
+               p.atmosphereHeight * Real(y) / Real(max(p.msTableHeight - 1, 1)));
+}
+
+// One texel of the bake: psi_ms for the (mu_s, h) its centre stands for (the GPU's; the CPU
+// prepares each row's rays once, sky_core/src/lut.cpp, with the same functions).
 Real3 multipleScatteringBakeTexel(IN(SkyParams) p, int x, int y) {
-  Real mu_s = clampCosine(Real(-1) + Real(2) * Real(x) / Real(max(p.msTableWidth - 1, 1)));
-  Real h = p.atmosphereHeight * Real(y) / Real(max(p.msTableHeight - 1, 1));
-  Real3 second;
-  Real3 fraction;
-  multipleScatteringGather(p, h, mu_s, second, fraction);
-  return second / (Real3(1) - min(fraction, Real3(kMaxMsFraction)));
+  Real2 ray = multipleScatteringTexelRay(p, x, y);
+  Real3 second = Real3(0);
+  Real3 fraction = Real3(0);
+  for (int i = 0; i < kMsZeniths; ++i) {
+    Real mu = multipleScatteringZenith(i);
+    multipleScatteringAccumulate(p, multipleScatteringRay(p, ray.y, mu), ray.y, mu, ray.x, second, fraction);
+  }
+  return multipleScatteringFinish(second, fraction);
 }
 
 // What a tier returns for a ray that sees nothing: no light, full transmittance, no ground.

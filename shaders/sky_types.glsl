@@ -78,6 +78,20 @@ struct SkyParams {
   Real3 groundAmbient;        // irradiance from the sky on the ground (host: zenith radiance * pi)
 };
 
+// One of the multiple-scattering bake's directions from a point, with all that does not depend
+// on the sun (sky_model.glsl, multipleScatteringRay).
+struct MsRay {
+  bool valid;
+  bool hitsGround;
+  Real tEnd;
+  Real3 seen;      // the integral of sigma_s T along the ray (f_ms's share)
+  Real3 toGround;  // T to the ground, where it meets it
+  Real stepH[kMsSteps];
+  Real stepT[kMsSteps];
+  Real stepInvR[kMsSteps];
+  Real3 stepWeight[kMsSteps];  // T sigma_s dt
+};
+
 // What a tier computes along one view ray.
 struct SkySample {
   Real3 inscatter;            // single-scattered radiance reaching the viewer

@@ -99,11 +99,24 @@ MultipleScatteringTable bakeMultipleScatteringTable(gpu::SkyParams& p, const Tra
   p.msTableHeight = t.height;
   t.texels.resize(size_t(t.width) * size_t(t.height));
   const gpu::SkyParams bake = p;
+  // gpu::multipleScatteringBakeTexel's arithmetic, with each row's rays (one altitude) prepared
+  // once for all its suns instead of once per texel.
   auto rows = [&](int first, int step) {
     const TransmittanceTableScope scope(&transmittance);
-    for (int y = first; y < t.height; y += step)
-      for (int x = 0; x < t.width; ++x)
-        t.texels[size_t(y) * size_t(t.width) + size_t(x)] = finiteOrZero(gpu::multipleScatteringBakeTexel(bake, x, y));
+    std::vector<gpu::MsRay> rays(size_t(gpu::kMsZeniths));
+    for (int y = first; y < t.height; y += step) {
+      const float h = gpu::multipleScatteringTexelRay(bake, 0, y).y;
+      for (int i = 0; i < gpu::kMsZeniths; ++i)
+        rays[size_t(i)] = gpu::multipleScatteringRay(bake, h, gpu::multipleScatteringZenith(i));
+      for (int x = 0; x < t.width; ++x) {
+        const float mu_s = gpu::multipleScatteringTexelRay(bake, x, y).x;
+        glm::vec3 second(0.0f), fraction(0.0f);
+        for (int i = 0; i < gpu::kMsZeniths; ++i)
+          gpu::multipleScatteringAccumulate(bake, rays[size_t(i)], h, gpu::multipleScatteringZenith(i), mu_s, second,
+                                            fraction);
+        t.texels[size_t(y) * size_t(t.width) + size_t(x)] = finiteOrZero(gpu::multipleScatteringFinish(second, fraction));
+      }
+    }
   };
   const int threads = int(std::clamp(std::thread::hardware_concurrency(), 1u, 16u));
   std::vector<std::thread> pool;

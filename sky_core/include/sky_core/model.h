@@ -72,6 +72,12 @@
   int groundModeOf(IN(SkyParams) p);                                                        \
   Real3 multipleScatteringBakeTexel(IN(SkyParams) p, int x, int y);                         \
   void multipleScatteringGather(IN(SkyParams) p, Real h, Real mu_s, OUT(Real3) second, OUT(Real3) fraction); \
+  MsRay multipleScatteringRay(IN(SkyParams) p, Real h, Real mu);                            \
+  void multipleScatteringAccumulate(IN(SkyParams) p, IN(MsRay) ray, Real h, Real mu, Real mu_s, INOUT(Real3) second, \
+                                    INOUT(Real3) fraction);                                 \
+  Real multipleScatteringZenith(int i);                                                     \
+  Real3 multipleScatteringFinish(IN(Real3) second, IN(Real3) fraction);                     \
+  Real2 multipleScatteringTexelRay(IN(SkyParams) p, int x, int y);                          \
   Real3 multipleScatteringLookup(IN(SkyParams) p, Real h, Real mu_s);                       \
   bool multipleScatteringOn(IN(SkyParams) p);                                               \
   bool groundInView();                                                                      \
