@@ -151,6 +151,10 @@ bool atmosphereSection(Atmosphere& a, Viewer& viewer) {
   changed |= ui::sliderDouble("ozone peak altitude", a.ozone.peakAltitudeKm, 0.0, 1e3, "%.1f km", Scale::Logarithmic);
   changed |= ui::sliderDouble("ozone layer width", a.ozone.widthKm, 0.1, 1e3, "%.1f km", Scale::Logarithmic);
   ImGui::EndDisabled();
+  ImGui::Separator();
+  changed |= ui::sliderDouble("multiple scattering", a.multipleScattering, 0.0, 2.0, "%.2f");
+  ui::helpMarker("Light scattered more than once: 0 single scattering, 1 physical (the blue hour, the bright "
+                 "horizon, the Earth's shadow), above 1 an artistic boost.");
   return changed;
 }
 
@@ -208,7 +212,24 @@ bool groundSection(Ground& g) {
                                {{GroundMode::Lit, "lit (albedo under the sky)"},
                                 {GroundMode::Horizon, "horizon (the sky's horizon colour)"},
                                 {GroundMode::Color, "flat colour"}});
-  changed |= ui::colourEdit(g.mode == GroundMode::Lit ? "albedo" : "colour", g.color);
+  if (g.mode == GroundMode::Lit) {
+    // The lit ground reflects its albedo; files from before ground.albedo use their colour.
+    Rgb albedo = g.reflectance();
+    if (ui::colourEdit("albedo", albedo)) {
+      g.albedo = albedo;
+      g.color = albedo;
+      changed = true;
+    }
+  } else {
+    changed |= ui::colourEdit("colour", g.color);
+    Rgb albedo = g.reflectance();
+    if (ui::colourEdit("albedo (bounce)", albedo)) {
+      g.albedo = albedo;
+      changed = true;
+    }
+  }
+  ui::helpMarker("albedo: the ground's reflectance, for the lit ground and the light it bounces back into the "
+                 "sky (with multiple scattering on).");
   return changed;
 }
 

@@ -204,7 +204,9 @@ bool GpuSkyRenderer::setStyle(const Style& style, std::optional<ModelTier> tier,
   if (ownedContext_) ownedContext_->makeCurrent();
   std::string local;
   if (!error) error = &local;
-  auto next = std::make_unique<SkyEvaluator>(style, tier, ReferenceOptions{}, nullptr, /*cpuTables=*/false);
+  // No CPU tables for the lut tier (they live on the GPU), but those multiple scattering's ground
+  // ambient reads, shared with the evaluator before this edit where their inputs are unchanged.
+  auto next = std::make_unique<SkyEvaluator>(style, tier, ReferenceOptions{}, sky_.get(), /*cpuTables=*/false);
   if (next->tier() == ModelTier::Reference) {
     *error = "the reference tier runs on the CPU only";
     return false;

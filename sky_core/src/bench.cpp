@@ -287,9 +287,16 @@ std::vector<FeatureBenchRow> runFeatureBench(const Style& base, const BenchOptio
   neither.atmosphere.ozone.enabled = false;
   Style low = all;
   low.sun.elevationDeg = 5.0;  // the planet's shadow can reach the atmosphere: lut tests for it
+  Style multiple = all, multipleLow = low;  // multiple scattering costs a psi_ms read per view sample
+  multiple.atmosphere.multipleScattering = multipleLow.atmosphere.multipleScattering = 1.0;
   const std::vector<std::pair<std::string, Style>> cases = {
-      {"Earth, sun 30° (every feature)", all}, {"ozone off", noOzone}, {"no Mie", noMie},
-      {"no Mie, no ozone", neither}, {"sun 5° (lut: the shadow test runs)", low}};
+      {"Earth, sun 30° (every feature)", all},
+      {"ozone off", noOzone},
+      {"no Mie", noMie},
+      {"no Mie, no ozone", neither},
+      {"sun 5° (lut: the shadow test runs)", low},
+      {"multiple scattering on, sun 30°", multiple},
+      {"multiple scattering on, sun 5°", multipleLow}};
   std::vector<FeatureBenchRow> rows;
   for (const auto& [name, style] : cases) {
     FeatureBenchRow r;
