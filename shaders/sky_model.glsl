@@ -427,12 +427,22 @@ Real2 multipleScatteringUv(IN(SkyParams) p, Real h, Real mu_s) {
   return Real2(tableCoordFromUnit(xMu, p.msTableWidth), tableCoordFromUnit(xH, p.msTableHeight));
 }
 
+#if defined(AOAS_FILTER_MS_TABLE) && AOAS_FILTER_MS_TABLE
+// GPU sky passes let the texture unit filter psi_ms (a read per view sample; the table is small
+// and smooth, so 8-bit filter weights on some GPUs cost nothing visible); the bakes filter as
+// the CPU does.
+Real3 multipleScatteringFiltered(Real2 uv);
+#endif
+
 // psi_ms at altitude h, sun zenith cosine mu_s: bilinear, as transmittanceTableLookup.
 Real3 multipleScatteringLookup(IN(SkyParams) p, Real h, Real mu_s) {
   int w = p.msTableWidth;
   int n = p.msTableHeight;
   if (w <= 0 || n <= 0) return Real3(0);
   Real2 uv = multipleScatteringUv(p, h, mu_s);
+#if defined(AOAS_FILTER_MS_TABLE) && AOAS_FILTER_MS_TABLE
+  return multipleScatteringFiltered(uv);
+#endif
   Real fx = clamp(uv.x * Real(w) - Real(0.5), Real(0), Real(w - 1));
   Real fy = clamp(uv.y * Real(n) - Real(0.5), Real(0), Real(n - 1));
   int x0 = min(int(floor(fx)), w - 1);

@@ -353,7 +353,7 @@ bool GpuSkyRenderer::bakeMultipleScattering(std::string* error) {
   if (!msTexture_) {
     glGenTextures(1, &msTexture_);
     glGenFramebuffers(1, &msFbo_);
-    allocateTableTexture(msTexture_, kMsUnit, kMsTableWidth, kMsTableHeight, GL_NEAREST);
+    allocateTableTexture(msTexture_, kMsUnit, kMsTableWidth, kMsTableHeight, GL_LINEAR);  // the sky passes filter it
   }
   uploadSkyParams(msProgram_);
   glUniform1i(uniformOf(msProgram_, "uTransmittance"), kTableUnit);

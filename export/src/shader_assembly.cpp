@@ -52,6 +52,7 @@ std::string assembleSkyFragmentShader(const ShaderFeatures& features, const SkyP
   src += std::string("#define AOAS_ENABLE_OZONE ") + (features.ozone ? "1" : "0") + "\n";
   src += "#define AOAS_GROUND_MODE " + std::to_string(features.groundMode) + "\n";
   src += std::string("#define AOAS_MULTIPLE_SCATTERING ") + (features.multipleScattering ? "1" : "0") + "\n";
+  src += "#define AOAS_FILTER_MS_TABLE 1\n";
   src += std::string("#define AOAS_PLANET_SHADOW ") + (features.planetShadow ? "1" : "0") + "\n";
   src += std::string("#define AOAS_GROUND_IN_VIEW ") + (variant.groundInView ? "1" : "0") + "\n";
   ViewTableRead read = variant.viewTable;
