@@ -16,6 +16,7 @@
 #include "sky_core/bench.h"
 #include "sky_core/camera.h"
 #include "sky_core/evaluator.h"
+#include "sky_core/path_tracer.h"
 #include "sky_core/style_json.h"
 #include "sky_export/export_bench.h"
 #include "sky_export/exporter.h"
@@ -128,12 +129,39 @@ struct SampleArgs {
   std::string model;
   std::string backend = "cpu";
   std::vector<std::string> dirs;
+  std::string orders;  // with --model reference: "all" or N, the path tracer
+  int paths = 4096;
+  std::uint64_t seed = 1;
 };
 
 int runSample(const SampleArgs& a) {
   sky::Style style = loadStyleOrDefault(a.style);
   std::vector<glm::dvec3> dirs;
   for (const auto& d : a.dirs) dirs.push_back(parseDirection(d));
+  if (!a.orders.empty()) {
+    // The multiple-scattering reference: a path tracer (sky_core/path_tracer.h), in double.
+    if (a.model != "reference") throw CommandError{"--orders " + a.orders + ": needs --model reference"};
+    sky::PathTracerOptions o;
+    o.paths = a.paths;
+    o.seed = a.seed;
+    if (a.orders != "all") {
+      char* end = nullptr;
+      const long n = std::strtol(a.orders.c_str(), &end, 10);
+      if (!end || *end || n < 1 || n > 1000) throw CommandError{"--orders " + a.orders + ": expected all or 1 to 1000"};
+      o.maxOrder = int(n);
+    }
+    const sky::dbl::SkyParams p = sky::SkyEvaluator(style, sky::ModelTier::Reference).params();
+    std::cout << "[";
+    for (size_t i = 0; i < dirs.size(); ++i) {
+      const sky::PathTracedRadiance r = sky::pathTraceRadiance(p, dirs[i], {0.0, 1.0, 0.0}, o);
+      std::cout << (i ? ",\n " : "") << "{\"radiance\": [" << formatNumber(r.mean.x) << ", " << formatNumber(r.mean.y)
+                << ", " << formatNumber(r.mean.z) << "], \"standardError\": [" << formatNumber(r.standardError.x) << ", "
+                << formatNumber(r.standardError.y) << ", " << formatNumber(r.standardError.z) << "], \"paths\": " << r.paths
+                << "}";
+    }
+    std::cout << "]\n";
+    return 0;
+  }
   auto renderer = makeRenderer(style, a.backend, tierOption(a.model), 0);
   std::cout << "[";
   for (size_t i = 0; i < dirs.size(); ++i) {
@@ -311,6 +339,11 @@ int main(int argc, char** argv) {
   sampleCmd->add_option("style", sample.style, "Style file (default: the built-in default style)");
   sampleCmd->add_option("--model", sample.model, "Model tier: oneil, lut, integrated, auto or reference (default: the style's)");
   sampleCmd->add_option("--backend", sample.backend, "gpu (headless EGL) or cpu")->capture_default_str();
+  sampleCmd->add_option("--orders", sample.orders,
+                        "With --model reference: path-trace this many scattering orders (all, or N; 1 is single "
+                        "scattering) and print each radiance with its standard error");
+  sampleCmd->add_option("--paths", sample.paths, "Paths per direction for --orders")->check(CLI::Range(1, 100000000));
+  sampleCmd->add_option("--seed", sample.seed, "Seed for --orders (the same seed, the same result)");
   sampleCmd->add_option("--dir", sample.dirs, "A direction x,y,z (normalised for you); repeat for more")
       ->required()
       ->allow_extra_args(false);

@@ -9,6 +9,7 @@ add_library(aoas_sky_core
   src/pattern_float.cpp
   src/pattern_double.cpp
   src/reference.cpp
+  src/path_tracer.cpp
   src/evaluator.cpp
   src/camera.cpp
   src/hue.cpp

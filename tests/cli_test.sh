@@ -67,6 +67,19 @@ import json, sys
 a, b = json.loads(sys.argv[1])[0], json.loads(sys.argv[2])[0]
 assert all(abs(x - y) <= 0.01 * y for x, y in zip(a, b)), (a, b)
 PY
+# --- the multiple-scattering reference: a path tracer, its first order the reference within 4 SE
+a=$("$AOAS" sample --model reference --orders 1 --paths 4000 --dir 0.3,0.5,-0.2)
+c=$("$AOAS" sample --model reference --orders all --paths 4000 --dir 0.3,0.5,-0.2)
+python3 - "$a" "$b" "$c" <<'PY' && pass || fail "path tracer: first order = reference, all orders brighter: $a $c vs $b"
+import json, sys
+one, ref, every = json.loads(sys.argv[1])[0], json.loads(sys.argv[2])[0], json.loads(sys.argv[3])[0]
+assert one["paths"] == 4000 and every["paths"] == 4000
+for m, e, r in zip(one["radiance"], one["standardError"], ref):
+    assert 0 < e < 0.1 * r and abs(m - r) <= 4 * e, (m, e, r)
+assert all(x > y for x, y in zip(every["radiance"], one["radiance"]))
+PY
+expect_fail "sample orders without the reference" '--orders all: needs --model reference' "$AOAS" sample --model lut --orders all --dir 0,1,0
+expect_fail "sample bad orders" '--orders zero: expected all or 1 to 1000' "$AOAS" sample --model reference --orders zero --dir 0,1,0
 expect_fail "sample bad direction" '--dir: expected three numbers x,y,z, got "1,2"' "$AOAS" sample --dir 1,2
 expect_fail "sample NaN direction" '--dir: expected three finite numbers' "$AOAS" sample --dir nan,1,0
 expect_fail "sample zero direction" 'has zero length' "$AOAS" sample --dir 0,0,0

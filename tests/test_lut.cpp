@@ -11,6 +11,7 @@
 #include "sky_core/auto_tier.h"
 #include "sky_core/evaluator.h"
 #include "sky_core/lut.h"
+#include "sky_core/path_tracer.h"
 #include "sky_core/reference.h"
 #include "sky_core/sky_params.h"
 #include "sky_core/style_json.h"
@@ -381,4 +382,64 @@ TEST_CASE("multiple scattering: it adds light to every tier, most in twilight; t
     }
     MESSAGE("sun " << e << "°: total/single (R/G/B)" << line);
   }
+}
+
+// The multiple-scattering reference: a path tracer whose first order must be the existing
+// single-scattering reference (within its standard error), deterministic for a seed.
+TEST_CASE("path tracer: its first order is the single-scattering reference within its standard error") {
+  struct Case {
+    double elevation;
+    glm::dvec3 d;
+  };
+  int compared = 0;
+  for (const Case& c : {Case{30.0, azEl(0, 90)}, Case{30.0, azEl(180, 10)}, Case{4.0, azEl(20, 5)}, Case{4.0, azEl(180, 3)}}) {
+    CAPTURE(c.elevation);
+    const Style s = sunAt(defaultStyle(), c.elevation);
+    const dbl::SkyParams p = makeSkyParams(s, ModelTier::Integrated);
+    PathTracerOptions o;
+    o.paths = 6000;
+    o.maxOrder = 1;
+    const PathTracedRadiance pt = pathTraceRadiance(p, c.d, {0, 1, 0}, o);
+    const glm::dvec3 ref = referenceRadiance(p, c.d, {0, 1, 0});
+    for (int k = 0; k < 3; ++k) {
+      CAPTURE(k);
+      CHECK(pt.standardError[k] > 0.0);
+      CHECK(pt.standardError[k] < 0.05 * ref[k]);
+      // 4 standard errors: a false alarm about once in 16000 checks.
+      CHECK(std::abs(pt.mean[k] - ref[k]) <= 4.0 * pt.standardError[k]);
+      ++compared;
+    }
+    MESSAGE("sun " << c.elevation << ": first order " << pt.mean.z << " +- " << pt.standardError.z << ", reference "
+                   << ref.z << " (blue)");
+  }
+  CHECK(compared == 12);
+}
+
+TEST_CASE("path tracer: deterministic for a seed; every order adds light; a black ground less than an albedo one") {
+  const Style s = sunAt(defaultStyle(), 10.0);
+  dbl::SkyParams p = makeSkyParams(s, ModelTier::Integrated);
+  p.groundAlbedo = glm::dvec3(0.3);
+  PathTracerOptions o;
+  o.paths = 2000;
+  const glm::dvec3 d = azEl(90, 20);
+  const PathTracedRadiance a = pathTraceRadiance(p, d, {0, 1, 0}, o), b = pathTraceRadiance(p, d, {0, 1, 0}, o);
+  CHECK(a.mean == b.mean);
+  o.seed = 2;
+  CHECK(pathTraceRadiance(p, d, {0, 1, 0}, o).mean != a.mean);
+  o.seed = 1;
+  o.paths = 6000;
+  o.maxOrder = 1;
+  const PathTracedRadiance single = pathTraceRadiance(p, d, {0, 1, 0}, o);
+  o.maxOrder = 0;
+  const PathTracedRadiance all = pathTraceRadiance(p, d, {0, 1, 0}, o);
+  o.blackGround = true;
+  const PathTracedRadiance black = pathTraceRadiance(p, d, {0, 1, 0}, o);
+  for (int k = 0; k < 3; ++k) {
+    CHECK(all.mean[k] > single.mean[k] + 3.0 * single.standardError[k]);
+    CHECK(black.mean[k] < all.mean[k]);
+    CHECK(std::isfinite(all.mean[k]));
+  }
+  MESSAGE("sun 10°, 20° up, 90° from the sun: all orders / first " << all.mean.x / single.mean.x << ", "
+                                                                  << all.mean.y / single.mean.y << ", "
+                                                                  << all.mean.z / single.mean.z);
 }
