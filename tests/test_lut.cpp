@@ -443,3 +443,30 @@ TEST_CASE("path tracer: deterministic for a seed; every order adds light; a blac
                                                                   << all.mean.y / single.mean.y << ", "
                                                                   << all.mean.z / single.mean.z);
 }
+
+// The table tiers with multiple scattering against the path tracer, where they already agree:
+// the zenith by day (measured, sun 30°, 20000 paths: path tracer total/first order
+// 1.21/1.30/1.51, lut 1.20/1.29/1.54). The path tracer's standard error at the zenith is ~2.7 %
+// at these 12000 paths (a thin column: most paths leave without a collision), so this bounds
+// gross errors only; lower view elevations are 5-10 % darker than the path tracer (SE ~1 %):
+// not yet within the issue's 3 %.
+TEST_CASE("multiple scattering: lut at the zenith by day within 3 % (+ 3 SE) of the path tracer, every order") {
+  for (double e : {60.0, 30.0}) {
+    CAPTURE(e);
+    Style s = sunAt(defaultStyle(), e);
+    s.atmosphere.multipleScattering = 1.0;
+    SkyEvaluator lut(s, ModelTier::Lut);
+    lut.enableViewTable();
+    const dbl::SkyParams p = SkyEvaluator(s, ModelTier::Reference).params();
+    PathTracerOptions o;
+    o.paths = 12000;
+    const PathTracedRadiance pt = pathTraceRadiance(p, azEl(0, 90), {0, 1, 0}, o);
+    const glm::dvec3 L = lut.radiance(azEl(0, 90));
+    for (int k = 0; k < 3; ++k) {
+      CAPTURE(k);
+      CHECK(std::abs(L[k] - pt.mean[k]) <= 0.03 * pt.mean[k] + 3.0 * pt.standardError[k]);
+    }
+    MESSAGE("sun " << e << "°, zenith: lut / path tracer " << L.x / pt.mean.x << ", " << L.y / pt.mean.y << ", "
+                   << L.z / pt.mean.z << " (SE " << pt.standardError.z / pt.mean.z * 100 << " %)");
+  }
+}
