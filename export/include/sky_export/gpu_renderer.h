@@ -43,7 +43,7 @@ class GpuSkyRenderer final : public SkyRenderer {
     kKeepAll = 15,
   };
   void setKeepCompiledIn(unsigned mask) { keep_ = mask; }
-  void setCompileAllFeatures(bool all) { keep_ = all ? kKeepAll : 0; }
+  void setCompileAllFeatures(bool all) { keep_ = all ? unsigned(kKeepAll) : 0u; }
   // The lut tier draws from a view table of this size baked per style (one filtered read
   // per pixel; sky_model.glsl, "view table"): kViewTableWidth x kViewTableHeight by default,
   // previews kPreviewViewTable*; 0 x 0 integrates every pixel. Takes effect at the next setStyle.
