@@ -191,8 +191,8 @@ std::vector<GpuFeatureBenchRow> runGpuFeatureBench(const Style& style, const Exp
       if (tier == ModelTier::ONeil && c.keep == GpuSkyRenderer::kKeepShadowTest) continue;  // oneil has none
       std::string error;
       auto full = GpuSkyRenderer::createHeadless(c.style, tier, &error);
-      auto lean = GpuSkyRenderer::createHeadless(c.style, tier, &error);
-      if (!full || !lean) continue;
+      auto out = GpuSkyRenderer::createHeadless(c.style, tier, &error);
+      if (!full || !out) continue;
       full->setKeepCompiledIn(c.keep);
       full->setStyle(c.style, tier, &error);
       auto time = [&](GpuSkyRenderer& r) {
@@ -206,7 +206,7 @@ std::vector<GpuFeatureBenchRow> runGpuFeatureBench(const Style& style, const Exp
         std::sort(ms.begin(), ms.end());
         return ms[ms.size() / 2];
       };
-      rows.push_back({c.what, toString(tier), time(*full), time(*lean)});
+      rows.push_back({c.what, toString(tier), time(*full), time(*out)});
     }
   }
   return rows;
