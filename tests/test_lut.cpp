@@ -43,8 +43,10 @@ std::vector<std::pair<std::string, Style>> accuracySkies() {
   small.atmosphere.atmosphereHeightKm = 120.0;
   small.atmosphere.rayleighScaleHeightKm = 20.0;
   small.atmosphere.mieScaleHeightKm = 3.0;
+  Style mars = preset("mars-sunset.json");
+  mars.atmosphere.multipleScattering = 0.0;  // these skies measure single scattering
   return {{"earth", defaultStyle()},
-          {"mars", preset("mars-sunset.json")},
+          {"mars", mars},
           {"green hue", preset("green-sky.json")},
           {"small planet, tall thin atmosphere", small}};
 }
@@ -296,7 +298,11 @@ TEST_CASE("multiple scattering: Earth's f_ms within Hillaire 2020's figures at 0
 }
 
 TEST_CASE("multiple scattering: a file without the key is single scattering, to the bit; the keys round-trip") {
-  const Style old = preset("earth-sunset.json");  // written before the key existed
+  // The Earth sunset preset as it was before the key existed (the preset itself now opts in).
+  const StyleLoadResult file =
+      loadStyleFile(std::string(AOAS_SOURCE_DIR) + "/tests/old_styles/earth-sunset-before-multiple-scattering.json");
+  REQUIRE(file.ok());
+  const Style old = *file.style;
   CHECK(old.atmosphere.multipleScattering == 0.0);
   CHECK_FALSE(old.ground.albedo.has_value());
   Style explicitZero = old;
