@@ -219,6 +219,8 @@ int runBench(const BenchArgs& a) {
     std::cout << sky::formatPatternBench(sky::runPatternBench(style, options)) << "\n";
     log("atmosphere features skipped");
     std::cout << sky::formatFeatureBench(sky::runFeatureBench(style, options)) << "\n";
+    log("multiple scattering against the path tracer");
+    std::cout << sky::formatMultipleScatteringBench(sky::runMultipleScatteringBench(options)) << "\n";
   }
   if (!a.modelOnly) {
     std::string why, gpu = "none";

@@ -8,6 +8,9 @@
 
 #include "sky_core/auto_tier.h"
 #include "sky_core/evaluator.h"
+#include "sky_core/path_tracer.h"
+#include "sky_core/sky_params.h"
+#include "sky_core/style_json.h"
 
 #include <random>
 
@@ -313,6 +316,89 @@ std::string formatFeatureBench(const std::vector<FeatureBenchRow>& rows) {
   std::vector<std::pair<std::string, std::vector<double>>> table;
   for (const FeatureBenchRow& r : rows) table.push_back({r.feature, {r.oneilNs, r.lutNs, r.integratedNs}});
   return nsTable({"atmosphere", "oneil ns/direction", "lut ns/direction", "integrated ns/direction"}, table);
+}
+
+std::vector<MultipleScatteringBenchRow> runMultipleScatteringBench(const BenchOptions& options) {
+  const int paths = options.quick ? 200 : 20000;
+  auto direction = [](double azimuthDeg, double elevationDeg) {
+    return directionFromAzimuthElevation(azimuthDeg, elevationDeg);
+  };
+  const std::vector<glm::dvec3> dirs = {direction(0, 90),  direction(0, 20),  direction(90, 20), direction(180, 20),
+                                        direction(270, 20), direction(30, 5), direction(120, 5), direction(200, 5)};
+  std::vector<std::pair<std::string, Style>> skies;
+  for (double e : {60.0, 10.0, 2.0, -2.0, -6.0}) {
+    Style s = defaultStyle();
+    s.sun.elevationDeg = e;
+    char name[64];
+    std::snprintf(name, sizeof name, "Earth, sun %g°", e);
+    skies.emplace_back(name, s);
+  }
+  Style mars = defaultStyle(), green = defaultStyle();
+  mars.scattering.rayleighPerKm = {19.918e-3, 13.57e-3, 5.75e-3};  // Mars' dusty red-scattering sky
+  mars.atmosphere.planetRadiusKm = 3390.0;
+  mars.atmosphere.rayleighScaleHeightKm = 11.1;
+  mars.sun.elevationDeg = 10.0;
+  green.scattering.rayleighPerKm = {8e-3, 33e-3, 10e-3};
+  green.sun.elevationDeg = 10.0;
+  skies.emplace_back("Mars-like, sun 10°", mars);
+  skies.emplace_back("green hue, sun 10°", green);
+  std::vector<MultipleScatteringBenchRow> rows;
+  for (auto& [name, style] : skies) {
+    style.sun.disk.visible = false;
+    Style single = style;
+    style.atmosphere.multipleScattering = 1.0;
+    SkyEvaluator lut(style, ModelTier::Lut), lutSingle(single, ModelTier::Lut);
+    lut.enableViewTable();
+    lutSingle.enableViewTable();
+    const dbl::SkyParams p = SkyEvaluator(style, ModelTier::Reference).params();
+    PathTracerOptions o;
+    o.paths = paths;
+    MultipleScatteringBenchRow r;
+    r.sky = name;
+    r.paths = paths;
+    // The relative difference as the model table forms it: |a - b| / max(b, 1e-3 x the mean).
+    std::vector<PathTracedRadiance> traced;
+    glm::dvec3 mean(0.0);
+    for (const glm::dvec3& d : dirs) {
+      traced.push_back(pathTraceRadiance(p, d, {0, 1, 0}, o));
+      mean += traced.back().mean / double(dirs.size());
+    }
+    double sumSq = 0.0;
+    int n = 0;
+    for (size_t i = 0; i < dirs.size(); ++i) {
+      const PathTracedRadiance& pt = traced[i];
+      const glm::dvec3 L = lut.radiance(dirs[i]);
+      for (int c = 0; c < 3; ++c) {
+        const double floor = std::max(pt.mean[c], 1e-3 * mean[c]);
+        if (!(floor > 0.0)) continue;
+        const double e = (L[c] - pt.mean[c]) / floor;
+        sumSq += e * e;
+        ++n;
+        r.worst = std::max(r.worst, std::abs(e));
+        r.worstSe = std::max(r.worstSe, pt.standardError[c] / floor);
+      }
+    }
+    r.rms = n ? std::sqrt(sumSq / n) : 0.0;
+    const glm::dvec3 zt = lut.radiance(dirs[0]), zs = lutSingle.radiance(dirs[0]);
+    for (int c = 0; c < 3; ++c) r.zenithRatio[c] = zs[c] > 0.0 ? zt[c] / zs[c] : 0.0;
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+std::string formatMultipleScatteringBench(const std::vector<MultipleScatteringBenchRow>& rows) {
+  std::ostringstream out;
+  out << "Multiple scattering: lut (multipleScattering 1) against the path tracer, 8 directions per sky\n\n"
+         "| sky | paths | RMS | worst | path tracer's worst SE | zenith total/single (R/G/B) |\n"
+         "|---|---:|---:|---:|---:|---|\n";
+  char line[256];
+  for (const MultipleScatteringBenchRow& r : rows) {
+    std::snprintf(line, sizeof line, "| %s | %d | %.1f %% | %.1f %% | %.1f %% | %.2f / %.2f / %.2f |\n", r.sky.c_str(),
+                  r.paths, 100 * r.rms, 100 * r.worst, 100 * r.worstSe, r.zenithRatio.x, r.zenithRatio.y,
+                  r.zenithRatio.z);
+    out << line;
+  }
+  return out.str();
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -83,6 +83,21 @@ struct FeatureBenchRow {
 std::vector<FeatureBenchRow> runFeatureBench(const Style& base, const BenchOptions& options);
 std::string formatFeatureBench(const std::vector<FeatureBenchRow>& rows);
 
+// Multiple scattering against the path tracer (the long runs issue 11 keeps out of the tests):
+// lut with atmosphere.multipleScattering = 1 on 8 directions per sky, Earth from noon into
+// twilight, Mars, a green hue; RMS of the relative difference, the path tracer's largest
+// standard error, and total / single scattering at the zenith.
+struct MultipleScatteringBenchRow {
+  std::string sky;
+  double rms = 0.0;           // lut vs path tracer over the directions and channels
+  double worst = 0.0;         // the largest relative difference
+  double worstSe = 0.0;       // the path tracer's largest relative standard error
+  glm::dvec3 zenithRatio{0};  // total / single scattering at the zenith (lut)
+  int paths = 0;
+};
+std::vector<MultipleScatteringBenchRow> runMultipleScatteringBench(const BenchOptions& options);
+std::string formatMultipleScatteringBench(const std::vector<MultipleScatteringBenchRow>& rows);
+
 // The speed/accuracy chart of a model bench as an SVG: ns/direction (log) against the RMS
 // error (log; the larger of the sky's and the horizon band's), one point per tier x samples x
 // sky, and the Pareto front (no point both cheaper and more exact) drawn through them.
