@@ -374,24 +374,30 @@ Real3 transmittanceTableTexel(IN(SkyParams) p, int x, int y) {
 Real3 transmittanceTableFiltered(Real2 uv);
 #endif
 
-// Bilinear, clamped to the edge texels, texel centres at (i + 0.5) / n: what GL_LINEAR does.
+// The four texels a table coordinate uv (in [0, 1]^2) is filtered from in a w x n table, and
+// its weights: bilinear, clamped to the edge texels, texel centres at (i + 0.5) / n — what
+// GL_LINEAR does. (TableCell: sky_types.glsl.)
+TableCell linearTableCell(Real2 uv, int w, int n) {
+  Real fx = clamp(uv.x * Real(w) - Real(0.5), Real(0), Real(w - 1));
+  Real fy = clamp(uv.y * Real(n) - Real(0.5), Real(0), Real(n - 1));
+  TableCell c;
+  c.x0 = min(int(floor(fx)), w - 1);
+  c.y0 = min(int(floor(fy)), n - 1);
+  c.x1 = min(c.x0 + 1, w - 1);
+  c.y1 = min(c.y0 + 1, n - 1);
+  c.ax = fx - Real(c.x0);
+  c.ay = fy - Real(c.y0);
+  return c;
+}
+
 Real3 transmittanceTableLookup(IN(SkyParams) p, Real2 uv) {
 #if defined(AOAS_VIEW_TABLE) && AOAS_VIEW_TABLE >= 2
   return transmittanceTableFiltered(uv);
 #endif
-  int w = p.transmittanceWidth;
-  int n = p.transmittanceHeight;
-  Real fx = clamp(uv.x * Real(w) - Real(0.5), Real(0), Real(w - 1));
-  Real fy = clamp(uv.y * Real(n) - Real(0.5), Real(0), Real(n - 1));
-  int x0 = min(int(floor(fx)), w - 1);
-  int y0 = min(int(floor(fy)), n - 1);
-  int x1 = min(x0 + 1, w - 1);
-  int y1 = min(y0 + 1, n - 1);
-  Real ax = fx - Real(x0);
-  Real ay = fy - Real(y0);
-  Real3 bottom = mix(transmittanceTexel(x0, y0), transmittanceTexel(x1, y0), ax);
-  Real3 upper = mix(transmittanceTexel(x0, y1), transmittanceTexel(x1, y1), ax);
-  return mix(bottom, upper, ay);
+  TableCell c = linearTableCell(uv, p.transmittanceWidth, p.transmittanceHeight);
+  Real3 bottom = mix(transmittanceTexel(c.x0, c.y0), transmittanceTexel(c.x1, c.y0), c.ax);
+  Real3 upper = mix(transmittanceTexel(c.x0, c.y1), transmittanceTexel(c.x1, c.y1), c.ax);
+  return mix(bottom, upper, c.ay);
 }
 
 // The sun's transmittance at altitude h from the table, 0 where the planet hides the sun: the
@@ -443,17 +449,10 @@ Real3 multipleScatteringLookup(IN(SkyParams) p, Real h, Real mu_s) {
 #if defined(AOAS_FILTER_MS_TABLE) && AOAS_FILTER_MS_TABLE
   return multipleScatteringFiltered(uv);
 #endif
-  Real fx = clamp(uv.x * Real(w) - Real(0.5), Real(0), Real(w - 1));
-  Real fy = clamp(uv.y * Real(n) - Real(0.5), Real(0), Real(n - 1));
-  int x0 = min(int(floor(fx)), w - 1);
-  int y0 = min(int(floor(fy)), n - 1);
-  int x1 = min(x0 + 1, w - 1);
-  int y1 = min(y0 + 1, n - 1);
-  Real ax = fx - Real(x0);
-  Real ay = fy - Real(y0);
-  Real3 bottom = mix(multipleScatteringTexel(x0, y0), multipleScatteringTexel(x1, y0), ax);
-  Real3 upper = mix(multipleScatteringTexel(x0, y1), multipleScatteringTexel(x1, y1), ax);
-  return mix(bottom, upper, ay);
+  TableCell c = linearTableCell(uv, w, n);
+  Real3 bottom = mix(multipleScatteringTexel(c.x0, c.y0), multipleScatteringTexel(c.x1, c.y0), c.ax);
+  Real3 upper = mix(multipleScatteringTexel(c.x0, c.y1), multipleScatteringTexel(c.x1, c.y1), c.ax);
+  return mix(bottom, upper, c.ay);
 }
 
 // Whether the tiers add multiple scattering: the style asks for it and the host baked the table.
@@ -1157,15 +1156,7 @@ LutView viewTableBakeTexel(IN(SkyParams) p, int x, int y) {
   return v;
 }
 
-// The four texels a direction is filtered from, and its weights between them.
-struct ViewTableCell {
-  int x0;
-  int x1;
-  int y0;
-  int y1;
-  Real ax;
-  Real ay;
-};
+// (The four texels a direction is filtered from, and its weights: TableCell.)
 
 // Where a direction falls in the table, in texels: x along the azimuth, y down the rows of
 // its half (0 .. m - 1), and which half.
@@ -1186,11 +1177,11 @@ ViewTablePosition viewTablePosition(IN(SkyParams) p, Real h, Real mu, Real mu_s,
   return at;
 }
 
-ViewTableCell viewTableCell(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
+TableCell viewTableCell(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
   ViewTablePosition at = viewTablePosition(p, h, mu, mu_s, nu);
   int w = p.viewTableWidth;
   int m = p.viewTableHeight / 2;
-  ViewTableCell c;
+  TableCell c;
   c.x0 = clamp(int(floor(at.x)), 0, w - 1);
   int r0 = clamp(int(floor(at.y)), 0, m - 1);
   c.x1 = min(c.x0 + 1, w - 1);
@@ -1210,7 +1201,7 @@ struct ViewTableQuad {
   Real3 t11;
 };
 
-ViewTableQuad viewTableQuad(int plane, IN(ViewTableCell) c) {
+ViewTableQuad viewTableQuad(int plane, IN(TableCell) c) {
   ViewTableQuad q;
   q.t00 = viewTableTexel(plane, c.x0, c.y0);
   q.t10 = viewTableTexel(plane, c.x1, c.y0);
@@ -1220,12 +1211,12 @@ ViewTableQuad viewTableQuad(int plane, IN(ViewTableCell) c) {
 }
 
 // A plane's value at the cell's weights, decoded.
-Real3 viewTableBlend(IN(SkyParams) p, int plane, IN(ViewTableCell) c, IN(ViewTableQuad) q) {
+Real3 viewTableBlend(IN(SkyParams) p, int plane, IN(TableCell) c, IN(ViewTableQuad) q) {
   return viewTableDecode(p, plane, mix(mix(q.t00, q.t10, c.ax), mix(q.t01, q.t11, c.ax), c.ay));
 }
 
 // The filtered read (the table's sun assumed), the Rayleigh plane's texels already read.
-LutView viewTableFiltered(IN(SkyParams) p, IN(ViewTableCell) c, IN(ViewTableQuad) rayleigh) {
+LutView viewTableFiltered(IN(SkyParams) p, IN(TableCell) c, IN(ViewTableQuad) rayleigh) {
   LutView v;
   v.rayleigh = viewTableBlend(p, 0, c, rayleigh);
   v.mie = viewTableBlend(p, 1, c, viewTableQuad(1, c));
@@ -1269,7 +1260,7 @@ LutView viewTableLookup(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
 // pass integrates just them (a software rasteriser runs every line of a shader, taken or not,
 // so the integration is kept out of the pass that draws the rest).
 LutView viewTableLookup(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
-  ViewTableCell c = viewTableCell(p, h, mu, mu_s, nu);
+  TableCell c = viewTableCell(p, h, mu, mu_s, nu);
   ViewTableQuad rayleigh = viewTableQuad(0, c);
   bool exact = abs(mu_s - p.viewTableMuS) <= Real(1e-5) && !viewTableSteep(rayleigh);
 #if defined(AOAS_VIEW_TABLE) && AOAS_VIEW_TABLE == 3

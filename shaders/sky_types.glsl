@@ -92,6 +92,18 @@ struct MsRay {
   Real3 stepWeight[kMsSteps];  // T sigma_s dt
 };
 
+// The four texels a value is filtered from in a table, and its weights between them
+// (sky_model.glsl: linearTableCell for the transmittance and multiple-scattering tables,
+// viewTableCell for the view table's halves).
+struct TableCell {
+  int x0;
+  int x1;
+  int y0;
+  int y1;
+  Real ax;
+  Real ay;
+};
+
 // What a tier computes along one view ray.
 struct SkySample {
   Real3 inscatter;            // single-scattered radiance reaching the viewer

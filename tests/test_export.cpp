@@ -833,6 +833,23 @@ TEST_CASE("lut drawn from its view table matches the per-pixel lut sky (export a
   }
 }
 
+// A 20 x 20 cube face drawn on the GPU is what the CPU draws, 99.5 % of its values within the
+// tier's bound. lut: its view table's log/exp differ between llvmpipe and libm (<= 6e-4, see
+// above); in twilight the sky near the planet's shadow falls by decades per degree, so the float
+// rounding of a direction moves a pixel ~1000x more (measured: up to 4e-3).
+static void checkFaceMatchesCpu(GpuSkyRenderer& gpu, SkyRenderer& cpu, int face, ModelTier tier, double sunElevation) {
+  CAPTURE(face);
+  const RgbImage a = gpu.renderView(glFaceBasis(face), 20, 20), b = cpu.renderView(glFaceBasis(face), 20, 20);
+  REQUIRE(a.pixels.size() == b.pixels.size());
+  const double bound = tier != ModelTier::Lut ? 1e-4 : sunElevation < 0.0 ? 5e-3 : 1e-3;
+  size_t within = 0;
+  for (size_t i = 0; i < a.pixels.size(); ++i) {
+    REQUIRE(std::isfinite(a.pixels[i]));
+    within += std::abs(double(a.pixels[i]) - b.pixels[i]) / std::max(std::abs(double(b.pixels[i])), 1e-6) <= bound;
+  }
+  CHECK(double(within) >= 0.995 * double(a.pixels.size()));
+}
+
 // Each ground mode is compiled into the GPU shader on its own (AOAS_GROUND_MODE); each must
 // draw what the CPU draws, for every tier, from noon into twilight (where the lut tier's export
 // draws the planet's shadow edge in its second, integrating pass).
@@ -856,19 +873,7 @@ TEST_CASE("every ground mode, compiled in, draws on the GPU what the CPU draws, 
         auto c = makeCpuRenderer(style, tier, 0);
         // A side face (sky, horizon and ground) away from the sun, and the nadir face.
         for (int face : {1, 3}) {
-          const RgbImage a = g->renderView(glFaceBasis(face), 20, 20), b = c->renderView(glFaceBasis(face), 20, 20);
-          REQUIRE(a.pixels.size() == b.pixels.size());
-          size_t within = 0;
-          // lut: its view table's log/exp differ between llvmpipe and libm (<= 6e-4, see above);
-          // in twilight the sky near the planet's shadow falls by decades per degree, so the
-          // float rounding of a direction moves a pixel ~1000x more (measured: up to 4e-3).
-          const double bound = tier != ModelTier::Lut ? 1e-4 : elevation < 0.0 ? 5e-3 : 1e-3;
-          for (size_t i = 0; i < a.pixels.size(); ++i) {
-            REQUIRE(std::isfinite(a.pixels[i]));
-            const double e = std::abs(double(a.pixels[i]) - b.pixels[i]) / std::max(std::abs(double(b.pixels[i])), 1e-6);
-            within += e <= bound;
-          }
-          CHECK(double(within) >= 0.995 * double(a.pixels.size()));
+          checkFaceMatchesCpu(*g, *c, face, tier, elevation);
           ++compared;
         }
       }
@@ -1002,17 +1007,7 @@ TEST_CASE("multiple scattering: the GPU's psi_ms bake agrees with the CPU's; GPU
         CHECK(worst <= 1e-3);
         MESSAGE("psi_ms: GPU vs CPU bake, largest relative difference " << worst);
       }
-      for (int face : {1, 2, 3}) {
-        const RgbImage a = g->renderView(glFaceBasis(face), 20, 20), b = c->renderView(glFaceBasis(face), 20, 20);
-        REQUIRE(a.pixels.size() == b.pixels.size());
-        size_t within = 0;
-        const double bound = tier != ModelTier::Lut ? 1e-4 : elevation < 0.0 ? 5e-3 : 1e-3;
-        for (size_t i = 0; i < a.pixels.size(); ++i) {
-          REQUIRE(std::isfinite(a.pixels[i]));
-          within += std::abs(double(a.pixels[i]) - b.pixels[i]) / std::max(std::abs(double(b.pixels[i])), 1e-6) <= bound;
-        }
-        CHECK(double(within) >= 0.995 * double(a.pixels.size()));
-      }
+      for (int face : {1, 2, 3}) checkFaceMatchesCpu(*g, *c, face, tier, elevation);
     }
   }
 }

@@ -14,6 +14,12 @@
 #include "sky_export/gpu_renderer.h"
 
 namespace sky {
+namespace {
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+}  // namespace
 
 std::vector<ExportBenchRow> runExportBench(const Style& style, const ExportBenchOptions& options,
                                            const std::function<void(const std::string&)>& log) {
@@ -67,8 +73,7 @@ std::vector<ExportBenchRow> runExportBench(const Style& style, const ExportBench
           }
           if (backend == Backend::Gpu && !result.warnings.empty()) backendName = "cpu (no GPU)";
         }
-        std::sort(times.begin(), times.end());
-        rows.push_back({c.what, backendName, toString(tier), times[times.size() / 2], int(times.size())});
+        rows.push_back({c.what, backendName, toString(tier), median(times), int(times.size())});
         if (log) {
           char line[160];
           std::snprintf(line, sizeof line, "%-32s %-4s %-10s %.3f s", c.what.c_str(), rows.back().backend.c_str(),
@@ -142,12 +147,10 @@ std::vector<PreviewBenchRow> runPreviewBench(const Style& style, const ExportBen
         glBindFramebuffer(GL_FRAMEBUFFER, 0);
         glDeleteFramebuffers(1, &fbo);
         glDeleteTextures(1, &texture);
-        std::sort(editMs.begin(), editMs.end());
-        std::sort(frameMs.begin(), frameMs.end());
         char what[128];
         std::snprintf(what, sizeof what, "%dx%d camera view, sun %g°, edit: %s", w, h, elevation,
                       tier == ModelTier::ONeil ? "any" : edit.what);
-        rows.push_back({what, toString(tier), editMs[editMs.size() / 2], frameMs[frameMs.size() / 2]});
+        rows.push_back({what, toString(tier), median(editMs), median(frameMs)});
       }
     }
   }
@@ -203,8 +206,7 @@ std::vector<GpuFeatureBenchRow> runGpuFeatureBench(const Style& style, const Exp
           r.renderView(glFaceBasis(c.face), size, size);
           ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
         }
-        std::sort(ms.begin(), ms.end());
-        return ms[ms.size() / 2];
+        return median(ms);
       };
       rows.push_back({c.what, toString(tier), time(*full), time(*out)});
     }

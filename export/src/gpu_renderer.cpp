@@ -409,24 +409,22 @@ std::vector<glm::vec3> readTableTexture(GLuint texture, int unit, int w, int h) 
 }
 }  // namespace
 
-TransmittanceTable GpuSkyRenderer::readTransmittanceTable() {
+TransmittanceTable GpuSkyRenderer::readTable(bool baked, unsigned texture, int unit, int width, int height) {
   TransmittanceTable t;
-  if (features_.tier != gpu::kModelLut || !tableTexture_) return t;
+  if (!baked || !texture) return t;
   if (ownedContext_) ownedContext_->makeCurrent();
-  t.width = tableWidth_;
-  t.height = tableHeight_;
-  t.texels = readTableTexture(tableTexture_, kTableUnit, t.width, t.height);
+  t.width = width;
+  t.height = height;
+  t.texels = readTableTexture(texture, unit, width, height);
   return t;
 }
 
+TransmittanceTable GpuSkyRenderer::readTransmittanceTable() {
+  return readTable(features_.tier == gpu::kModelLut, tableTexture_, kTableUnit, tableWidth_, tableHeight_);
+}
+
 MultipleScatteringTable GpuSkyRenderer::readMultipleScatteringTable() {
-  MultipleScatteringTable t;
-  if (!features_.multipleScattering || !msTexture_) return t;
-  if (ownedContext_) ownedContext_->makeCurrent();
-  t.width = kMsTableWidth;
-  t.height = kMsTableHeight;
-  t.texels = readTableTexture(msTexture_, kMsUnit, t.width, t.height);
-  return t;
+  return readTable(features_.multipleScattering, msTexture_, kMsUnit, kMsTableWidth, kMsTableHeight);
 }
 
 ViewTable GpuSkyRenderer::readViewTable() {

@@ -8,6 +8,10 @@
 #include "sky_core/pattern.h"
 
 namespace sky {
+namespace {
+// "#define NAME 1" or "... 0": a feature compiled in or out.
+std::string define(const char* name, bool on) { return std::string("#define ") + name + (on ? " 1\n" : " 0\n"); }
+}  // namespace
 
 ShaderFeatures shaderFeaturesFor(const Style& style, ModelTier tier) {
   ShaderFeatures f;
@@ -46,15 +50,15 @@ bool groundPossibleInView(const glm::dvec3& forward, const glm::dvec3& right, co
 std::string assembleSkyFragmentShader(const ShaderFeatures& features, const SkyPassVariant& variant, int glslVersion) {
   std::string src = "#version " + std::to_string(glslVersion) + " core\n";
   src += "#define AOAS_TIER " + std::to_string(features.tier) + "\n";
-  src += std::string("#define AOAS_ENABLE_AMBIGUITY ") + (features.ambiguity ? "1" : "0") + "\n";
-  src += std::string("#define AOAS_ENABLE_CLOUDS ") + (features.clouds ? "1" : "0") + "\n";
-  src += std::string("#define AOAS_ENABLE_MIE ") + (features.mie ? "1" : "0") + "\n";
-  src += std::string("#define AOAS_ENABLE_OZONE ") + (features.ozone ? "1" : "0") + "\n";
+  src += define("AOAS_ENABLE_AMBIGUITY", features.ambiguity);
+  src += define("AOAS_ENABLE_CLOUDS", features.clouds);
+  src += define("AOAS_ENABLE_MIE", features.mie);
+  src += define("AOAS_ENABLE_OZONE", features.ozone);
   src += "#define AOAS_GROUND_MODE " + std::to_string(features.groundMode) + "\n";
-  src += std::string("#define AOAS_MULTIPLE_SCATTERING ") + (features.multipleScattering ? "1" : "0") + "\n";
+  src += define("AOAS_MULTIPLE_SCATTERING", features.multipleScattering);
   src += "#define AOAS_FILTER_MS_TABLE 1\n";
-  src += std::string("#define AOAS_PLANET_SHADOW ") + (features.planetShadow ? "1" : "0") + "\n";
-  src += std::string("#define AOAS_GROUND_IN_VIEW ") + (variant.groundInView ? "1" : "0") + "\n";
+  src += define("AOAS_PLANET_SHADOW", features.planetShadow);
+  src += define("AOAS_GROUND_IN_VIEW", variant.groundInView);
   ViewTableRead read = variant.viewTable;
   if (read == ViewTableRead::FromFeatures)
     read = !features.viewTable      ? ViewTableRead::Integrate
@@ -62,7 +66,7 @@ std::string assembleSkyFragmentShader(const ShaderFeatures& features, const SkyP
                                     : ViewTableRead::TableOrIntegrate;
   src += "#define AOAS_VIEW_TABLE " + std::to_string(int(read)) + "\n";
   src += "#define AOAS_PROJECTION " + std::to_string(variant.projection) + "\n";
-  src += std::string("#define AOAS_OUTPUT_SRGB ") + (variant.srgb ? "1" : "0") + "\n";
+  src += define("AOAS_OUTPUT_SRGB", variant.srgb);
   src += "#define AOAS_TONE_OPERATOR " + std::to_string(variant.srgb ? variant.toneOperator : -1) + "\n";
   for (std::string_view part : {aoas::shaders::kGlslPrelude, aoas::shaders::kSkyTypes, aoas::shaders::kSkyModel,
                                 aoas::shaders::kGpuTables, aoas::shaders::kTonemap, aoas::shaders::kProjection, aoas::shaders::kPatternTypes,
@@ -73,44 +77,36 @@ std::string assembleSkyFragmentShader(const ShaderFeatures& features, const SkyP
   return src;
 }
 
-std::string assembleTransmittanceBakeShader(int glslVersion) {
+namespace {
+// A lut bake pass: the version, the tier, `defines`, then the model and the pass's entry point.
+std::string assembleBakeShader(int glslVersion, const std::string& defines, std::string_view entryPoint) {
   std::string src = "#version " + std::to_string(glslVersion) + " core\n";
   src += "#define AOAS_TIER " + std::to_string(gpu::kModelLut) + "\n";
+  src += defines;
   for (std::string_view part : {aoas::shaders::kGlslPrelude, aoas::shaders::kSkyTypes, aoas::shaders::kSkyModel,
-                                aoas::shaders::kGpuTables, aoas::shaders::kTransmittanceBake}) {
+                                aoas::shaders::kGpuTables, entryPoint}) {
     src += part;
     src += "\n";
   }
   return src;
+}
+}  // namespace
+
+std::string assembleTransmittanceBakeShader(int glslVersion) {
+  return assembleBakeShader(glslVersion, "", aoas::shaders::kTransmittanceBake);
 }
 
 std::string assembleViewTableBakeShader(const ShaderFeatures& features, int glslVersion) {
-  std::string src = "#version " + std::to_string(glslVersion) + " core\n";
-  src += "#define AOAS_TIER " + std::to_string(gpu::kModelLut) + "\n";
-  src += "#define AOAS_VIEW_TABLE 0\n";
-  src += std::string("#define AOAS_MULTIPLE_SCATTERING ") + (features.multipleScattering ? "1" : "0") + "\n";
-  src += std::string("#define AOAS_PLANET_SHADOW ") + (features.planetShadow ? "1" : "0") + "\n";
-  src += std::string("#define AOAS_ENABLE_MIE ") + (features.mie ? "1" : "0") + "\n";
-  src += std::string("#define AOAS_ENABLE_OZONE ") + (features.ozone ? "1" : "0") + "\n";
-  for (std::string_view part : {aoas::shaders::kGlslPrelude, aoas::shaders::kSkyTypes, aoas::shaders::kSkyModel,
-                                aoas::shaders::kGpuTables, aoas::shaders::kViewTableBake}) {
-    src += part;
-    src += "\n";
-  }
-  return src;
+  return assembleBakeShader(glslVersion,
+                            "#define AOAS_VIEW_TABLE 0\n" + define("AOAS_MULTIPLE_SCATTERING", features.multipleScattering) +
+                                define("AOAS_PLANET_SHADOW", features.planetShadow) +
+                                define("AOAS_ENABLE_MIE", features.mie) + define("AOAS_ENABLE_OZONE", features.ozone),
+                            aoas::shaders::kViewTableBake);
 }
 
 std::string assembleMultipleScatteringBakeShader(const ShaderFeatures& features, int glslVersion) {
-  std::string src = "#version " + std::to_string(glslVersion) + " core\n";
-  src += "#define AOAS_TIER " + std::to_string(gpu::kModelLut) + "\n";
-  src += std::string("#define AOAS_ENABLE_MIE ") + (features.mie ? "1" : "0") + "\n";
-  src += std::string("#define AOAS_ENABLE_OZONE ") + (features.ozone ? "1" : "0") + "\n";
-  for (std::string_view part : {aoas::shaders::kGlslPrelude, aoas::shaders::kSkyTypes, aoas::shaders::kSkyModel,
-                                aoas::shaders::kGpuTables, aoas::shaders::kMultipleScatteringBake}) {
-    src += part;
-    src += "\n";
-  }
-  return src;
+  return assembleBakeShader(glslVersion, define("AOAS_ENABLE_MIE", features.mie) + define("AOAS_ENABLE_OZONE", features.ozone),
+                            aoas::shaders::kMultipleScatteringBake);
 }
 
 std::string skyVertexShader(int glslVersion) {

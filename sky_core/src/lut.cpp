@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <thread>
 
 namespace sky {
@@ -10,6 +11,16 @@ glm::vec3 finiteOrZero(glm::vec3 v) {
   for (int c = 0; c < 3; ++c)
     if (!std::isfinite(v[c])) v[c] = 0.0f;
   return v;
+}
+
+// Runs rows(first, step) on every core (first = 0 .. step - 1): the bakes' rows, interleaved.
+template <class Rows>
+void onEveryCore(Rows& rows) {
+  const int threads = int(std::clamp(std::thread::hardware_concurrency(), 1u, 16u));
+  std::vector<std::thread> pool;
+  for (int k = 1; k < threads; ++k) pool.emplace_back(std::ref(rows), k, threads);
+  rows(0, threads);
+  for (auto& t : pool) t.join();
 }
 }  // namespace
 
@@ -68,11 +79,7 @@ ViewTable bakeViewTable(gpu::SkyParams& p, const TransmittanceTable& transmittan
         v.planes[3][i] = finiteOrZero(t.multiple);
       }
   };
-  const int threads = int(std::clamp(std::thread::hardware_concurrency(), 1u, 16u));
-  std::vector<std::thread> pool;
-  for (int k = 1; k < threads; ++k) pool.emplace_back(rows, k, threads);
-  rows(0, threads);
-  for (auto& t : pool) t.join();
+  onEveryCore(rows);
   return v;
 }
 
@@ -118,11 +125,7 @@ MultipleScatteringTable bakeMultipleScatteringTable(gpu::SkyParams& p, const Tra
       }
     }
   };
-  const int threads = int(std::clamp(std::thread::hardware_concurrency(), 1u, 16u));
-  std::vector<std::thread> pool;
-  for (int k = 1; k < threads; ++k) pool.emplace_back(rows, k, threads);
-  rows(0, threads);
-  for (auto& th : pool) th.join();
+  onEveryCore(rows);
   return t;
 }
 

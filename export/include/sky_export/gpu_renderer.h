@@ -86,6 +86,8 @@ class GpuSkyRenderer final : public SkyRenderer {
   bool bakeViewTable(std::string* error);
   bool bakeMultipleScattering(std::string* error);
   void bindTables();
+  // A baked RGB table read back (empty when not baked).
+  TransmittanceTable readTable(bool baked, unsigned texture, int unit, int width, int height);
   void uploadSkyParams(unsigned program);
   int uniform(const char* name) const;
   int uniformOf(unsigned program, const char* name) const;

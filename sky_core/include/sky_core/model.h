@@ -70,6 +70,7 @@
   Real3 horizonDirection(IN(Real3) d, IN(Real3) up, Real muHorizon);                        \
   Real tierPlanetRadius(IN(SkyParams) p);                                                   \
   int groundModeOf(IN(SkyParams) p);                                                        \
+  TableCell linearTableCell(Real2 uv, int w, int n);                                        \
   Real3 multipleScatteringBakeTexel(IN(SkyParams) p, int x, int y);                         \
   void multipleScatteringGather(IN(SkyParams) p, Real h, Real mu_s, OUT(Real3) second, OUT(Real3) fraction); \
   MsRay multipleScatteringRay(IN(SkyParams) p, Real h, Real mu);                            \
