@@ -338,21 +338,30 @@ Real3 compositeCloudLayer(IN(Real3) behind, IN(CloudLayer) c) {
 #endif
 
 // Worley (cellular) noise, F1: the distance from x to the nearest of one feature point per unit
-// lattice cell (hashed like the Perlin lattice), in [0, ~1].
+// lattice cell, in [0, ~1]. Each cell is hashed like the Perlin lattice, hash(x + hash(y +
+// hash(z + seed))), the inner hashes shared along the 3 x 3 x 3 neighbourhood's rows; the
+// feature's offset in its cell is three bit fields of that one hash (11, 11 and 10 bits).
 Real worleyNoise(IN(Real3) x, Uint seed) {
   Real3 cell = floor(x);
+  Uint cx = Uint(int(cell.x) + kLatticeBias);
+  Uint cy = Uint(int(cell.y) + kLatticeBias);
+  Uint cz = Uint(int(cell.z) + kLatticeBias);
+  Real3 f = x - cell;
   Real nearest = Real(8);
-  for (int k = -1; k <= 1; ++k)
-    for (int j = -1; j <= 1; ++j)
+  for (int k = -1; k <= 1; ++k) {
+    Uint hz = pcgHash(cz + Uint(k + 3) - 3u + seed);
+    for (int j = -1; j <= 1; ++j) {
+      Uint hyz = pcgHash(cy + Uint(j + 3) - 3u + hz);
       for (int i = -1; i <= 1; ++i) {
-        Real3 c = cell + Real3(Real(i), Real(j), Real(k));
-        Uint hx = pcgHash(Uint(int(c.x) + kLatticeBias) + pcgHash(Uint(int(c.y) + kLatticeBias) + pcgHash(Uint(int(c.z) + kLatticeBias) + seed)));
-        Uint hy = pcgHash(hx);
-        Uint hz = pcgHash(hy);
-        Real3 feature = c + Real3(Real(hx & 65535u), Real(hy & 65535u), Real(hz & 65535u)) * Real(1.0 / 65536.0);
-        Real3 dd = x - feature;
+        Uint hash = pcgHash(cx + Uint(i + 3) - 3u + hyz);
+        Real3 feature = Real3(Real(i) + Real(hash & 2047u) * Real(1.0 / 2048.0),
+                              Real(j) + Real((hash >> 11u) & 2047u) * Real(1.0 / 2048.0),
+                              Real(k) + Real(hash >> 22u) * Real(1.0 / 1024.0));
+        Real3 dd = f - feature;
         nearest = min(nearest, dot(dd, dd));
       }
+    }
+  }
   return sqrt(nearest);
 }
 
@@ -365,13 +374,18 @@ Real remapRange(Real v, Real lo, Real hi, Real newLo, Real newHi) {
   return newLo + (v - lo) / max(hi - lo, Real(1e-6)) * (newHi - newLo);
 }
 
-// The layer's noise at position x (km), roughly uniform in (0, 1): the style's type, its
-// complexity octaves.
-Real cloudLayerNoise(IN(PatternParams) q, IN(Real3) x, Real alt) {
+// The layer's noise at position x (km) in two parts (Schneider 2015). The body: the first
+// kCloudShapeOctaves octaves, roughly uniform in (0, 1), with the altitude squashed: an outline
+// changes slowly with height (columns, as a weather map's coverage), so a long grazing path
+// through the layer does not stack several features into streaks; cumulus gathers it into round
+// billows with inverted Worley cells, cirrus stretches it along the wind and warps it. The
+// detail: the rest of the complexity octaves, isotropic, which erode the bodies' edges, each
+// faded in only as far as the view ray's steps resolve it (cloudDetailLod), so the steps never
+// slice fine detail into ripples.
+
+// Lattice coordinates of x (km, altitude alt) for the body's noise.
+Real3 cloudBodyCoordinates(IN(PatternParams) q, IN(Real3) x, Real alt) {
   Real f = q.cloudWind.w;  // 1 / feature size
-  // Horizontal position and altitude, the altitude squashed: a cloud's outline changes slowly
-  // with height (columns, as a weather map's coverage), so a long grazing path through the
-  // layer does not blur several stacked features into streaks.
   Real3 y = Real3(x.x * f, alt * f * kCloudVerticalSquash, x.z * f);
   if (q.cloudType == kCloudTypeCirrus) {
     // Streaks: squeeze the coordinate along the wind, then warp it sideways with a coarse field.
@@ -383,15 +397,54 @@ Real cloudLayerNoise(IN(PatternParams) q, IN(Real3) x, Real alt) {
                improvedPerlinNoise(y * Real(0.5) + Real3(Real(7.2), Real(2.9), Real(0.4)), pcgHash(q.cloudSeed + 103u))) *
          Real(1.5);
   }
-  Real u = uniformizeNoise(fbmNoise(y, q.cloudOctaves, q.cloudSeed));
+  return y;
+}
+
+// The body at lattice coordinates y, roughly uniform in (0, 1) (fbmNoise's first octaves).
+Real cloudBodyNoise(IN(PatternParams) q, IN(Real3) y) {
+  Real u = uniformizeNoise(fbmNoise(y, min(q.cloudOctaves, kCloudShapeOctaves), q.cloudSeed));
   if (q.cloudType == kCloudTypeCumulus) {
-    // Perlin-Worley (Schneider 2015): the fBm remapped by inverted Worley cells, so the noise
-    // gathers into round billows.
     Real cells = Real(1) - worleyNoise(y, pcgHash(q.cloudSeed + 211u));
     u = clamp(remapRange(u, cells - Real(1), Real(1), Real(0), Real(1)), Real(0), Real(1));
     u = mix(u, cells, Real(0.35));
   }
   return u;
+}
+
+// How much the detail at lattice coordinates z erodes a body's density, in [0, kCloudDetailErosion]:
+// octaves kCloudShapeOctaves .. complexity - 1 (fbmNoise's amplitudes, seeds and shifts), octave
+// k weighted by clamp(lod - (k - kCloudShapeOctaves), 0, 1); the erosion scales with the share of
+// the detail's amplitude that is resolved, so unresolved detail neither erodes nor aliases.
+Real cloudDetailErosion(IN(PatternParams) q, IN(Real3) z, Real lod) {
+  Real sum = Real(0);
+  Real sumSquares = Real(0);
+  Real resolved = Real(0);
+  Real total = Real(0);
+  Real amplitude = Real(1);
+  Real scale = Real(1);
+  int count = clamp(q.cloudOctaves, 1, kMaxCloudOctaves);
+  for (int octave = kCloudShapeOctaves; octave < count; ++octave) {
+    amplitude = exp2(-Real(octave));
+    scale = exp2(Real(octave));
+    Real weight = clamp(lod - Real(octave - kCloudShapeOctaves), Real(0), Real(1));
+    total += amplitude;
+    if (!(weight > Real(0))) continue;
+    Real shift = Real(octave) * Real(0.37);
+    sum += weight * amplitude * improvedPerlinNoise(z * scale + Real3(shift, Real(2) * shift, Real(3) * shift),
+                                                    pcgHash(q.cloudSeed + Uint(octave)));
+    sumSquares += weight * weight * amplitude * amplitude;
+    resolved += weight * amplitude;
+  }
+  if (!(resolved > Real(0))) return Real(0);
+  Real u = uniformizeNoise(sum / (sqrt(sumSquares) * kPerlinNoiseStdDev));
+  return kCloudDetailErosion * (resolved / total) * u;
+}
+
+// How many detail octaves a step of `step` km across the layer's features resolves (at least two
+// samples per period, plus kCloudDetailLodBias).
+Real cloudDetailLod(IN(PatternParams) q, Real step) {
+  return log2(Real(1) / (Real(2) * max(step, Real(1e-6)) * q.cloudWind.w)) - Real(kCloudShapeOctaves) + Real(1) +
+         kCloudDetailLodBias;
 }
 
 // The vertical profile of the layer's density at height fraction hf in [0, 1], and how much
@@ -403,8 +456,8 @@ Real cloudHeightProfile(IN(PatternParams) q, Real hf) {
 }
 
 // Density (0 .. ~1) at x (km from the ground point below the viewer) at height fraction hf;
-// viewer at (0, h, 0).
-Real cloudLayerDensityAt(IN(PatternParams) q, IN(Real3) x, Real hf, Real h) {
+// viewer at (0, h, 0); lod as cloudLayerNoise's.
+Real cloudLayerDensityAt(IN(PatternParams) q, IN(Real3) x, Real hf, Real h, Real lod) {
   if (!(hf > Real(0)) || !(hf < Real(1))) return Real(0);
   Real3 fromViewer = x - Real3(0, h, 0);
   Real distance = length(fromViewer);
@@ -417,9 +470,24 @@ Real cloudLayerDensityAt(IN(PatternParams) q, IN(Real3) x, Real hf, Real h) {
   // average to (coverage x kCloudMeanMask), so the layer thins into a haze of its own.
   Real fade = smoothstep(kCloudDetailFadeStart, kCloudDetailFadeEnd,
                          distance / max(q.cloudBaseKm + Real(0.5) * q.cloudThicknessKm - h, Real(0.05)));
-  Real u = (fade < Real(1)) ? cloudLayerNoise(q, x, q.cloudBaseKm + hf * q.cloudThicknessKm) : Real(0.5);
+  Real alt = q.cloudBaseKm + hf * q.cloudThicknessKm;
+  Real3 y = Real3(0);
+  Real u = Real(0.5);
+  if (fade < Real(1)) {
+    y = cloudBodyCoordinates(q, x, alt);
+    u = cloudBodyNoise(q, y);
+  }
   Real erode = (q.cloudType == kCloudTypeCumulus) ? Real(0.35) * hf : Real(0);
-  Real coverage = mix(cloudCoverageMask(q, u - erode), q.cloudCoverage * kCloudMeanMask, fade);
+  Real body = cloudCoverageMask(q, u - erode);
+  // Detail erodes what the body fills (only there: empty space costs the body alone).
+  if (body > Real(0) && fade < Real(1)) {
+    Real3 z = (q.cloudType == kCloudTypeCirrus) ? y : Real3(x.x, alt, x.z) * q.cloudWind.w;
+    Real e = cloudDetailErosion(q, z, lod);
+    // Cirrus is fibrous throughout (the detail runs along the streaks); other bodies are eroded
+    // at their edges only and stay full inside.
+    body = (q.cloudType == kCloudTypeCirrus) ? body * (Real(1) - e) : clamp((body - e) / (Real(1) - e), Real(0), Real(1));
+  }
+  Real coverage = mix(body, q.cloudCoverage * kCloudMeanMask, fade);
   return profile * max(coverage, shapes * mix(Real(1), u, kCloudShapeNoiseDetail));
 }
 
@@ -452,17 +520,39 @@ Real2 cloudShellSegment(Real R, Real h, Real mu, Real base, Real top) {
 }
 
 // One ray of sunlight through the layer from x (km) at height fraction hf: the optical depth of
-// kCloudShadowSteps density samples towards the sun, within the layer.
-Real cloudShadowDepth(IN(PatternParams) q, IN(Real3) x, IN(Real3) toSun, Real R, Real h, Real sigma, Real base, Real thick) {
-  Real mu = max(toSun.y, Real(0.2));
-  Real step = thick / (Real(kCloudShadowSteps) * mu);
+// the clouds' bodies (the steps are too long to resolve the detail) along kCloudShadowSteps steps
+// towards the sun, each twice as long as the one before, over the path to the layer's top (or
+// base) or kCloudShadowReach features, whichever is shorter. Equal steps over a low sun's long path would
+// sample far-apart clouds and band the shading.
+Real cloudShadowDepth(IN(PatternParams) q, IN(Real3) x, Real hf, IN(Real3) toSun, Real R, Real h, Real sigma, Real base,
+                      Real thick) {
+  Real reach = kCloudShadowReach / q.cloudWind.w;
+  // The path inside the layer: up to its top, or down to its base for a sun below the horizon.
+  Real inside = (toSun.y > Real(0)) ? thick * (Real(1) - hf) / toSun.y : thick * hf / max(-toSun.y, Real(1e-6));
+  Real path = min(inside, reach);
+  Real unit = path / (exp2(Real(kCloudShadowSteps)) - Real(1));
   Real tau = Real(0);
+  Real start = Real(0);
+  Real step = unit;
   for (int k = 0; k < kCloudShadowSteps; ++k) {
-    Real3 y = x + toSun * (step * (Real(k) + Real(0.5)));
+    Real3 y = x + toSun * (start + Real(0.5) * step);
     Real alt = cloudAltitude(y, R, length(y + Real3(0, R, 0)));
-    tau += cloudLayerDensityAt(q, y, (alt - base) / thick, h) * sigma * step;
+    tau += cloudLayerDensityAt(q, y, (alt - base) / thick, h, Real(0)) * sigma * step;
+    start += step;
+    step *= Real(2);
   }
   return tau;
+}
+
+// Where in each view step the density is sampled, in [0, 1): a hash of d quantised to 2^-13, the
+// same on every backend and face. The same offset in every step of a ray (stratified), a
+// different one from ray to ray: steps that sample the same relative position in every pixel
+// slice a cloud's side into stripes; this turns them into a fine grain.
+Real cloudStepJitter(IN(Real3) d) {
+  Real3 cell = floor(d * Real(8192));
+  Uint hash = pcgHash(Uint(int(cell.x) + kLatticeBias) +
+                      pcgHash(Uint(int(cell.y) + kLatticeBias) + pcgHash(Uint(int(cell.z) + kLatticeBias))));
+  return Real(hash & 65535u) * Real(1.0 / 65536.0);
 }
 
 CloudVolume cloudLayerVolume(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) d, IN(Real3) up) {
@@ -486,18 +576,24 @@ CloudVolume cloudLayerVolume(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) d, 
   Real weightedDistance = Real(0);
   Real3 light = Real3(0);
   // Steps of at most about a third of a feature, between kCloudViewSteps and kCloudMaxViewSteps
-  // (a long grazing path through the layer is faded to its mean density far away anyway).
-  int steps = clamp(int(span * q.cloudWind.w * Real(3)), kCloudViewSteps, kCloudMaxViewSteps);
-  Real dt = span / Real(steps);
-  for (int i = 0; i < kCloudMaxViewSteps; ++i) {
-    if (i >= steps) break;
-    Real t = seg.x + (Real(i) + Real(0.5)) * dt;
+  // (a long grazing path through the layer is faded to its mean density far away anyway). The
+  // count is fractional and the last step short, so the samples move continuously from one
+  // direction to the next (a whole count would jump, drawing bands where it changes).
+  Real count = clamp(span * q.cloudWind.w * Real(8), Real(kCloudViewSteps), Real(kCloudMaxViewSteps));
+  Real dt = span / count;
+  Real lod = cloudDetailLod(q, dt * max(sqrt(max(Real(1) - mu * mu, Real(0))), kCloudDetailMinLateral));
+  Real jitter = cloudStepJitter(d);
+  for (int i = 0; i < kCloudMaxViewSteps + 1; ++i) {
+    Real t0 = seg.x + Real(i) * dt;
+    if (!(t0 < seg.y)) break;
+    Real len = min(dt, seg.y - t0);
+    Real t = t0 + jitter * len;
     Real3 x = Real3(0, h, 0) + d * t;
     Real3 fromCentre = x + Real3(0, R, 0);
     Real rx = length(fromCentre);
     Real alt = cloudAltitude(x, R, rx);
     Real hf = (alt - base) / thick;
-    Real density = cloudLayerDensityAt(q, x, hf, h);
+    Real density = cloudLayerDensityAt(q, x, hf, h, lod);
     if (!(density > Real(0))) continue;
     Real sigmaT = density * sigma;
     Real3 localUp = fromCentre / rx;
@@ -507,7 +603,7 @@ CloudVolume cloudLayerVolume(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) d, 
     Real3 sunAtCloud = p.sunIlluminance * cloudSunTransmittance(p, max(alt, Real(0)), mu_s);
     Real3 scattered = Real3(0);
     if (sunAtCloud.x + sunAtCloud.y + sunAtCloud.z > Real(0)) {
-      Real tauSun = cloudShadowDepth(q, x, p.sunDirection, R, h, sigma, base, thick);
+      Real tauSun = cloudShadowDepth(q, x, hf, p.sunDirection, R, h, sigma, base, thick);
       Real powder = mix(Real(1), Real(1) - exp(Real(-2) * sigmaT * thick * Real(0.25)), kCloudPowder);
       Real a = Real(1);
       Real b = Real(1);
@@ -529,7 +625,7 @@ CloudVolume cloudLayerVolume(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) d, 
                                  Real3(q.cloudAmbientBottom) * exp(-sigmaT * thick * hf * Real(0.5)));
     Real3 source = tint * (scattered + ambient);  // per unit sigma_s (albedo = tint)
     // Frostbite's energy-conserving step: (S - S e^{-sigma dt}) / sigma with S = sigma source.
-    Real stepT = exp(-sigmaT * dt);
+    Real stepT = exp(-sigmaT * len);
     light += transmittance * source * (Real(1) - stepT);
     weightedDistance += t * transmittance * (Real(1) - stepT);
     transmittance *= stepT;

@@ -49,11 +49,11 @@ const Real kAmbiguityFullOffset = Real(0.5);
 const Real kCloudLayerHeightKm = Real(2);             // lit as if 2 km above the viewer
 const Real kCloudHorizonFadeMu = Real(0.0871557427);  // sin(5 deg): clouds fade out below it
 const Real kCloudOpticalDepthPerDensity = Real(3);    // density 1 -> tau 3, alpha 0.95
-const Real kCloudShapeNoiseDetail = Real(0.5);
+const Real kCloudShapeNoiseDetail = Real(0.5);       // shapes: density = mask * mix(1, noise, k)
 // Self-shadowing: the density a quarter of a base feature towards the sun shadows the
 // sunlit terms, so the far side of a cloud is darker and the near edge lights up.
 const Real kCloudShadowStep = Real(0.25);             // in units of the first octave's cell
-const Real kCloudShadowStrength = Real(0.6);          // optical depth per unit of that density        // shapes: density = mask * mix(1, noise, k)
+const Real kCloudShadowStrength = Real(0.6);          // optical depth per unit of that density
 // Two-lobe Henyey-Greenstein phase, Frostbite's defaults (Hillaire 2016, seed 000):
 // lerp(HG(0.8), HG(-0.5), 0.5).
 const Real kCloudForwardG = Real(0.8);
@@ -70,8 +70,9 @@ const int kCloudTypeFbm = 0;
 const int kCloudTypeCumulus = 1;
 const int kCloudTypeCirrus = 2;
 const int kCloudViewSteps = 8;        // density samples along the view ray through the layer, at least
-const int kCloudMaxViewSteps = 48;    // and at most
+const int kCloudMaxViewSteps = 96;    // and at most
 const int kCloudShadowSteps = 3;      // towards the sun from each
+const Real kCloudShadowReach = Real(2);  // features: how far towards the sun the shadow looks, at most
 const Real kCloudCirrusStretch = Real(6);  // streaks: features this many times longer along the wind
 const Real kCloudPowder = Real(0.6);  // Beer-powder: how much darker a cloud's sunlit edge's far side is
 // Wrenninge's multiple-scattering octaves: each scatters a^i as much, sees b^i the optical depth
@@ -85,8 +86,12 @@ const Real kCloudOctaveC = Real(0.5);
 // thins into the horizon haze instead of aliasing into speckle).
 const Real kCloudDetailFadeStart = Real(12);
 const Real kCloudDetailFadeEnd = Real(60);
-const Real kCloudMeanMask = Real(0.6);
-const Real kCloudVerticalSquash = Real(0.5);  // the noise changes this much slower with height  // the coverage mask's mean where it is not 0 (soft edges)
+const Real kCloudMeanMask = Real(0.6);        // the coverage mask's mean where it is not 0 (soft edges)
+const Real kCloudVerticalSquash = Real(0.5);  // the clouds' bodies change this much slower with height
+const int kCloudShapeOctaves = 2;             // octaves of a cloud's body; the rest are detail
+const Real kCloudDetailLodBias = Real(0.5);   // detail octaves kept beyond two samples per period
+const Real kCloudDetailErosion = Real(0.6);   // the most the detail takes off a body's density
+const Real kCloudDetailMinLateral = Real(0.25);  // a near-vertical ray's steps count this much across
 
 // Every parameter the pattern layer reads. Angles in radians, frequencies in lattice
 // cells per radian of arc (the noise is evaluated at direction * frequency).

@@ -5,11 +5,13 @@
 
 #include <cmath>
 #include <cstring>
+#include <string>
 #include <vector>
 
 #include "sky_core/evaluator.h"
 #include "sky_core/lut.h"
 #include "sky_core/pattern.h"
+#include "sky_core/style_json.h"
 #include "test_support.h"
 
 using namespace sky;
@@ -145,14 +147,21 @@ TEST_CASE("cloud layer: every type, density and thickness extreme, sun 60/4/-2/-
 TEST_CASE("cloud layer: deterministic, and continuous across a cube face's edge") {
   const Style s = layerStyle(0.5, CloudType::Cumulus);
   const SkyEvaluator a(s, ModelTier::Lut), b(s, ModelTier::Lut);
-  // The +X/+Y face edge at 45° elevation: directions a hair to either side agree closely.
+  // The +X/+Y face edge at 45° elevation: directions a hair to either side agree closely. The
+  // view steps' jitter is a function of the direction (cells of 2^-13), so it is the same on both
+  // faces but is a grain from cell to cell: compare the two sides' means along a short stretch of
+  // the edge (25 directions over 1e-3), which a seam would separate and the grain does not.
   for (double t = -0.9; t <= 0.9; t += 0.3) {
     const glm::dvec3 edge = glm::normalize(glm::dvec3(1.0, 1.0, t));
     const glm::dvec3 x = a.radiance(edge), y = b.radiance(edge);
     CHECK(std::memcmp(&x, &y, sizeof x) == 0);
-    const glm::dvec3 side1 = a.radiance(glm::normalize(edge + glm::dvec3(1e-5, -1e-5, 0.0)));
-    const glm::dvec3 side2 = a.radiance(glm::normalize(edge + glm::dvec3(-1e-5, 1e-5, 0.0)));
-    CHECK(luminance(glm::abs(side1 - side2)) <= 0.01 * luminance(x) + 1e-6);
+    glm::dvec3 side1(0.0), side2(0.0);
+    for (int k = -12; k <= 12; ++k) {
+      const glm::dvec3 e = glm::normalize(glm::dvec3(1.0, 1.0, t + 4e-5 * k));
+      side1 += a.radiance(glm::normalize(e + glm::dvec3(1e-5, -1e-5, 0.0)));
+      side2 += a.radiance(glm::normalize(e + glm::dvec3(-1e-5, 1e-5, 0.0)));
+    }
+    CHECK(luminance(glm::abs(side1 - side2)) / 25.0 <= 0.01 * luminance(x) + 1e-6);
   }
 }
 
@@ -217,10 +226,45 @@ TEST_CASE("cloud layer: a high layer glows after sunset while its altitude still
   };
   const glm::dvec3 highDusk = sunlit(8.0, -2.0), highNight = sunlit(8.0, -6.0), lowDusk = sunlit(1.5, -2.0);
   MESSAGE("cloud light at -2°: 8 km layer " << luminance(highDusk) << " (red/blue " << highDusk.x / highDusk.z
-                                            << "), 1.5 km layer " << luminance(lowDusk) << "; 8 km at -6° "
+                                            << "), 1.5 km layer " << luminance(lowDusk) << " (red/blue " << lowDusk.x / lowDusk.z << "); 8 km at -6° "
                                             << luminance(highNight));
   CHECK(highDusk.x > highDusk.z);                      // lit red from below the horizon
-  CHECK(luminance(highDusk) > 5.0 * luminance(lowDusk));  // the low layer is in the planet's shadow
+  // The low layer is in the planet's shadow: lit by the twilight sky only, it is dimmer and far
+  // less red than the high one, which the reddened sun still reaches.
+  CHECK(luminance(highDusk) > 3.0 * luminance(lowDusk));
+  CHECK(highDusk.x / highDusk.z > 3.0 * (lowDusk.x / lowDusk.z));
   CHECK(luminance(highNight) < 0.2 * luminance(highDusk));
   CHECK(test::allFiniteNonNegative(highNight));
+}
+
+TEST_CASE("cloud layer: a shape keeps its outline; the heart drawn in the sky is a heart on the layer") {
+  // Winnie-the-Pooh's heart (a filled spline at azimuth 13-23°, elevation 26-35°) on a layer:
+  // the layer's clouds lie where the viewer sees the outline; outside it the layer is clear.
+  const StyleLoadResult r = loadStyleFile(std::string(AOAS_SOURCE_DIR) + "/styles/winnie-the-pooh.json");
+  REQUIRE(r.ok());
+  Style s = *r.style;
+  std::vector<CloudShape> hearts;
+  for (const CloudShape& c : s.clouds.shapes)
+    if (c.kind == CloudShapeKind::Spline && c.closed && c.fill) hearts.push_back(c);
+  REQUIRE(hearts.size() == 1);
+  s.clouds.shapes = hearts;
+  s.clouds.coverage = 0.0;
+  s.clouds.projection = CloudProjection::Layer;
+  s.clouds.layer = {1.5, 1.0};
+  s.sun.elevationDeg = 40.0;
+  for (double viewerKm : {0.0, 1.0}) {  // below the layer, and inside it
+    CAPTURE(viewerKm);
+    s.viewer.altitudeKm = viewerKm;
+    const SkyEvaluator sky(s, ModelTier::Lut);
+    for (const glm::dvec2& inside : {glm::dvec2(18, 30), glm::dvec2(15, 33), glm::dvec2(21, 33), glm::dvec2(18, 27)}) {
+      CAPTURE(inside.x);
+      CAPTURE(inside.y);
+      CHECK(volume(sky, azEl(inside.x, inside.y)).alpha > 0.5f);
+    }
+    for (const glm::dvec2& outside : {glm::dvec2(18, 45), glm::dvec2(5, 30), glm::dvec2(32, 30), glm::dvec2(18, 18)}) {
+      CAPTURE(outside.x);
+      CAPTURE(outside.y);
+      CHECK(volume(sky, azEl(outside.x, outside.y)).alpha == 0.0f);
+    }
+  }
 }

@@ -32,7 +32,7 @@
   Real worleyNoise(IN(Real3) x, Uint seed);                                                          \
   Real cloudAltitude(IN(Real3) x, Real R, Real rx);                                                  \
   Real2 cloudShellSegment(Real R, Real h, Real mu, Real base, Real top);                             \
-  Real cloudLayerDensityAt(IN(PatternParams) q, IN(Real3) x, Real hf, Real h);                       \
+  Real cloudLayerDensityAt(IN(PatternParams) q, IN(Real3) x, Real hf, Real h, Real lod);             \
   CloudVolume cloudLayerVolume(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) d, IN(Real3) up);     \
   Real3 compositeCloudVolume(IN(SkyParams) p, IN(Real3) d, IN(Real3) up, IN(Real3) sky, IN(CloudVolume) c); \
   Real cloudSplineMask(IN(PatternParams) q, IN(Real3) d);                                            \
