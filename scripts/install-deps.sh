@@ -7,7 +7,7 @@ packages=(
   libglm-dev nlohmann-json3-dev libcli11-dev doctest-dev libbenchmark-dev
   libopenimageio-dev openimageio-tools
   libegl-dev libgl-dev libepoxy-dev libglfw3-dev libimgui-dev libstb-dev
-  glslang-tools xvfb xauth
+  glslang-tools xvfb xauth chromium
   blender python3-numpy
 )
 command -v node >/dev/null && command -v npm >/dev/null || packages+=(nodejs npm)

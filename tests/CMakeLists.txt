@@ -88,3 +88,13 @@ add_test(NAME blender_world
          COMMAND ${CMAKE_COMMAND} -E env AOAS=$<TARGET_FILE:aoas>
                  bash ${CMAKE_CURRENT_SOURCE_DIR}/blender/run.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(blender_world PROPERTIES SKIP_RETURN_CODE 77)
+
+# The three.js runtime (runtime/three, issue 13): its generated programs compile as GLSL ES 3.00,
+# and in Debian's chromium (headless, SwiftShader) it draws every preset as `aoas sample` does
+# (three and puppeteer-core pinned by tests/runtime/package-lock.json, installed into the build
+# tree). Skipped (77) only where no chromium is installed.
+add_test(NAME runtime_glsl_es COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/runtime_glsl_es_test.sh ${PROJECT_SOURCE_DIR})
+add_test(NAME runtime_browser
+         COMMAND ${CMAKE_COMMAND} -E env AOAS=$<TARGET_FILE:aoas>
+                 bash ${CMAKE_CURRENT_SOURCE_DIR}/runtime/run.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/node-runtime)
+set_tests_properties(runtime_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)

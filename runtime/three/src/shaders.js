@@ -1,0 +1,67 @@
+// The runtime's GLSL ES 3.00 programs, assembled from the aoas tool's shader files (generated
+// into ../generated/aoas-generated.js at build time) in the order and with the feature
+// defines of export/src/shader_assembly.cpp. three's RawShaderMaterial adds "#version 300 es".
+import { shaderSources as S } from '../generated/aoas-generated.js';
+
+const PRECISION = 'precision highp float;\nprecision highp int;\nprecision highp sampler2D;\n';
+const flag = (name, on) => `#define ${name} ${on ? 1 : 0}\n`;
+
+// features: params.js's shaderFeatures(); options: { srgb, toneOperator, directions, noPattern,
+// anyTier (p.model chooses at run time: the probes) }.
+export function skyFragmentShader(features, options = {}) {
+  let src = PRECISION;
+  if (!options.anyTier) src += `#define AOAS_TIER ${features.tier}\n`;
+  src += flag('AOAS_ENABLE_AMBIGUITY', features.ambiguity);
+  src += flag('AOAS_ENABLE_CLOUDS', features.clouds);
+  src += flag('AOAS_CLOUD_LAYER', features.cloudLayer);
+  src += flag('AOAS_ENABLE_MIE', features.mie);
+  src += flag('AOAS_ENABLE_OZONE', features.ozone);
+  src += `#define AOAS_GROUND_MODE ${features.groundMode}\n`;
+  src += flag('AOAS_MULTIPLE_SCATTERING', features.multipleScattering);
+  // The tables are filtered in the shader, as the CPU does (no float-linear extension needed).
+  src += '#define AOAS_FILTER_MS_TABLE 0\n';
+  src += flag('AOAS_PLANET_SHADOW', features.planetShadow);
+  src += '#define AOAS_GROUND_IN_VIEW 1\n';
+  src += '#define AOAS_VIEW_TABLE 0\n';  // every direction integrated, as exports are
+  src += '#define AOAS_PROJECTION 0\n';
+  src += flag('AOAS_OUTPUT_SRGB', options.srgb);
+  src += `#define AOAS_TONE_OPERATOR ${options.srgb ? options.toneOperator : -1}\n`;
+  src += flag('AOAS_WEB_DIRECTIONS', options.directions);
+  src += flag('AOAS_WEB_NO_PATTERN', options.noPattern);
+  for (const part of ['prelude', 'skyTypes', 'skyModel', 'gpuTables', 'tonemap', 'projection', 'patternTypes', 'pattern', 'webSky'])
+    src += S[part] + '\n';
+  return src;
+}
+
+function bakeShader(defines, entry) {
+  return PRECISION + '#define AOAS_TIER 2\n' + defines + ['prelude', 'skyTypes', 'skyModel', 'gpuTables', entry].map((p) => S[p]).join('\n');
+}
+
+export function transmittanceBakeShader() {
+  return bakeShader('', 'transmittanceBake');
+}
+
+export function multipleScatteringBakeShader(features) {
+  return bakeShader(flag('AOAS_ENABLE_MIE', features.mie) + flag('AOAS_ENABLE_OZONE', features.ozone), 'multipleScatteringBake');
+}
+
+// The sky box: a unit cube around the camera whatever its position (the view's rotation only),
+// drawn on the far plane (z = w), as three's own Sky is.
+export const skyVertexShader = `precision highp float;
+uniform mat4 modelMatrix;
+uniform mat4 viewMatrix;
+uniform mat4 projectionMatrix;
+in vec3 position;
+out vec3 vDirection;
+void main() {
+  vDirection = mat3(modelMatrix) * position;
+  vec4 clip = projectionMatrix * vec4(mat3(viewMatrix) * vDirection, 1.0);
+  gl_Position = clip.xyww;
+}
+`;
+
+// A triangle over the whole target (the bakes and the probes).
+export const fullScreenVertexShader = `precision highp float;
+in vec3 position;
+void main() { gl_Position = vec4(position.xy, 0.0, 1.0); }
+`;

@@ -1,0 +1,208 @@
+// The aoas-sky-three runtime in Debian's chromium (headless, SwiftShader's software GL, driven by
+// puppeteer-core): for every preset, AoasSky.load draws the style and its radiance at 240
+// directions (read back from a float render target) is compared with `aoas sample` of the same
+// style and tier — p99 relative error <= 0.5 % for a clear sky, <= 1 % with clouds or ambiguity.
+// The sky box itself is checked too: a camera render's pixels against the runtime's samples
+// along the pixels' directions (three's camera and world axes, the style's frame). Bad styles
+// must be refused with the field and the value.
+// Usage: node check_runtime.mjs <source dir> <cache dir> <work dir> [preset ...]
+import { createServer } from 'node:http';
+import { readFileSync, readdirSync, existsSync, statSync } from 'node:fs';
+import { join, extname } from 'node:path';
+import { execFileSync } from 'node:child_process';
+import { createRequire } from 'node:module';
+
+const [src, cache, work, ...only] = process.argv.slice(2);
+const require = createRequire(join(cache, 'package.json'));
+const puppeteer = require('puppeteer-core');
+const aoas = process.env.AOAS;
+let failures = 0;
+const fail = (message) => {
+  console.error(`runtime_browser: FAIL: ${message}`);
+  failures += 1;
+};
+
+// Directions: a Fibonacci sphere (both hemispheres, the horizon band included), plus the zenith
+// and the nadir.
+function directions(n) {
+  const out = [[0, 1, 0], [0, -1, 0]];
+  const golden = Math.PI * (3 - Math.sqrt(5));
+  for (let i = 0; i < n - 2; ++i) {
+    const y = 1 - (2 * (i + 0.5)) / (n - 2);
+    const r = Math.sqrt(1 - y * y);
+    out.push([Math.cos(golden * i) * r, y, Math.sin(golden * i) * r]);
+  }
+  return out;
+}
+
+const types = { '.js': 'text/javascript', '.mjs': 'text/javascript', '.json': 'application/json', '.html': 'text/html' };
+const roots = [
+  ['/runtime/src/', join(src, 'runtime', 'three', 'src')],
+  ['/runtime/generated/', join(cache, 'generated')],
+  ['/three/', join(cache, 'node_modules', 'three')],
+  ['/styles/', join(src, 'styles')],
+  ['/work/', work],
+];
+const page = `<!doctype html><html><head><meta charset="utf-8">
+<script type="importmap">{"imports": {"three": "/three/build/three.module.js"}}</script></head>
+<body><script type="module">
+import * as THREE from 'three';
+import { AoasSky } from '/runtime/src/index.js';
+window.THREE = THREE;
+window.AoasSky = AoasSky;
+window.ready = true;
+</script></body></html>`;
+const server = createServer((req, res) => {
+  const url = decodeURIComponent(req.url.split('?')[0]);
+  if (url === '/favicon.ico') {
+    res.writeHead(204);
+    res.end();
+    return;
+  }
+  if (url === '/' || url === '/test.html') {
+    res.writeHead(200, { 'content-type': 'text/html' });
+    res.end(page);
+    return;
+  }
+  for (const [prefix, dir] of roots) {
+    if (!url.startsWith(prefix)) continue;
+    const file = join(dir, url.slice(prefix.length));
+    if (!file.startsWith(dir) || !existsSync(file) || !statSync(file).isFile()) break;
+    res.writeHead(200, { 'content-type': types[extname(file)] ?? 'application/octet-stream' });
+    res.end(readFileSync(file));
+    return;
+  }
+  res.writeHead(404);
+  res.end('not found');
+});
+await new Promise((ok) => server.listen(0, '127.0.0.1', ok));
+const origin = `http://127.0.0.1:${server.address().port}`;
+
+const browser = await puppeteer.launch({
+  executablePath: process.env.CHROMIUM,
+  headless: true,
+  args: ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--ignore-gpu-blocklist', '--disable-dev-shm-usage'],
+});
+const tab = await browser.newPage();
+const consoleErrors = [];
+tab.on('console', (m) => { if (m.type() === 'error') consoleErrors.push(m.text()); else if (process.env.DEBUG) console.log('browser:', m.type(), m.text()); });
+tab.on('pageerror', (e) => consoleErrors.push(String(e)));
+await tab.goto(`${origin}/test.html`);
+await tab.waitForFunction('window.ready === true', { timeout: 30000 });
+
+const presets = (only.length ? only : readdirSync(join(src, 'styles')).filter((f) => f.endsWith('.json') && !f.includes('schema'))).sort();
+const dirs = directions(240);
+const luminance = (c) => 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2];
+for (const preset of presets) {
+  const style = JSON.parse(readFileSync(join(src, 'styles', preset), 'utf8'));
+  const t0 = Date.now();
+  const got = await tab.evaluate(
+    async (name, dirs) => {
+      const THREE = window.THREE;
+      const canvas = document.createElement('canvas');
+      const renderer = new THREE.WebGLRenderer({ canvas });
+      const sky = await window.AoasSky.load(`/styles/${name}`, { renderer, output: 'linear' });
+      const values = sky.sample(dirs);
+      // The sky box through a camera: 8 x 8 pixels of a 64 x 64 float target.
+      const target = new THREE.WebGLRenderTarget(64, 64, { type: THREE.FloatType, depthBuffer: true });
+      const camera = new THREE.PerspectiveCamera(60, 1, 0.1, 10);
+      camera.position.set(3, 1, -2);  // the sky does not move with the camera
+      camera.lookAt(3 + Math.sin(0.5) * Math.cos(0.3), 1 + Math.sin(0.3), -2 - Math.cos(0.5) * Math.cos(0.3));
+      camera.updateMatrixWorld();
+      const scene = new THREE.Scene();
+      scene.add(sky.mesh);
+      renderer.setRenderTarget(target);
+      renderer.render(scene, camera);
+      const pixels = new Float32Array(64 * 64 * 4);
+      renderer.readRenderTargetPixels(target, 0, 0, 64, 64, pixels);
+      renderer.setRenderTarget(null);
+      const boxDirs = [];
+      const boxValues = [];
+      for (let j = 4; j < 64; j += 8)
+        for (let i = 4; i < 64; i += 8) {
+          const ndc = new THREE.Vector3(((i + 0.5) / 64) * 2 - 1, ((j + 0.5) / 64) * 2 - 1, 0.5).unproject(camera);
+          const d = ndc.sub(camera.position).normalize();
+          boxDirs.push([d.x, d.y, d.z]);
+          const k = 4 * (j * 64 + i);
+          boxValues.push([pixels[k], pixels[k + 1], pixels[k + 2]]);
+        }
+      const boxSamples = sky.sample(boxDirs);
+      const light = { dir: sky.sunLight.position.toArray(), color: sky.sunLight.color.toArray(), intensity: sky.sunLight.intensity };
+      sky.dispose();
+      renderer.dispose();
+      return { tier: sky.tier, values, boxValues, boxSamples, light };
+    },
+    preset,
+    dirs,
+  );
+  const ms = Date.now() - t0;
+  const args = [join(src, 'styles', preset), '--model', got.tier];
+  for (const d of dirs) args.push('--dir', d.map((v) => v.toPrecision(9)).join(','));
+  const want = JSON.parse(execFileSync(aoas, ['sample', ...args], { encoding: 'utf8', maxBuffer: 1 << 24 }));
+  const patterned = (style.clouds && (style.clouds.coverage > 0 || (style.clouds.shapes ?? []).length > 0)) || (style.ambiguity?.radiusDeg ?? 0) > 0;
+  const limit = patterned ? 0.01 : 0.005;
+  const brightest = Math.max(...want.map(luminance));
+  const floor = 1e-3 * brightest;
+  const errors = dirs.map((_, i) => Math.max(...[0, 1, 2].map((c) => Math.abs(got.values[i][c] - want[i][c]) / Math.max(Math.abs(want[i][c]), floor))));
+  const finite = got.values.every((v) => v.every(Number.isFinite));
+  errors.sort((a, b) => a - b);
+  const p99 = errors[Math.floor(0.99 * (errors.length - 1))];
+  const worst = errors[errors.length - 1];
+  const boxErrors = got.boxValues.map((v, i) => Math.max(...[0, 1, 2].map((c) => Math.abs(v[c] - got.boxSamples[i][c]) / Math.max(Math.abs(got.boxSamples[i][c]), floor))));
+  // The box interpolates its direction across each face: within 1e-4 of the camera's exact
+  // direction, which a cloud's edge or the horizon turns into a few per cent at a few pixels.
+  // A cloud layer's view steps are jittered per direction (a grain from pixel to pixel): there
+  // the two means are compared instead.
+  boxErrors.sort((a, b) => a - b);
+  const meanOf = (list) => [0, 1, 2].map((c) => list.reduce((sum, v) => sum + v[c], 0) / list.length);
+  const boxMean = meanOf(got.boxValues);
+  const sampleMean = meanOf(got.boxSamples);
+  const layer = style.clouds?.projection === 'layer' && patterned;
+  const box = layer
+    ? Math.max(...[0, 1, 2].map((c) => Math.abs(boxMean[c] - sampleMean[c]) / Math.max(sampleMean[c], floor)))
+    : boxErrors[Math.floor(0.9 * (boxErrors.length - 1))];
+  console.log(
+    `${preset}: tier ${got.tier}, ${dirs.length} directions vs aoas sample: p99 ${(100 * p99).toFixed(3)} %, max ${(100 * worst).toFixed(3)} % ` +
+      `(limit p99 ${100 * limit} %); sky box vs samples ${layer ? 'mean' : 'p90'} ${(100 * box).toFixed(4)} %; sun light ${got.light.intensity.toPrecision(4)} ` +
+      `[${got.light.color.map((v) => v.toFixed(3)).join(', ')}]; ${ms} ms in the browser`,
+  );
+  if (!finite) fail(`${preset}: the runtime drew a non-finite value`);
+  if (!(p99 <= limit)) fail(`${preset}: p99 relative error ${(100 * p99).toFixed(3)} % above ${100 * limit} %`);
+  if (!(box <= (patterned ? 0.02 : 0.005))) fail(`${preset}: the sky box's pixels differ from the runtime's samples along their directions (${(100 * box).toFixed(3)} %)`);
+}
+
+// Bad input: refused with the field and the value, as aoas validate does.
+const refused = await tab.evaluate(async () => {
+  const renderer = new window.THREE.WebGLRenderer({ canvas: document.createElement('canvas') });
+  const out = [];
+  for (const bad of [
+    { format: 'aoas-style', version: 1, sun: { elevationDeg: 120 } },
+    { format: 'aoas-style', version: 2 },
+    { format: 'not-a-style', version: 1 },
+    { format: 'aoas-style', version: 1, clouds: { type: 'stratus' } },
+  ]) {
+    try {
+      await window.AoasSky.load(bad, { renderer });
+      out.push('accepted');
+    } catch (e) {
+      out.push(e.message);
+    }
+  }
+  renderer.dispose();
+  return out;
+});
+const expected = [
+  /\/sun\/elevationDeg: expected a number in \[-90, 90\], got 120/,
+  /\/version: 2 is newer than this runtime reads/,
+  /\/format: expected "aoas-style", got "not-a-style"/,
+  /\/clouds\/type: expected one of "fbm", "cumulus", "cirrus", got "stratus"/,
+];
+refused.forEach((message, i) => {
+  console.log(`bad style ${i + 1}: ${message}`);
+  if (!expected[i].test(message)) fail(`bad style ${i + 1} gave "${message}", expected ${expected[i]}`);
+});
+if (consoleErrors.length) fail(`console errors: ${consoleErrors.join(' | ')}`);
+await browser.close();
+server.close();
+if (failures) process.exit(1);
+console.log(`runtime_browser: ${presets.length} presets drawn by the runtime agree with aoas sample`);

@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# The three.js runtime's programs are GLSL ES 3.00: generate them the way the runtime does
+# (runtime/three/scripts/build.mjs, then src/shaders.js's assembly for every tier and feature
+# set a style can ask for) and compile each with glslangValidator as ES 3.00 — the version line
+# three's RawShaderMaterial adds, then the source.
+# Usage: runtime_glsl_es_test.sh <source dir>
+set -euo pipefail
+src="$1"
+source "$src/tests/require_node.sh"
+require_node runtime_glsl_es
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+mkdir -p "$work/runtime/src"
+cp "$src"/runtime/three/src/*.js "$work/runtime/src/"
+node "$src/runtime/three/scripts/build.mjs" "$work/runtime/generated" >/dev/null
+cat > "$work/runtime/emit.mjs" <<'JS'
+import { writeFileSync } from 'node:fs';
+import { skyFragmentShader, skyVertexShader, fullScreenVertexShader, transmittanceBakeShader, multipleScatteringBakeShader } from './src/shaders.js';
+const out = process.argv[2];
+const write = (name, text) => writeFileSync(`${out}/${name}`, '#version 300 es\n' + text);
+let n = 0;
+for (const tier of [0, 1, 2])
+  for (const pattern of [false, true])
+    for (const layer of [false, true]) {
+      if (layer && !pattern) continue;
+      const f = { tier, ambiguity: pattern, clouds: pattern, cloudLayer: layer, mie: true, ozone: true, planetShadow: tier !== 0,
+                  multipleScattering: true, groundMode: 0 };
+      write(`sky_${n}.frag`, skyFragmentShader(f, { srgb: pattern, toneOperator: 2 }));
+      write(`probe_${n}.frag`, skyFragmentShader(f, { directions: true, noPattern: true, anyTier: true }));
+      write(`sample_${n}.frag`, skyFragmentShader(f, { directions: true }));
+      ++n;
+    }
+write('transmittance.frag', transmittanceBakeShader());
+write('multiple.frag', multipleScatteringBakeShader({ mie: true, ozone: false }));
+write('box.vert', skyVertexShader);
+write('triangle.vert', fullScreenVertexShader);
+JS
+mkdir -p "$work/out"
+node "$work/runtime/emit.mjs" "$work/out"
+count=0
+for f in "$work"/out/*; do
+  glslangValidator "$f" >"$work/log" 2>&1 || { echo "runtime_glsl_es: FAIL: $(basename "$f") is not GLSL ES 3.00:"; cat "$work/log"; exit 1; }
+  head -1 "$f" | grep -qx '#version 300 es' || { echo "runtime_glsl_es: FAIL: $(basename "$f") lacks its version line"; exit 1; }
+  count=$((count + 1))
+done
+echo "runtime_glsl_es: $count generated programs compile as GLSL ES 3.00"
