@@ -30,7 +30,7 @@ void main() {
 #else
   vec3 d = normalize(vDirection);
 #endif
-#if (AOAS_ENABLE_AMBIGUITY || AOAS_ENABLE_CLOUDS) && !AOAS_WEB_NO_PATTERN
+#if AOAS_ENABLE_AMBIGUITY || AOAS_ENABLE_CLOUDS
   vec3 L = patternedSkyRadiance(uSky, uPattern, d, uUp);
 #else
   vec3 L = skyRadiance(uSky, d, uUp);

@@ -26,7 +26,7 @@ for (const tier of [0, 1, 2])
       const f = { tier, ambiguity: pattern, clouds: pattern, cloudLayer: layer, mie: true, ozone: true, planetShadow: tier !== 0,
                   multipleScattering: true, groundMode: 0 };
       write(`sky_${n}.frag`, skyFragmentShader(f, { srgb: pattern, toneOperator: 2 }));
-      write(`probe_${n}.frag`, skyFragmentShader(f, { directions: true, noPattern: true, anyTier: true }));
+      write(`probe_${n}.frag`, skyFragmentShader({ ...f, ambiguity: false, clouds: false, cloudLayer: false }, { directions: true }));
       write(`sample_${n}.frag`, skyFragmentShader(f, { directions: true }));
       ++n;
     }

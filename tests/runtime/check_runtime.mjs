@@ -36,18 +36,19 @@ function directions(n) {
 }
 
 const types = { '.js': 'text/javascript', '.mjs': 'text/javascript', '.json': 'application/json', '.html': 'text/html' };
+// The server mirrors the repository (the demo's relative paths work as in a checkout), with the
+// generated sources and the npm packages from the cache.
 const roots = [
-  ['/runtime/src/', join(src, 'runtime', 'three', 'src')],
-  ['/runtime/generated/', join(cache, 'generated')],
-  ['/three/', join(cache, 'node_modules', 'three')],
+  ['/runtime/three/generated/', join(cache, 'generated')],
+  ['/runtime/three/node_modules/', join(cache, 'node_modules')],
+  ['/runtime/three/', join(src, 'runtime', 'three')],
   ['/styles/', join(src, 'styles')],
-  ['/work/', work],
 ];
 const page = `<!doctype html><html><head><meta charset="utf-8">
-<script type="importmap">{"imports": {"three": "/three/build/three.module.js"}}</script></head>
+<script type="importmap">{"imports": {"three": "/runtime/three/node_modules/three/build/three.module.js"}}</script></head>
 <body><script type="module">
 import * as THREE from 'three';
-import { AoasSky } from '/runtime/src/index.js';
+import { AoasSky } from '/runtime/three/src/index.js';
 window.THREE = THREE;
 window.AoasSky = AoasSky;
 window.ready = true;
@@ -66,12 +67,14 @@ const server = createServer((req, res) => {
   }
   for (const [prefix, dir] of roots) {
     if (!url.startsWith(prefix)) continue;
-    const file = join(dir, url.slice(prefix.length));
+    let file = join(dir, url.slice(prefix.length));
+    if (url.endsWith('/')) file = join(file, 'index.html');
     if (!file.startsWith(dir) || !existsSync(file) || !statSync(file).isFile()) break;
     res.writeHead(200, { 'content-type': types[extname(file)] ?? 'application/octet-stream' });
     res.end(readFileSync(file));
     return;
   }
+  console.error(`runtime_browser: 404 ${url}`);
   res.writeHead(404);
   res.end('not found');
 });
@@ -128,9 +131,25 @@ for (const preset of presets) {
         }
       const boxSamples = sky.sample(boxDirs);
       const light = { dir: sky.sunLight.position.toArray(), color: sky.sunLight.color.toArray(), intensity: sky.sunLight.intensity };
+      // What a frame costs: the sky box filling a 160 x 90 view, the faster of 2 frames after a
+      // warm-up, each waited for by reading a pixel back (software GL: seconds with clouds).
+      const frame = new THREE.WebGLRenderTarget(160, 90, { type: THREE.FloatType });
+      const one = new Float32Array(4);
+      const times = [];
+      for (let k = 0; k < 3; ++k) {
+        const t = performance.now();
+        renderer.setRenderTarget(frame);
+        renderer.render(scene, camera);
+        renderer.readRenderTargetPixels(frame, 0, 0, 1, 1, one);
+        renderer.setRenderTarget(null);
+        if (k > 0) times.push(performance.now() - t);
+      }
+      times.sort((a, b) => a - b);
+      frame.dispose();
+      const frameMs = times[0];
       sky.dispose();
       renderer.dispose();
-      return { tier: sky.tier, values, boxValues, boxSamples, light };
+      return { tier: sky.tier, values, boxValues, boxSamples, light, frameMs };
     },
     preset,
     dirs,
@@ -164,7 +183,7 @@ for (const preset of presets) {
   console.log(
     `${preset}: tier ${got.tier}, ${dirs.length} directions vs aoas sample: p99 ${(100 * p99).toFixed(3)} %, max ${(100 * worst).toFixed(3)} % ` +
       `(limit p99 ${100 * limit} %); sky box vs samples ${layer ? 'mean' : 'p90'} ${(100 * box).toFixed(4)} %; sun light ${got.light.intensity.toPrecision(4)} ` +
-      `[${got.light.color.map((v) => v.toFixed(3)).join(', ')}]; ${ms} ms in the browser`,
+      `[${got.light.color.map((v) => v.toFixed(3)).join(', ')}]; ${ms} ms in the browser (load, samples, renders), a 160x90 frame ${got.frameMs.toFixed(1)} ms (${((got.frameMs * 1e6) / (160 * 90)).toFixed(0)} ns/pixel)`,
   );
   if (!finite) fail(`${preset}: the runtime drew a non-finite value`);
   if (!(p99 <= limit)) fail(`${preset}: p99 relative error ${(100 * p99).toFixed(3)} % above ${100 * limit} %`);
@@ -202,6 +221,44 @@ refused.forEach((message, i) => {
   if (!expected[i].test(message)) fail(`bad style ${i + 1} gave "${message}", expected ${expected[i]}`);
 });
 if (consoleErrors.length) fail(`console errors: ${consoleErrors.join(' | ')}`);
+
+// The demo page: loads a style from its URL parameter with no console errors and draws a frame
+// with the sky, a lit object and the sky as its environment.
+{
+  const demo = await browser.newPage();
+  const errors = [];
+  demo.on('console', (m) => m.type() === 'error' && errors.push(m.text()));
+  demo.on('pageerror', (e) => errors.push(String(e)));
+  await demo.setViewport({ width: Number(process.env.DEMO_WIDTH ?? 320), height: Number(process.env.DEMO_HEIGHT ?? 200) });
+  await demo.goto(`${origin}/runtime/three/demo/?style=/styles/earth-sunset.json`);
+  try {
+    await demo.waitForFunction('window.demoReady === true', { timeout: 120000 });
+  } catch (e) {
+    console.error(`runtime_browser: FAIL: the demo page never became ready (${e.message}); console: ${errors.join(' | ')}`);
+    process.exit(1);
+  }
+  const { pixels, tier, light } = await demo.evaluate(() => ({
+    pixels: window.demo.frame(96, 64),
+    tier: window.demo.sky.tier,
+    light: window.demo.sky.sunLight.intensity,
+  }));
+  const shown = await demo.$eval('#error', (e) => e.textContent);
+  if (process.env.DEMO_SCREENSHOT) await demo.screenshot({ path: process.env.DEMO_SCREENSHOT });
+  const lum = [];
+  for (let k = 0; k < pixels.length; k += 4) lum.push(luminance([pixels[k], pixels[k + 1], pixels[k + 2]]));
+  const mean = lum.reduce((a, b) => a + b, 0) / lum.length;
+  const spread = Math.sqrt(lum.reduce((a, b) => a + (b - mean) ** 2, 0) / lum.length);
+  // The knot sits in the middle of the view, the sky fills the top rows (row 0 is the bottom).
+  const at = (x, y) => lum[y * 96 + x];
+  console.log(`demo: tier ${tier}, sun light ${light.toPrecision(3)}, frame mean ${mean.toPrecision(3)}, spread ${spread.toPrecision(3)}, ` +
+              `centre ${at(48, 32).toPrecision(3)}, sky ${at(48, 60).toPrecision(3)}; console errors: ${errors.length}`);
+  if (errors.length) fail(`demo console errors: ${errors.join(' | ')}`);
+  if (shown) fail(`demo shows an error: ${shown}`);
+  if (!pixels.every(Number.isFinite)) fail('demo frame has non-finite pixels');
+  if (!(spread > 0.05 * mean) || !(mean > 0)) fail(`demo frame is flat (mean ${mean}, spread ${spread})`);
+  if (!(Math.abs(at(48, 32) - at(48, 60)) > 0.02 * Math.max(at(48, 60), 1e-3))) fail('demo: the object does not stand out from the sky');
+  await demo.close();
+}
 await browser.close();
 server.close();
 if (failures) process.exit(1);

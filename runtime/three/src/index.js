@@ -169,8 +169,10 @@ export class AoasSky {
   }
 
   // Radiance along each of `directions` ([x, y, z] arrays, style frame) with `params` (a
-  // SkyParams value), through a probe program; `pattern`: with the pattern layer.
-  _probe(directions, params, { pattern = false, anyTier = true } = {}) {
+  // SkyParams value; its model picks the program's tier), through a probe program; `pattern`:
+  // with the style's pattern layer, else the sky alone (a program without it: smaller, faster
+  // to compile).
+  _probe(directions, params, { pattern = false } = {}) {
     const n = directions.length;
     const data = new Float32Array(n * 4);
     directions.forEach((d, i) => data.set([d[0], d[1], d[2], 1], 4 * i));
@@ -178,7 +180,10 @@ export class AoasSky {
     tex.needsUpdate = true;
     const target = floatTarget(n, 1);
     const material = this._material(
-      skyFragmentShader(this._features, { directions: true, noPattern: !pattern, anyTier }),
+      skyFragmentShader(
+        pattern ? this._features : { ...this._features, tier: params.model, ambiguity: false, clouds: false, cloudLayer: false },
+        { directions: true },
+      ),
       {
         uSky: { value: skyUniformValue(params) },
         uUp: { value: new THREE.Vector3(0, 1, 0) },
@@ -201,7 +206,7 @@ export class AoasSky {
 
   // Radiance along directions as the sky draws it (the tests compare it with `aoas sample`).
   sample(directions) {
-    return this._probe(directions, this._params, { pattern: true, anyTier: false });
+    return this._probe(directions, this._params, { pattern: true });
   }
 
   _rebuild() {
@@ -295,8 +300,8 @@ export class AoasSky {
     const E = params.sunIlluminance;
     const withDisk = { ...params, sunDiskRadiance: [...E], sunAngularRadius: Math.max(params.sunAngularRadius, 0.005) };
     const without = { ...withDisk, sunDiskRadiance: [0, 0, 0] };
-    const [a] = this._probe([d], withDisk, { anyTier: false });
-    const [b] = this._probe([d], without, { anyTier: false });
+    const [a] = this._probe([d], withDisk);
+    const [b] = this._probe([d], without);
     const seen = [0, 1, 2].map((c) => (E[c] > 0 ? Math.max(a[c] - b[c], 0) : 0));
     const peak = Math.max(seen[0], seen[1], seen[2]);
     this.sunLight.position.set(d[0], d[1], d[2]);

@@ -6,11 +6,10 @@ import { shaderSources as S } from '../generated/aoas-generated.js';
 const PRECISION = 'precision highp float;\nprecision highp int;\nprecision highp sampler2D;\n';
 const flag = (name, on) => `#define ${name} ${on ? 1 : 0}\n`;
 
-// features: params.js's shaderFeatures(); options: { srgb, toneOperator, directions, noPattern,
-// anyTier (p.model chooses at run time: the probes) }.
+// features: params.js's shaderFeatures(); options: { srgb, toneOperator, directions }.
 export function skyFragmentShader(features, options = {}) {
   let src = PRECISION;
-  if (!options.anyTier) src += `#define AOAS_TIER ${features.tier}\n`;
+  src += `#define AOAS_TIER ${features.tier}\n`;
   src += flag('AOAS_ENABLE_AMBIGUITY', features.ambiguity);
   src += flag('AOAS_ENABLE_CLOUDS', features.clouds);
   src += flag('AOAS_CLOUD_LAYER', features.cloudLayer);
@@ -27,7 +26,6 @@ export function skyFragmentShader(features, options = {}) {
   src += flag('AOAS_OUTPUT_SRGB', options.srgb);
   src += `#define AOAS_TONE_OPERATOR ${options.srgb ? options.toneOperator : -1}\n`;
   src += flag('AOAS_WEB_DIRECTIONS', options.directions);
-  src += flag('AOAS_WEB_NO_PATTERN', options.noPattern);
   for (const part of ['prelude', 'skyTypes', 'skyModel', 'gpuTables', 'tonemap', 'projection', 'patternTypes', 'pattern', 'webSky'])
     src += S[part] + '\n';
   return src;
