@@ -6,6 +6,7 @@ add_library(aoas_export
   src/gpu_renderer.cpp
   src/targets.cpp
   src/exporter.cpp
+  src/irradiance_sh.cpp
   src/export_bench.cpp
 )
 add_library(sky::export ALIAS aoas_export)

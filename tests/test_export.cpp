@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <cstring>
@@ -23,12 +24,14 @@
 #include <nlohmann/json.hpp>
 
 #include "sky_core/camera.h"
+#include "sky_core/evaluator.h"
 #include "sky_core/model.h"
 #include "sky_core/sky_params.h"
 #include "sky_core/style_json.h"
 #include "sky_export/exporter.h"
 #include "sky_export/gpu_renderer.h"
 #include "sky_export/image_io.h"
+#include "sky_export/irradiance_sh.h"
 #include "sky_export/renderer.h"
 #include "sky_export/shader_assembly.h"
 #include "sky_export/targets.h"
@@ -1049,5 +1052,45 @@ TEST_CASE("multiple scattering: the GPU's psi_ms bake agrees with the CPU's; GPU
       }
       for (int face : {1, 2, 3}) checkFaceMatchesCpu(*g, *c, face, tier, elevation);
     }
+  }
+}
+
+// The sidecar's irradiance SH (issue 13): the exported radiance projected onto three.js's SH
+// basis with exact texel solid angles, against a brute-force projection of the CPU evaluator's
+// radiance over 20000 Fibonacci directions; for a cube and a panorama export.
+TEST_CASE("the sidecar's irradiance SH matches a brute-force projection of the sky") {
+  Style style = loadStyleFile(std::string(AOAS_SOURCE_DIR) + "/styles/earth-sunset.json").style.value();
+  style.sun.disk.visible = false;  // a disk is a few texels: no quadrature of directions resolves it
+  style.render.model = ModelTier::ONeil;
+  const SkyEvaluator sky(style);
+  std::array<glm::dvec3, 9> want{};
+  const int n = 20000;
+  const double golden = 3.14159265358979323846 * (3.0 - std::sqrt(5.0));
+  for (int k = 0; k < n; ++k) {
+    const double y = 1.0 - 2.0 * (k + 0.5) / n, r = std::sqrt(1.0 - y * y);
+    const glm::dvec3 d(std::cos(golden * k) * r, y, std::sin(golden * k) * r);
+    const std::array<double, 9> basis = shBasis(d);
+    const glm::dvec3 L = sky.radiance(d);
+    for (int i = 0; i < 9; ++i) want[size_t(i)] += L * (basis[size_t(i)] * 4.0 * 3.14159265358979323846 / n);
+  }
+  for (CubeLayout layout : {CubeLayout::Faces, CubeLayout::Equirect}) {
+    CAPTURE(int(layout));
+    TempDir dir;
+    ExportOptions o = cpuOptions(dir, EngineTarget::ThreeJs, 64);
+    o.layout = layout;
+    const ExportResult r = exportOk(style, o);
+    std::ifstream in(r.files.back());
+    const nlohmann::json side = nlohmann::json::parse(in);
+    const nlohmann::json& sh = side.at("irradianceSH");
+    CHECK(sh.at("solidAngle").get<double>() == doctest::Approx(4.0 * 3.14159265358979323846).epsilon(1e-9));
+    CHECK(sh.at("includesSunDisk").get<bool>() == false);
+    const double scale = glm::length(want[0]);
+    for (int i = 0; i < 9; ++i)
+      for (int c = 0; c < 3; ++c) {
+        CAPTURE(i);
+        CAPTURE(c);
+        const double got = sh.at("coefficients").at(size_t(i)).at(size_t(c)).get<double>();
+        CHECK(std::abs(got - want[size_t(i)][c]) <= 0.005 * scale);
+      }
   }
 }

@@ -14,6 +14,7 @@
 #include "sky_core/sky_params.h"
 #include "sky_core/style_json.h"
 #include "sky_export/image_io.h"
+#include "sky_export/irradiance_sh.h"
 
 namespace sky {
 namespace {
@@ -204,12 +205,14 @@ ExportResult exportSky(const Style& style, const ExportOptions& options,
     return true;
   };
 
+  ShAccumulator sh;  // the exported radiance, for the sidecar's irradiance
   if (layout == CubeLayout::Equirect) {
     RgbImage pano = renderer->renderEquirect(2 * options.size, options.size, panoramaYawRadians(target),
                                              [&](double f) { report(f, "rendering the panorama"); });
     rendered = 1;
     if (cancelled()) return fail("cancelled");
     if (pano.pixels.empty()) return fail(renderer->lastError());
+    accumulateShEquirect(sh, pano, panoramaYawRadians(target));
     if (!write(images[0], pano)) return cleanup(), result;
   } else {
     RgbImage assembled;
@@ -223,6 +226,7 @@ ExportResult exportSky(const Style& style, const ExportOptions& options,
                                           [&](double f) { report(f, stage); });
       ++rendered;
       if (img.pixels.empty()) return cleanup(), fail(renderer->lastError());
+      accumulateSh(sh, img, targetFaceBasis(target, face));  // before writing: PNG tone-maps
       if (layout == CubeLayout::Faces) {
         if (!write(images[size_t(face)], img)) return cleanup(), result;  // streamed: one face in memory
       } else if (layout == CubeLayout::Strip) {
@@ -287,6 +291,23 @@ ExportResult exportSky(const Style& style, const ExportOptions& options,
                  {"color", vec3Json(sun.color)},
                  {"intensity", sun.intensity},
                  {"note", "towards the sun; sunlight reaching the viewer through the atmosphere, linear, in the sky's units"}};
+  {
+    nlohmann::ordered_json coefficients = nlohmann::ordered_json::array();
+    for (const glm::dvec3& c : sh.coefficients) coefficients.push_back(vec3Json(c));
+    side["irradianceSH"] = {
+        {"form", "three.js SphericalHarmonics3, as LightProbe.sh takes it: the exported radiance projected onto three's "
+                 "real SH basis up to l = 2 (sum of L Y_i dOmega), order Y00, Y1-1 (y), Y10 (z), Y11 (x), Y2-2 (xy), "
+                 "Y2-1 (yz), Y20 (3z^2 - 1), Y21 (xz), Y22 (x^2 - y^2) with three's constants 0.282095, 0.488603, "
+                 "1.092548, 0.315392, 0.546274; three's LightProbe applies the irradiance convolution (pi, 2pi/3, pi/4) itself"},
+        {"frame", "style frame = three.js world axes (+Y up, azimuth 0 = -Z, azimuth 90 = +X)"},
+        {"units", "linear radiance in the sky's units (before any tone mapping), integrated with each texel's exact solid angle"},
+        {"includesSunDisk", style.sun.disk.visible && style.sun.disk.intensity > 0.0},
+        {"solidAngle", sh.solidAngle},
+        {"otherEngines", "Babylon's SphericalHarmonics and Filament's irradiance SH use other conventions (Babylon: its "
+                         "own basis signs and a pre-applied convolution; Filament: pre-convolved and divided by pi): "
+                         "convert before use"},
+        {"coefficients", coefficients}};
+  }
   side["howToLoad"] = target.howToLoad;
   side["style"] = styleToJson(style);
   {

@@ -43,6 +43,7 @@ const roots = [
   ['/runtime/three/node_modules/', join(cache, 'node_modules')],
   ['/runtime/three/', join(src, 'runtime', 'three')],
   ['/styles/', join(src, 'styles')],
+  ['/work/', work],
 ];
 const page = `<!doctype html><html><head><meta charset="utf-8">
 <script type="importmap">{"imports": {"three": "/runtime/three/node_modules/three/build/three.module.js"}}</script></head>
@@ -188,6 +189,46 @@ for (const preset of presets) {
   if (!finite) fail(`${preset}: the runtime drew a non-finite value`);
   if (!(p99 <= limit)) fail(`${preset}: p99 relative error ${(100 * p99).toFixed(3)} % above ${100 * limit} %`);
   if (!(box <= (patterned ? 0.02 : 0.005))) fail(`${preset}: the sky box's pixels differ from the runtime's samples along their directions (${(100 * box).toFixed(3)} %)`);
+}
+
+// The sidecar's irradiance SH against three's own LightProbeGenerator.fromCubeTexture on our
+// exported faces: PNG faces for target threejs (what fromCubeTexture reads: 8-bit, sRGB),
+// tone-mapped with the linear operator at an exposure that keeps every texel below 1, so the
+// PNG holds exposure x radiance; the disk hidden (a few texels of 8-bit could not hold it).
+{
+  const style = JSON.parse(readFileSync(join(src, 'styles', 'earth-sunset.json'), 'utf8'));
+  style.sun.disk.visible = false;
+  style.sun.azimuthDeg = 60;  // off every axis: a mirrored or turned cube would flip Y11 (x) or Y10 (z)
+  const around = [];
+  const sun = [Math.sin(style.sun.azimuthDeg * Math.PI / 180) * Math.cos(style.sun.elevationDeg * Math.PI / 180),
+               Math.sin(style.sun.elevationDeg * Math.PI / 180),
+               -Math.cos(style.sun.azimuthDeg * Math.PI / 180) * Math.cos(style.sun.elevationDeg * Math.PI / 180)];
+  for (const d of [...directions(400), sun]) around.push('--dir', d.map((v) => v.toPrecision(9)).join(','));
+  const file = join(work, 'sh-style.json');
+  const { writeFileSync } = await import('node:fs');
+  writeFileSync(file, JSON.stringify(style));
+  const brightest = Math.max(...JSON.parse(execFileSync(aoas, ['sample', file, ...around], { encoding: 'utf8' })).flat());
+  style.tonemap = { operator: 'linear', exposure: 0.8 / brightest };
+  writeFileSync(file, JSON.stringify(style));
+  execFileSync(aoas, ['export', file, '-o', join(work, 'sh'), '--size', '64', '--target', 'threejs', '--format', 'png', '--name', 'sky', '--backend', 'cpu'], { encoding: 'utf8' });
+  const side = JSON.parse(readFileSync(join(work, 'sh', 'sky.aoas.json'), 'utf8'));
+  const theirs = await tab.evaluate(async () => {
+    const THREE = window.THREE;
+    const { LightProbeGenerator } = await import('/runtime/three/node_modules/three/examples/jsm/lights/LightProbeGenerator.js');
+    const faces = ['px', 'nx', 'py', 'ny', 'pz', 'nz'].map((f) => `/work/sh/sky_${f}.png`);
+    const cube = await new THREE.CubeTextureLoader().loadAsync(faces);
+    cube.colorSpace = THREE.SRGBColorSpace;
+    const probe = LightProbeGenerator.fromCubeTexture(cube);
+    return probe.sh.coefficients.map((v) => [v.x, v.y, v.z]);
+  });
+  const e = style.tonemap.exposure;
+  const ours = side.irradianceSH.coefficients.map((c) => c.map((v) => v * e));
+  const scale = Math.hypot(...ours[0]);
+  let worst = 0;
+  for (let i = 0; i < 9; ++i) for (let c = 0; c < 3; ++c) worst = Math.max(worst, Math.abs(theirs[i][c] - ours[i][c]) / scale);
+  console.log(`irradiance SH: the sidecar's against three's LightProbeGenerator.fromCubeTexture on our PNG faces: worst ${(100 * worst).toFixed(2)} % of |L00| ` +
+              `(L00 ours ${ours[0].map((v) => v.toFixed(4)).join(', ')}, three's ${theirs[0].map((v) => v.toFixed(4)).join(', ')}; Y11 (x) ours ${ours[3].map((v) => v.toFixed(4)).join(', ')}, three's ${theirs[3].map((v) => v.toFixed(4)).join(', ')}; Y10 (z) ours ${ours[2].map((v) => v.toFixed(4)).join(', ')}, three's ${theirs[2].map((v) => v.toFixed(4)).join(', ')})`);
+  if (!(worst <= 0.02)) fail(`irradiance SH differs from three's LightProbeGenerator by ${(100 * worst).toFixed(2)} % of |L00|`);
 }
 
 // Bad input: refused with the field and the value, as aoas validate does.
