@@ -186,12 +186,13 @@ std::vector<GpuFeatureBenchRow> runGpuFeatureBench(const Style& style, const Exp
   lean.scattering.mieAbsorptionPerKm = {0, 0, 0};
   lean.atmosphere.ozone.enabled = false;
   // A face's median time over the runs, after one warm-up render.
-  auto timeFace = [&](GpuSkyRenderer& r, int face) {
-    r.renderView(glFaceBasis(face), size, size);
+  auto timeFace = [&](GpuSkyRenderer& r, int face, int edge = 0) {
+    if (edge == 0) edge = size;
+    r.renderView(glFaceBasis(face), edge, edge);
     std::vector<double> ms;
     for (int k = 0; k < repeats; ++k) {
       const auto t0 = std::chrono::steady_clock::now();
-      r.renderView(glFaceBasis(face), size, size);
+      r.renderView(glFaceBasis(face), edge, edge);
       ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     }
     return median(ms);
@@ -214,6 +215,9 @@ std::vector<GpuFeatureBenchRow> runGpuFeatureBench(const Style& style, const Exp
   }
   // The cloud layer's share of a face: the same style with it and without (the clear sky
   // compiles the pattern out), the +Y face (overhead clouds) and a side face (foreshortened).
+  // On a 256² face: a share does not depend on the size, and a cloudy 1024² face takes a
+  // minute on a software rasteriser.
+  const int layerSize = options.quick ? 64 : 256;
   for (ModelTier tier : {ModelTier::ONeil, ModelTier::Lut}) {
     for (CloudType type : {CloudType::Fbm, CloudType::Cumulus, CloudType::Cirrus}) {
       for (int face : {2, 0}) {
@@ -230,8 +234,9 @@ std::vector<GpuFeatureBenchRow> runGpuFeatureBench(const Style& style, const Exp
         if (!with || !without) continue;
         std::string what = "the cloud layer, ";
         what += type == CloudType::Fbm ? "fBm" : type == CloudType::Cumulus ? "cumulus" : "cirrus";
-        what += face == 2 ? ", coverage 0.5 (+Y face)" : ", coverage 0.5 (side face)";
-        rows.push_back({what, toString(tier), timeFace(*with, face), timeFace(*without, face)});
+        what += face == 2 ? ", coverage 0.5 (+Y face" : ", coverage 0.5 (side face";
+        what += ", " + std::to_string(layerSize) + "²)";
+        rows.push_back({what, toString(tier), timeFace(*with, face, layerSize), timeFace(*without, face, layerSize)});
       }
     }
   }
@@ -240,7 +245,7 @@ std::vector<GpuFeatureBenchRow> runGpuFeatureBench(const Style& style, const Exp
 
 std::string formatGpuFeatureBench(const std::vector<GpuFeatureBenchRow>& rows) {
   std::ostringstream out;
-  out << "GPU compile-outs (a 1024² face rendered and read back, the feature compiled in vs out; median of runs)\n\n"
+  out << "GPU compile-outs (a 1024² face unless stated, rendered and read back, the feature compiled in vs out; median of runs)\n\n"
          "| what is compiled out | tier | in ms | out ms | saved |\n|---|---|---:|---:|---:|\n";
   char line[256];
   for (const GpuFeatureBenchRow& r : rows) {
