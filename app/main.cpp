@@ -1,6 +1,7 @@
 // aoas: the command line of AOAS Sky Studio. Each subcommand parses its arguments, calls
 // a library function and reports; errors go to stderr as one line and exit non-zero.
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <cstdio>
@@ -175,6 +176,63 @@ int runSample(const SampleArgs& a) {
   return 0;
 }
 
+struct ParamsArgs {
+  std::string style;
+  std::string model;
+};
+
+// The shader parameters the GPU renderer uploads for a style (sky_types.glsl's SkyParams and
+// pattern_types.glsl's PatternParams, in float as uploaded), as JSON: the three.js runtime's
+// tests compare its own packing with it field by field.
+int runParams(const ParamsArgs& a) {
+  const sky::Style style = loadStyleOrDefault(a.style);
+  const sky::SkyEvaluator sky(style, tierOption(a.model), {}, nullptr, false);
+  const sky::gpu::SkyParams& p = sky.floatParams();
+  auto v3 = [](const glm::vec3& v) { return nlohmann::ordered_json::array({v.x, v.y, v.z}); };
+  auto v4 = [](const glm::vec4& v) { return nlohmann::ordered_json::array({v.x, v.y, v.z, v.w}); };
+  nlohmann::ordered_json out;
+  out["tier"] = sky::toString(sky.tier());
+  out["sky"] = {{"model", p.model}, {"viewSamples", p.viewSamples}, {"lightSamples", p.lightSamples},
+                {"groundMode", p.groundMode}, {"transmittanceWidth", p.transmittanceWidth},
+                {"transmittanceHeight", p.transmittanceHeight}, {"msTableWidth", p.msTableWidth},
+                {"msTableHeight", p.msTableHeight}, {"multipleScattering", p.multipleScattering},
+                {"planetRadius", p.planetRadius}, {"atmosphereHeight", p.atmosphereHeight},
+                {"rayleighScaleHeight", p.rayleighScaleHeight}, {"mieScaleHeight", p.mieScaleHeight},
+                {"ozoneCenter", p.ozoneCenter}, {"ozoneHalfWidth", p.ozoneHalfWidth}, {"viewerAltitude", p.viewerAltitude},
+                {"mieG", p.mieG}, {"rayleighScattering", v3(p.rayleighScattering)}, {"mieScattering", v3(p.mieScattering)},
+                {"mieExtinction", v3(p.mieExtinction)}, {"ozoneAbsorption", v3(p.ozoneAbsorption)},
+                {"oneilRayleigh", v3(p.oneilRayleigh)}, {"oneilMieScattering", v3(p.oneilMieScattering)},
+                {"oneilExtinction", v3(p.oneilExtinction)}, {"sunIlluminance", v3(p.sunIlluminance)},
+                {"sunDirection", v3(p.sunDirection)}, {"sunAngularRadius", p.sunAngularRadius},
+                {"sunLimbDarkening", p.sunLimbDarkening}, {"sunDiskRadiance", v3(p.sunDiskRadiance)},
+                {"groundColor", v3(p.groundColor)}, {"groundAlbedo", v3(p.groundAlbedo)},
+                {"groundAmbient", v3(p.groundAmbient)}};
+  if (const sky::gpu::PatternParams* q = sky.floatPattern()) {
+    auto list = [&](const glm::vec4* v, int n) {
+      nlohmann::ordered_json entries = nlohmann::ordered_json::array();
+      for (int i = 0; i < n; ++i) entries.push_back(v4(v[i]));
+      return entries;
+    };
+    out["pattern"] = {{"ambiguityRadius", q->ambiguityRadius}, {"ambiguityFrequency", q->ambiguityFrequency},
+                      {"ambiguitySeed", q->ambiguitySeed}, {"cloudsEnabled", q->cloudsEnabled},
+                      {"cloudCoverage", q->cloudCoverage}, {"cloudOpticalDepth", q->cloudOpticalDepth},
+                      {"cloudFrequency", q->cloudFrequency}, {"cloudEdgeWidth", q->cloudEdgeWidth},
+                      {"cloudSeed", q->cloudSeed}, {"cloudOctaves", q->cloudOctaves}, {"cloudBlobCount", q->cloudBlobCount},
+                      {"cloudSplineCount", q->cloudSplineCount}, {"cloudTint", v4(q->cloudTint)},
+                      {"cloudProjection", q->cloudProjection}, {"cloudType", q->cloudType}, {"cloudBaseKm", q->cloudBaseKm},
+                      {"cloudThicknessKm", q->cloudThicknessKm}, {"cloudWind", v4(q->cloudWind)},
+                      {"cloudAmbientTop", v4(q->cloudAmbientTop)}, {"cloudAmbientBottom", v4(q->cloudAmbientBottom)},
+                      {"cloudBlobs", list(q->cloudBlobs, q->cloudBlobCount)},
+                      {"cloudBlobStrengths", list(q->cloudBlobStrengths, (q->cloudBlobCount + 3) / 4)},
+                      {"cloudVertices", list(q->cloudVertices, sky::gpu::kMaxCloudVertices)},
+                      {"cloudSplineSpans", list(q->cloudSplineSpans, q->cloudSplineCount)},
+                      {"cloudSplineBounds", list(q->cloudSplineBounds, q->cloudSplineCount)},
+                      {"cloudSplineFill", list(q->cloudSplineFill, q->cloudSplineCount)}};
+  }
+  std::cout << out.dump(1) << "\n";
+  return 0;
+}
+
 struct BenchArgs {
   std::string style;
   std::string plot;
@@ -342,6 +400,13 @@ int main(int argc, char** argv) {
   renderCmd->add_option("--backend", render.backend, "gpu (headless EGL) or cpu")->capture_default_str();
   renderCmd->add_option("--threads", render.threads, "CPU worker threads (0 = all cores)")->capture_default_str();
 
+  ParamsArgs params;
+  CLI::App* paramsCmd = app.add_subcommand(
+      "params", "Print, as JSON, the shader parameters the GPU renderer uploads for a style (SkyParams and PatternParams "
+                "of shaders/*_types.glsl, in float): for engine integrators, and the three.js runtime's tests.");
+  paramsCmd->add_option("style", params.style, "Style file (default: the built-in default style)");
+  paramsCmd->add_option("--model", params.model, "Model tier: oneil, lut, integrated or auto (default: the style's)");
+
   SampleArgs sample;
   CLI::App* sampleCmd = app.add_subcommand(
       "sample", "Print a JSON array with the linear [r, g, b] radiance seen along each --dir (style frame, +Y up, "
@@ -414,6 +479,7 @@ int main(int argc, char** argv) {
   try {
     if (*renderCmd) return runRender(render);
     if (*sampleCmd) return runSample(sample);
+    if (*paramsCmd) return runParams(params);
     if (*benchCmd) return runBench(bench);
     if (*validateCmd) return runValidate(validateFiles);
     if (*exportCmd) return runExport(exportArgs);

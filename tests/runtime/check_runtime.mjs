@@ -148,9 +148,10 @@ for (const preset of presets) {
       times.sort((a, b) => a - b);
       frame.dispose();
       const frameMs = times[0];
+      const packed = { sky: sky._params, pattern: sky._pattern };
       sky.dispose();
       renderer.dispose();
-      return { tier: sky.tier, values, boxValues, boxSamples, light, frameMs };
+      return { tier: sky.tier, values, boxValues, boxSamples, light, frameMs, packed };
     },
     preset,
     dirs,
@@ -159,6 +160,23 @@ for (const preset of presets) {
   const args = [join(src, 'styles', preset), '--model', got.tier];
   for (const d of dirs) args.push('--dir', d.map((v) => v.toPrecision(9)).join(','));
   const want = JSON.parse(execFileSync(aoas, ['sample', ...args], { encoding: 'utf8', maxBuffer: 1 << 24 }));
+  // The runtime's packing, field by field, against what the tool's GPU renderer uploads.
+  const tool = JSON.parse(execFileSync(aoas, ['params', join(src, 'styles', preset), '--model', got.tier], { encoding: 'utf8' }));
+  let fields = 0;
+  const mismatches = [];
+  const compare = (path, ours, theirs, relative) => {
+    if (Array.isArray(theirs)) {
+      theirs.forEach((t, i) => compare(`${path}/${i}`, ours?.[i], t, relative));
+      return;
+    }
+    ++fields;
+    const ok = typeof ours === 'number' && Math.abs(ours - theirs) <= relative * Math.abs(theirs) + 1e-7;
+    if (!ok) mismatches.push(`${path}: runtime ${ours}, aoas ${theirs}`);
+  };
+  for (const [key, value] of Object.entries(tool.sky)) compare(`sky/${key}`, got.packed.sky[key], value, key === 'groundAmbient' ? 1e-4 : 1e-5);
+  for (const [key, value] of Object.entries(tool.pattern ?? {}))
+    compare(`pattern/${key}`, got.packed.pattern[key], value, key.startsWith('cloudAmbient') ? 1e-4 : 1e-5);
+  if (mismatches.length) fail(`${preset}: the runtime's parameters differ from aoas params: ${mismatches.slice(0, 6).join('; ')}`);
   const patterned = (style.clouds && (style.clouds.coverage > 0 || (style.clouds.shapes ?? []).length > 0)) || (style.ambiguity?.radiusDeg ?? 0) > 0;
   const limit = patterned ? 0.01 : 0.005;
   const brightest = Math.max(...want.map(luminance));
@@ -182,7 +200,7 @@ for (const preset of presets) {
     ? Math.max(...[0, 1, 2].map((c) => Math.abs(boxMean[c] - sampleMean[c]) / Math.max(sampleMean[c], floor)))
     : boxErrors[Math.floor(0.9 * (boxErrors.length - 1))];
   console.log(
-    `${preset}: tier ${got.tier}, ${dirs.length} directions vs aoas sample: p99 ${(100 * p99).toFixed(3)} %, max ${(100 * worst).toFixed(3)} % ` +
+    `${preset}: tier ${got.tier}, ${fields} parameters as aoas params; ${dirs.length} directions vs aoas sample: p99 ${(100 * p99).toFixed(3)} %, max ${(100 * worst).toFixed(3)} % ` +
       `(limit p99 ${100 * limit} %); sky box vs samples ${layer ? 'mean' : 'p90'} ${(100 * box).toFixed(4)} %; sun light ${got.light.intensity.toPrecision(4)} ` +
       `[${got.light.color.map((v) => v.toFixed(3)).join(', ')}]; ${ms} ms in the browser (load, samples, renders), a 160x90 frame ${got.frameMs.toFixed(1)} ms (${((got.frameMs * 1e6) / (160 * 90)).toFixed(0)} ns/pixel)`,
   );

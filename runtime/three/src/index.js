@@ -243,6 +243,7 @@ export class AoasSky {
     // The pattern block is bound for every pass, the probes' too (a program that declares it
     // needs a buffer there to draw): the style's, its layer ambient filled in below.
     const q = makePatternParams(style);
+    this._pattern = q;
     this._uploadPattern(q);
     // The ground's ambient light: pi x the zenith radiance without the sun disk (the host's
     // evaluator; the lut tier's zenith integrated with 128 sun samples).

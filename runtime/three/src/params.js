@@ -421,7 +421,37 @@ export function makePatternParams(style) {
     packSplines(style, q);
     q.cloudsEnabled = q.cloudCoverage > 0 || q.cloudBlobCount > 0 || q.cloudSplineCount > 0 ? 1 : 0;
   }
+  roundVerticesToFloat(q);
   return q;
+}
+
+// As the host's toFloat (pattern.cpp): the vertices are renormalised after rounding to float
+// and each 1 / |a x b| recomputed from the rounded vectors, in float, so the shader's sines match
+// the vectors it reads (a short segment's 1 / sine is sensitive to the last bit).
+function roundVerticesToFloat(q) {
+  const f = Math.fround;
+  const fdot = (a, b) => f(f(f(a[0] * b[0]) + f(a[1] * b[1])) + f(a[2] * b[2]));
+  for (let i = 0; i < q.cloudVertices.length; ++i) {
+    const v = q.cloudVertices[i];
+    let x = [f(v[0]), f(v[1]), f(v[2])];
+    const len = f(Math.sqrt(fdot(x, x)));
+    if (len > 0) {
+      const inv = f(1 / len);
+      x = x.map((c) => f(c * inv));
+    }
+    q.cloudVertices[i] = [...x, f(v[3])];
+  }
+  for (let s = 0; s < q.cloudSplineCount; ++s) {
+    const first = q.cloudSplineSpans[s][0];
+    const count = q.cloudSplineSpans[s][1];
+    for (let v = first; v + 1 < first + count; ++v) {
+      const a = q.cloudVertices[v];
+      const b = q.cloudVertices[v + 1];
+      const c = [f(f(a[1] * b[2]) - f(a[2] * b[1])), f(f(a[2] * b[0]) - f(a[0] * b[2])), f(f(a[0] * b[1]) - f(a[1] * b[0]))];
+      const sine = f(Math.sqrt(fdot(c, c)));
+      q.cloudVertices[v][3] = q.cloudVertices[v][3] > 0 && sine > 0 ? f(1 / sine) : 0;
+    }
+  }
 }
 
 // The PatternParams block in std140 (the C++ layout, sky_core/pattern.h asserts it): 13952 bytes.
