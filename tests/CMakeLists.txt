@@ -98,3 +98,8 @@ add_test(NAME runtime_browser
          COMMAND ${CMAKE_COMMAND} -E env AOAS=$<TARGET_FILE:aoas>
                  bash ${CMAKE_CURRENT_SOURCE_DIR}/runtime/run.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/node-runtime)
 set_tests_properties(runtime_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+# The runtime's host packing against aoas params on 40 seeded random styles from the schema's
+# whole range (Node only).
+add_test(NAME runtime_params
+         COMMAND ${CMAKE_COMMAND} -E env AOAS=$<TARGET_FILE:aoas>
+                 bash ${CMAKE_CURRENT_SOURCE_DIR}/runtime/params_test.sh ${PROJECT_SOURCE_DIR} 40 1)

@@ -130,8 +130,11 @@ FillReference fillReference(const Polyline& line, const glm::dvec3& axis) {
   const glm::dvec3 e1 = glm::normalize(glm::cross(axis, helper)), e2 = glm::cross(axis, e1);
   glm::dvec3 best = e1;
   double bestClearance = -1.0;
+  // m and -m always have the same clearance (both ends of the arc count): only the half circle
+  // is searched, so rounding never picks an antipode over its twin (the three.js runtime
+  // repeats this search in JavaScript and must land on the same candidate).
   constexpr int kCandidates = 16;
-  for (int k = 0; k < kCandidates; ++k) {
+  for (int k = 0; k < kCandidates / 2; ++k) {
     const double phi = 2.0 * kPi * k / kCandidates;
     const glm::dvec3 m = e1 * std::cos(phi) + e2 * std::sin(phi);
     const double clearance = std::min(angleToPolyline(line, m), angleToPolyline(line, -m));

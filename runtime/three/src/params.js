@@ -286,7 +286,7 @@ function fillReference(vertices, axis) {
   let best = e1;
   let bestClearance = -1;
   const kCandidates = 16;
-  for (let k = 0; k < kCandidates; ++k) {
+  for (let k = 0; k < kCandidates / 2; ++k) {  // m and -m tie: the half circle (pattern.cpp)
     const phi = (2 * Math.PI * k) / kCandidates;
     const m = add(scale(e1, Math.cos(phi)), scale(e2, Math.sin(phi)));
     const clearance = Math.min(angleToPolyline(vertices, m), angleToPolyline(vertices, scale(m, -1)));

@@ -95,9 +95,11 @@ function check(node, value, pointer, problems) {
       for (const [key, child] of Object.entries(node.properties ?? {})) {
         if (key in value) out[key] = check(child, value[key], `${pointer}/${key}`, problems);
         else {
+          // An omitted object is filled from its own members' defaults (a style without
+          // "render" still has a model).
           const c = resolveRef(child);
-          if (c.default !== undefined) out[key] = structuredClone(c.default);
-          else if (c.type === 'object' && c.properties) out[key] = check(c, {}, `${pointer}/${key}`, problems);
+          if (c.type === 'object' && c.properties) out[key] = check(c, structuredClone(c.default ?? {}), `${pointer}/${key}`, problems);
+          else if (c.default !== undefined) out[key] = structuredClone(c.default);
         }
       }
       for (const key of Object.keys(value)) if (!(key in out) && !(key in (node.properties ?? {}))) out[key] = value[key];
