@@ -249,6 +249,46 @@ for (const preset of presets) {
   if (!(worst <= 0.02)) fail(`irradiance SH differs from three's LightProbeGenerator by ${(100 * worst).toFixed(2)} % of |L00|`);
 }
 
+// The setters: a field changed at run time draws what the tool draws for the changed style, and a
+// bad value is refused with its field (the sky keeps its style).
+{
+  const style = JSON.parse(readFileSync(join(src, 'styles', 'earth-sunset.json'), 'utf8'));
+  const some = directions(40);
+  const got = await tab.evaluate(async (some) => {
+    const renderer = new window.THREE.WebGLRenderer({ canvas: document.createElement('canvas') });
+    const sky = await window.AoasSky.load('/styles/earth-sunset.json', { renderer, output: 'linear' });
+    sky.set('/atmosphere/rayleighScaleHeightKm', 6.5);
+    sky.setSun(120, 12);
+    const values = sky.sample(some);
+    let refused = '';
+    try {
+      sky.set('/sun/elevationDeg', 120);
+    } catch (e) {
+      refused = e.message;
+    }
+    const kept = sky.style.sun.elevationDeg;
+    sky.dispose();
+    renderer.dispose();
+    return { values, refused, kept, tier: sky.tier };
+  }, some);
+  style.atmosphere.rayleighScaleHeightKm = 6.5;
+  style.sun.azimuthDeg = 120;
+  style.sun.elevationDeg = 12;
+  const { writeFileSync } = await import('node:fs');
+  const file = join(work, 'set-style.json');
+  writeFileSync(file, JSON.stringify(style));
+  const args = [file, '--model', got.tier];
+  for (const d of some) args.push('--dir', d.map((v) => v.toPrecision(9)).join(','));
+  const want = JSON.parse(execFileSync(aoas, ['sample', ...args], { encoding: 'utf8' }));
+  const floor = 1e-3 * Math.max(...want.map(luminance));
+  const worst = Math.max(...some.map((_, i) => Math.max(...[0, 1, 2].map((c) => Math.abs(got.values[i][c] - want[i][c]) / Math.max(Math.abs(want[i][c]), floor)))));
+  console.log(`setters: set('/atmosphere/rayleighScaleHeightKm', 6.5) and setSun(120, 12) against aoas sample of the edited style: worst ${(100 * worst).toFixed(3)} %; ` +
+              `set('/sun/elevationDeg', 120) refused: "${got.refused}" (elevation kept at ${got.kept})`);
+  if (!(worst <= 0.005)) fail(`the edited sky differs from aoas sample of the edited style by ${(100 * worst).toFixed(3)} %`);
+  if (!/\/sun\/elevationDeg: expected a number in \[-90, 90\], got 120/.test(got.refused)) fail(`a bad set was not refused with its field: "${got.refused}"`);
+  if (got.kept !== 12) fail(`a refused set changed the style (elevation ${got.kept})`);
+}
+
 // Bad input: refused with the field and the value, as aoas validate does.
 const refused = await tab.evaluate(async () => {
   const renderer = new window.THREE.WebGLRenderer({ canvas: document.createElement('canvas') });
