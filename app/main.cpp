@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "editor/editor_app.h"
+#include "sky_core/auto_tier.h"
 #include "sky_core/bench.h"
 #include "sky_core/camera.h"
 #include "sky_core/evaluator.h"
@@ -192,6 +193,13 @@ int runParams(const ParamsArgs& a) {
   auto v4 = [](const glm::vec4& v) { return nlohmann::ordered_json::array({v.x, v.y, v.z, v.w}); };
   nlohmann::ordered_json out;
   out["tier"] = sky::toString(sky.tier());
+  // Under auto, what the rule chose and on what predictions (the runtime runs the same rule).
+  if (tierOption(a.model).value_or(style.render.model) == sky::ModelTier::Auto) {
+    const sky::AutoChoice c = sky::chooseAutoTier(style);
+    out["auto"] = {{"tier", sky::toString(c.tier)}, {"viewSamples", c.viewSamples},
+                   {"predictedErrorPercent", c.predictedErrorPercent},
+                   {"oneilPredictedPercent", c.oneilPredictedPercent}, {"reason", c.reason}};
+  }
   out["sky"] = {{"model", p.model}, {"viewSamples", p.viewSamples}, {"lightSamples", p.lightSamples},
                 {"groundMode", p.groundMode}, {"transmittanceWidth", p.transmittanceWidth},
                 {"transmittanceHeight", p.transmittanceHeight}, {"msTableWidth", p.msTableWidth},

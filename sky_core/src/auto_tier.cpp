@@ -10,12 +10,6 @@
 namespace sky {
 namespace {
 
-// The probe's table: 64 x 16 bakes in about a millisecond. Every candidate is compared with
-// the same proxy (lut at kProxySamples on this table), so the table's own error cancels
-// between the lut candidates; it is covered by kProxyBoundPercent.
-constexpr int kProbeTableWidth = 64;
-constexpr int kProbeTableHeight = 16;
-
 double rmsPercent(const std::vector<glm::dvec3>& a, const std::vector<glm::dvec3>& b, const std::vector<glm::dvec3>& dirs,
                   const dbl::SkyParams& p) {
   return 100.0 * relativeErrors(a, b, dirs, p.sunDirection, p.sunAngularRadius).rms;
@@ -30,8 +24,8 @@ AutoChoice chooseAutoTier(const Style& style) {
   probe.sun.disk.visible = false;
   probe.render.transmittanceWidth = kProbeTableWidth;
   probe.render.transmittanceHeight = kProbeTableHeight;
-  static const std::vector<glm::dvec3> sky = skyDirections(32);
-  static const std::vector<glm::dvec3> band = horizonBandDirections(12, 5);
+  static const std::vector<glm::dvec3> sky = skyDirections(kProbeSkyDirections);
+  static const std::vector<glm::dvec3> band = horizonBandDirections(kProbeBandAzimuths, kProbeBandElevations);
   auto evaluate = [&](ModelTier tier, int samples) {
     Style s = probe;
     s.render.model = tier;
@@ -50,7 +44,7 @@ AutoChoice chooseAutoTier(const Style& style) {
   auto predicted = [&](ModelTier tier, int samples) {
     const auto v = evaluate(tier, samples);
     const double e = std::max(rmsPercent(v.first, proxy.first, sky, sunOf), rmsPercent(v.second, proxy.second, band, sunOf));
-    return e * 1.02 + kProxyBoundPercent;
+    return e * kProxyErrorScale + kProxyBoundPercent;
   };
 
   const double budget = style.render.maxErrorPercent;

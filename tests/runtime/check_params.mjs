@@ -10,7 +10,7 @@ import { join } from 'node:path';
 
 const [work, countText = '60', seedText = '1'] = process.argv.slice(2);
 const { normalizeStyle } = await import(join(work, 'src', 'style.js'));
-const { makeSkyParams, makePatternParams, runtimeTier } = await import(join(work, 'src', 'params.js'));
+const { makeSkyParams, makePatternParams } = await import(join(work, 'src', 'params.js'));
 const { styleSchema } = await import(join(work, 'generated', 'aoas-generated.js'));
 const aoas = process.env.AOAS;
 
@@ -83,9 +83,9 @@ for (let n = 0; n < count; ++n) {
   const raw = value(styleSchema);
   raw.format = 'aoas-style';
   raw.version = 1;
-  if (raw.render?.model === 'auto') raw.render.model = 'lut';  // auto is the tool's choice (README)
   const style = normalizeStyle(raw, `random style ${n}`);
-  const tier = runtimeTier(style);
+  // auto's choice runs on the GPU (the browser test checks it); here the packing of a tier.
+  const tier = style.render.model === 'auto' ? 'lut' : style.render.model;
   const file = join(work, `random-${n}.json`);
   writeFileSync(file, JSON.stringify(raw));
   const tool = JSON.parse(execFileSync(aoas, ['params', file, '--model', tier], { encoding: 'utf8', maxBuffer: 1 << 26 }));

@@ -1,7 +1,8 @@
 // The aoas-sky-three runtime in Debian's chromium (headless, SwiftShader's software GL, driven by
 // puppeteer-core): for every preset, AoasSky.load draws the style and its radiance at 240
 // directions (read back from a float render target) is compared with `aoas sample` of the same
-// style and tier — p99 relative error <= 0.5 % for a clear sky, <= 1 % with clouds or ambiguity.
+// style — p99 relative error <= 0.5 % for a clear sky, <= 1 % with clouds or ambiguity; an auto
+// style must be drawn with the tier the tool picks (the runtime runs the tool's rule on its GPU).
 // The sky box itself is checked too: a camera render's pixels against the runtime's samples
 // along the pixels' directions (three's camera and world axes, the style's frame). Bad styles
 // must be refused with the field and the value.
@@ -94,6 +95,32 @@ tab.on('pageerror', (e) => consoleErrors.push(String(e)));
 await tab.goto(`${origin}/test.html`);
 await tab.waitForFunction('window.ready === true', { timeout: 30000 });
 
+// An auto style's choice, the runtime's (its GPU's evaluation of the probe) against the tool's
+// (aoas params): the same tier and samples, on predictions within 2 % of each other; a different
+// choice only where the budget lies within that of a prediction (float evaluations differ by
+// ~1e-4, which moves a prediction by as much only at the budget's edge). Returns a note.
+function checkAuto(name, ours, theirs, budget) {
+  if (!theirs) {
+    if (ours) fail(`${name}: the runtime made an auto choice for a style that is not auto`);
+    return '';
+  }
+  if (!ours) {
+    fail(`${name}: an auto style, but the runtime made no auto choice`);
+    return '';
+  }
+  const close = (a, b) => Math.abs(a - b) <= 0.02 * Math.abs(b) + 0.002;
+  if (!close(ours.oneilPredictedPercent, theirs.oneilPredictedPercent))
+    fail(`${name}: oneil predicted ${ours.oneilPredictedPercent} % by the runtime, ${theirs.oneilPredictedPercent} % by the tool`);
+  const same = ours.tier === theirs.tier && ours.viewSamples === theirs.viewSamples;
+  if (same && !close(ours.predictedErrorPercent, theirs.predictedErrorPercent))
+    fail(`${name}: auto predicted ${ours.predictedErrorPercent} % by the runtime, ${theirs.predictedErrorPercent} % by the tool`);
+  const edge = [ours.predictedErrorPercent, theirs.predictedErrorPercent, ours.oneilPredictedPercent, theirs.oneilPredictedPercent]
+    .some((e) => close(e, budget) || close(budget, e));
+  if (!same && !edge)
+    fail(`${name}: auto chose ${ours.tier}/${ours.viewSamples} in the runtime ("${ours.reason}"), ${theirs.tier}/${theirs.viewSamples} in the tool ("${theirs.reason}")`);
+  return ` (auto: ${ours.reason}; the tool: ${theirs.reason})`;
+}
+
 const presets = (only.length ? only : readdirSync(join(src, 'styles')).filter((f) => f.endsWith('.json') && !f.includes('schema'))).sort();
 const dirs = directions(240);
 const luminance = (c) => 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2];
@@ -151,17 +178,20 @@ for (const preset of presets) {
       const packed = { sky: sky._params, pattern: sky._pattern };
       sky.dispose();
       renderer.dispose();
-      return { tier: sky.tier, values, boxValues, boxSamples, light, frameMs, packed };
+      return { tier: sky.tier, auto: sky.autoChoice, values, boxValues, boxSamples, light, frameMs, packed };
     },
     preset,
     dirs,
   );
   const ms = Date.now() - t0;
-  const args = [join(src, 'styles', preset), '--model', got.tier];
+  // The tool draws the style as it is (an auto style with its own choice of tier).
+  const args = [join(src, 'styles', preset)];
   for (const d of dirs) args.push('--dir', d.map((v) => v.toPrecision(9)).join(','));
   const want = JSON.parse(execFileSync(aoas, ['sample', ...args], { encoding: 'utf8', maxBuffer: 1 << 24 }));
   // The runtime's packing, field by field, against what the tool's GPU renderer uploads.
-  const tool = JSON.parse(execFileSync(aoas, ['params', join(src, 'styles', preset), '--model', got.tier], { encoding: 'utf8' }));
+  const tool = JSON.parse(execFileSync(aoas, ['params', join(src, 'styles', preset)], { encoding: 'utf8' }));
+  if (tool.tier !== got.tier) fail(`${preset}: the runtime draws it with ${got.tier}, the tool with ${tool.tier}`);
+  const autoLine = checkAuto(preset, got.auto, tool.auto, style.render?.maxErrorPercent ?? 1);
   let fields = 0;
   const mismatches = [];
   const compare = (path, ours, theirs, relative) => {
@@ -200,13 +230,56 @@ for (const preset of presets) {
     ? Math.max(...[0, 1, 2].map((c) => Math.abs(boxMean[c] - sampleMean[c]) / Math.max(sampleMean[c], floor)))
     : boxErrors[Math.floor(0.9 * (boxErrors.length - 1))];
   console.log(
-    `${preset}: tier ${got.tier}, ${fields} parameters as aoas params; ${dirs.length} directions vs aoas sample: p99 ${(100 * p99).toFixed(3)} %, max ${(100 * worst).toFixed(3)} % ` +
+    `${preset}: tier ${got.tier}${autoLine}, ${fields} parameters as aoas params; ${dirs.length} directions vs aoas sample: p99 ${(100 * p99).toFixed(3)} %, max ${(100 * worst).toFixed(3)} % ` +
       `(limit p99 ${100 * limit} %); sky box vs samples ${layer ? 'mean' : 'p90'} ${(100 * box).toFixed(4)} %; sun light ${got.light.intensity.toPrecision(4)} ` +
       `[${got.light.color.map((v) => v.toFixed(3)).join(', ')}]; ${ms} ms in the browser (load, samples, renders), a 160x90 frame ${got.frameMs.toFixed(1)} ms (${((got.frameMs * 1e6) / (160 * 90)).toFixed(0)} ns/pixel)`,
   );
   if (!finite) fail(`${preset}: the runtime drew a non-finite value`);
   if (!(p99 <= limit)) fail(`${preset}: p99 relative error ${(100 * p99).toFixed(3)} % above ${100 * limit} %`);
   if (!(box <= (patterned ? 0.02 : 0.005))) fail(`${preset}: the sky box's pixels differ from the runtime's samples along their directions (${(100 * box).toFixed(3)} %)`);
+}
+
+// auto's choice on seeded random variations of the presets (the sun from -6 to 90 degrees, any
+// azimuth, budgets from 0.2 to 100 % (a third above 15 %, where oneil can win), multiple
+// scattering from 0 to 2), runtime against tool.
+{
+  let seed = 20261217;
+  const random = () => {
+    seed = (seed + 0x6d2b79f5) >>> 0;
+    let t = seed;
+    t = Math.imul(t ^ (t >>> 15), t | 1);
+    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
+    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
+  };
+  const { writeFileSync } = await import('node:fs');
+  const count = Number(process.env.AUTO_STYLES ?? 12);
+  const chosen = {};
+  let slowest = 0;
+  for (let i = 0; i < count; ++i) {
+    const preset = presets[i % presets.length];
+    const style = JSON.parse(readFileSync(join(src, 'styles', preset), 'utf8'));
+    style.sun = { ...style.sun, elevationDeg: -6 + 96 * random(), azimuthDeg: -180 + 360 * random() };
+    style.render = { ...style.render, model: 'auto', maxErrorPercent: random() < 0.35 ? 15 + 85 * random() : 0.2 * Math.exp(random() * Math.log(100)) };
+    style.atmosphere = { ...style.atmosphere, multipleScattering: random() < 0.3 ? 0 : 2 * random() };
+    const name = `auto-${i} (${preset}, sun ${style.sun.elevationDeg.toFixed(1)} deg, budget ${style.render.maxErrorPercent.toFixed(2)} %)`;
+    const file = join(work, `auto-${i}.json`);
+    writeFileSync(file, JSON.stringify(style));
+    const got = await tab.evaluate(async (style) => {
+      const renderer = new window.THREE.WebGLRenderer({ canvas: document.createElement('canvas') });
+      const t = performance.now();
+      const sky = await window.AoasSky.load(style, { renderer, output: 'linear' });
+      const ms = performance.now() - t;
+      sky.dispose();
+      renderer.dispose();
+      return { auto: sky.autoChoice, ms };
+    }, style);
+    const tool = JSON.parse(execFileSync(aoas, ['params', file], { encoding: 'utf8', maxBuffer: 1 << 24 }));
+    console.log(`${name}: ${checkAuto(name, got.auto, tool.auto, style.render.maxErrorPercent).slice(2, -1)}; load ${got.ms.toFixed(0)} ms`);
+    const key = `${got.auto.tier}/${got.auto.viewSamples}`;
+    chosen[key] = (chosen[key] ?? 0) + 1;
+    slowest = Math.max(slowest, got.ms);
+  }
+  console.log(`auto on ${count} random styles: the runtime chose ${Object.entries(chosen).map(([k, n]) => `${k} ${n}x`).join(', ')} as the tool did; slowest load ${slowest.toFixed(0)} ms`);
 }
 
 // The sidecar's irradiance SH against three's own LightProbeGenerator.fromCubeTexture on our

@@ -14,17 +14,18 @@ import {
   packPatternBlock,
   kPatternBlockBytes,
   shaderFeatures,
-  runtimeTier,
   toneOperatorId,
   kMsTableWidth,
   kMsTableHeight,
   kModelIntegrated,
   kModelLut,
 } from './params.js';
+import { chooseAutoTier, resolveAutoStyle, probeSkyDirections, probeBandDirections } from './auto.js';
 import { skyFragmentShader, skyVertexShader, fullScreenVertexShader, transmittanceBakeShader, multipleScatteringBakeShader } from './shaders.js';
 
 export { StyleError, loadStyle, normalizeStyle, defaultStyle };
 
+const kMinThreeRevision = 162;  // package.json's peerDependencies; tested on r162 and r187
 const PATTERN_BINDING = 0;  // the uniform block's binding point (every program's default)
 const VECTOR_FIELDS = new Set([
   'rayleighScattering', 'mieScattering', 'mieExtinction', 'ozoneAbsorption', 'oneilRayleigh', 'oneilMieScattering',
@@ -77,17 +78,21 @@ export class AoasSky {
 
   constructor(style, { renderer, output = 'display' } = {}) {
     if (!renderer) throw new Error('AoasSky needs { renderer } (a THREE.WebGLRenderer): the tables are baked on its GPU');
+    // Render targets with several textures (the multiple-scattering bake) came in r162.
+    if (Number.parseInt(THREE.REVISION, 10) < kMinThreeRevision)
+      throw new Error(`AoasSky needs three r${kMinThreeRevision} or newer (this page has r${THREE.REVISION})`);
     this.renderer = renderer;
     this.output = output;  // 'display': the style's own tone map to sRGB; 'linear': radiance
-    this._ubo = null;
-    this._patternBytes = new ArrayBuffer(kPatternBlockBytes);
+    this._passes = new Map();  // fragment source -> its material (_pass)
+    this._state = null;  // the prepared sky: tier, parameters, tables, pattern block
+    this._bound = null;  // the pattern block the next draw binds
     this._quad = fullScreenTriangle();
     this._camera = new THREE.OrthographicCamera(-1, 1, 1, -1, 0, 1);
     this.mesh = new THREE.Mesh(new THREE.BoxGeometry(1, 1, 1), new THREE.RawShaderMaterial());
     this.mesh.frustumCulled = false;
     this.mesh.renderOrder = -1e9;
     this.mesh.name = 'AoasSky';
-    this.mesh.onBeforeRender = () => this._bindPattern();
+    this.mesh.onBeforeRender = () => this._bindPattern(this._state);
     this.sunLight = new THREE.DirectionalLight(0xffffff, 1);
     this.sunLight.name = 'AoasSky sun';
     this.setStyle(style);
@@ -114,23 +119,32 @@ export class AoasSky {
     this.setStyle(next);
   }
 
+  // The tier the sky is drawn with (auto's choice for an auto style: see autoChoice).
   get tier() {
     return this._tier;
   }
 
-  _uploadPattern(q) {
-    packPatternBlock(q, this._patternBytes);
+  get _params() {
+    return this._state.params;
+  }
+
+  get _pattern() {
+    return this._state.pattern;
+  }
+
+  _uploadPattern(state) {
+    packPatternBlock(state.pattern, state.patternBytes);
     const gl = this.renderer.getContext();
-    if (!this._ubo) this._ubo = gl.createBuffer();
-    gl.bindBuffer(gl.UNIFORM_BUFFER, this._ubo);
-    gl.bufferData(gl.UNIFORM_BUFFER, this._patternBytes, gl.DYNAMIC_DRAW);
+    if (!state.ubo) state.ubo = gl.createBuffer();
+    gl.bindBuffer(gl.UNIFORM_BUFFER, state.ubo);
+    gl.bufferData(gl.UNIFORM_BUFFER, state.patternBytes, gl.DYNAMIC_DRAW);
     gl.bindBuffer(gl.UNIFORM_BUFFER, null);
   }
 
-  _bindPattern() {
-    if (!this._ubo) return;
+  _bindPattern(state) {
+    if (!state?.ubo) return;
     const gl = this.renderer.getContext();
-    gl.bindBufferBase(gl.UNIFORM_BUFFER, PATTERN_BINDING, this._ubo);
+    gl.bindBufferBase(gl.UNIFORM_BUFFER, PATTERN_BINDING, state.ubo);
   }
 
   _material(fragmentShader, uniforms, extra = {}) {
@@ -145,10 +159,27 @@ export class AoasSky {
     });
   }
 
-  _draw(material, target) {
+  // A full-screen pass's material, one per program source, kept (a compile in software GL takes
+  // up to seconds, and three drops a program with its last material): `uniforms`' values are
+  // written into it.
+  _pass(fragmentShader, uniforms) {
+    let material = this._passes.get(fragmentShader);
+    if (!material) {
+      material = this._material(fragmentShader, uniforms);
+      this._passes.set(fragmentShader, material);
+      return material;
+    }
+    for (const [k, u] of Object.entries(uniforms)) {
+      if (material.uniforms[k]) material.uniforms[k].value = u.value;
+      else material.uniforms[k] = u;
+    }
+    return material;
+  }
+
+  _draw(material, target, state) {
     const mesh = new THREE.Mesh(this._quad, material);
     mesh.frustumCulled = false;
-    mesh.onBeforeRender = () => this._bindPattern();
+    mesh.onBeforeRender = () => this._bindPattern(state);
     const scene = new THREE.Scene();
     scene.add(mesh);
     const previous = this.renderer.getRenderTarget();
@@ -160,43 +191,40 @@ export class AoasSky {
     this.renderer.autoClear = autoClear;
   }
 
-  _tableUniforms() {
+  _tableUniforms(state) {
     return {
-      uTransmittance: { value: this._transmittance?.texture ?? null },
-      uMultipleScattering: { value: this._multiple?.textures[0] ?? null },
-      uMultipleScatteringAnisotropic: { value: this._multiple?.textures[1] ?? null },
+      uTransmittance: { value: state.transmittance?.texture ?? null },
+      uMultipleScattering: { value: state.multiple?.textures[0] ?? null },
+      uMultipleScatteringAnisotropic: { value: state.multiple?.textures[1] ?? null },
     };
   }
 
-  // Radiance along each of `directions` ([x, y, z] arrays, style frame) with `params` (a
-  // SkyParams value; its model picks the program's tier), through a probe program; `pattern`:
-  // with the style's pattern layer, else the sky alone (a program without it: smaller, faster
-  // to compile).
-  _probe(directions, params, { pattern = false } = {}) {
+  // Radiance along each of `directions` ([x, y, z] arrays, style frame) of the prepared sky
+  // `state` with `params` (a SkyParams value; its model picks the program's tier), through a
+  // probe program; `pattern`: with the state's pattern layer, else the sky alone (a program
+  // without it: smaller, faster to compile).
+  _probe(state, directions, params, { pattern = false } = {}) {
     const n = directions.length;
     const data = new Float32Array(n * 4);
     directions.forEach((d, i) => data.set([d[0], d[1], d[2], 1], 4 * i));
     const tex = new THREE.DataTexture(data, n, 1, THREE.RGBAFormat, THREE.FloatType);
     tex.needsUpdate = true;
     const target = floatTarget(n, 1);
-    const material = this._material(
-      skyFragmentShader(
-        pattern ? this._features : { ...this._features, tier: params.model, ambiguity: false, clouds: false, cloudLayer: false },
-        { directions: true },
-      ),
+    const f = state.features;
+    const material = this._pass(
+      skyFragmentShader(pattern ? f : { ...f, tier: params.model, ambiguity: false, clouds: false, cloudLayer: false }, { directions: true }),
       {
         uSky: { value: skyUniformValue(params) },
         uUp: { value: new THREE.Vector3(0, 1, 0) },
         uExposure: { value: 1 },
         uToneOperator: { value: 0 },
         uDirections: { value: tex },
-        ...this._tableUniforms(),
+        ...this._tableUniforms(state),
       },
     );
-    this._draw(material, target);
+    this._draw(material, target, state);
     const out = new Float32Array(n * 4);
     this.renderer.readRenderTargetPixels(target, 0, 0, n, 1, out);
-    material.dispose();
     target.dispose();
     tex.dispose();
     const result = [];
@@ -206,51 +234,46 @@ export class AoasSky {
 
   // Radiance along directions as the sky draws it (the tests compare it with `aoas sample`).
   sample(directions) {
-    return this._probe(directions, this._params, { pattern: true });
+    return this._probe(this._state, directions, this._state.params, { pattern: true });
   }
 
-  _rebuild() {
-    const style = this.style;
-    const tier = runtimeTier(style);
-    this._tier = tier;
+  // A style (its render.model a tier) made ready to draw, as the tool's SkyEvaluator: the
+  // parameters, the tables, the ground's ambient and the pattern block with its layer's skylight.
+  _prepare(style, tier) {
     const features = shaderFeatures(style, tier);
-    this._features = features;
     const params = makeSkyParams(style, tier);
+    const state = { tier, features, params, pattern: null, patternBytes: new ArrayBuffer(kPatternBlockBytes), ubo: null, transmittance: null, multiple: null };
     // The tables: transmittance for lut (and for the multiple-scattering bake), psi_ms whenever
     // multiple scattering is on (every tier), baked by the aoas tool's own bake passes.
     const multiple = params.multipleScattering > 0;
-    this._transmittance?.dispose();
-    this._multiple?.dispose();
-    this._transmittance = null;
-    this._multiple = null;
     if (tier === 'lut' || multiple) {
-      this._transmittance = floatTarget(params.transmittanceWidth, params.transmittanceHeight);
-      this._draw(this._material(transmittanceBakeShader(), { uSky: { value: skyUniformValue(params) } }), this._transmittance);
+      state.transmittance = floatTarget(params.transmittanceWidth, params.transmittanceHeight);
+      this._draw(this._pass(transmittanceBakeShader(), { uSky: { value: skyUniformValue(params) } }), state.transmittance, state);
     }
     if (multiple) {
       // The bake maps its texels through the table's size (multipleScatteringTexelRay).
       params.msTableWidth = kMsTableWidth;
       params.msTableHeight = kMsTableHeight;
-      this._multiple = floatTarget(kMsTableWidth, kMsTableHeight, 2);
+      state.multiple = floatTarget(kMsTableWidth, kMsTableHeight, 2);
       this._draw(
-        this._material(multipleScatteringBakeShader(features), {
+        this._pass(multipleScatteringBakeShader(features), {
           uSky: { value: skyUniformValue(params) },
-          uTransmittance: { value: this._transmittance.texture },
+          uTransmittance: { value: state.transmittance.texture },
         }),
-        this._multiple,
+        state.multiple,
+        state,
       );
     }
     // The pattern block is bound for every pass, the probes' too (a program that declares it
     // needs a buffer there to draw): the style's, its layer ambient filled in below.
     const q = makePatternParams(style);
-    this._pattern = q;
-    this._uploadPattern(q);
+    state.pattern = q;
+    this._uploadPattern(state);
     // The ground's ambient light: pi x the zenith radiance without the sun disk (the host's
     // evaluator; the lut tier's zenith integrated with 128 sun samples).
     const zenith = { ...params, sunDiskRadiance: [0, 0, 0] };
     if (tier === 'lut') Object.assign(zenith, { model: kModelIntegrated, lightSamples: 128 });
-    params.groundAmbient = this._probe([[0, 1, 0]], zenith)[0].map((v) => v * Math.PI);
-    this._params = params;
+    params.groundAmbient = this._probe(state, [[0, 1, 0]], zenith)[0].map((v) => v * Math.PI);
     // The pattern layer; a cloud layer's skylight is the sky's mean radiance over each
     // hemisphere at the layer's middle, 48 directions each (SkyEvaluator::setCloudAmbient).
     if (features.clouds && q.cloudProjection === 1) {
@@ -267,15 +290,49 @@ export class AoasSky {
           down.push([s * Math.cos(phi), -mu, s * Math.sin(phi)]);
         }
       const mean = (list) => {
-        const L = this._probe(list, at);
+        const L = this._probe(state, list, at);
         const m = [0, 0, 0];
         for (const v of L) for (let c = 0; c < 3; ++c) m[c] += v[c] / L.length;
         return [...m, 0];
       };
       q.cloudAmbientTop = mean(up);
       q.cloudAmbientBottom = mean(down);
-      this._uploadPattern(q);
+      this._uploadPattern(state);
     }
+    return state;
+  }
+
+  _release(state) {
+    if (!state) return;
+    state.transmittance?.dispose();
+    state.multiple?.dispose();
+    if (state.ubo) this.renderer.getContext().deleteBuffer(state.ubo);
+    state.ubo = null;
+  }
+
+  _rebuild() {
+    // auto: the tool's rule (auto.js), on this GPU's evaluation of its probe.
+    let style = this.style;
+    this.autoChoice = null;
+    if (style.render.model === 'auto') {
+      this.autoChoice = chooseAutoTier(style, (probe, tier) => {
+        const state = this._prepare(probe, tier);
+        try {
+          return {
+            sky: this._probe(state, probeSkyDirections, state.params, { pattern: true }),
+            band: this._probe(state, probeBandDirections, state.params, { pattern: true }),
+          };
+        } finally {
+          this._release(state);
+        }
+      });
+      style = resolveAutoStyle(style, this.autoChoice);
+    }
+    const state = this._prepare(style, style.render.model);
+    this._release(this._state);
+    this._state = state;
+    this._tier = state.tier;
+    const { features, params } = state;
     // The sky box's program.
     const srgb = this.output === 'display';
     this.mesh.material.dispose();
@@ -286,7 +343,7 @@ export class AoasSky {
         uUp: { value: new THREE.Vector3(0, 1, 0) },
         uExposure: { value: style.tonemap.exposure },
         uToneOperator: { value: toneOperatorId(style.tonemap.operator) },
-        ...this._tableUniforms(),
+        ...this._tableUniforms(state),
       },
       { vertexShader: skyVertexShader, options: { side: THREE.BackSide, depthTest: true, depthWrite: false } },
     );
@@ -301,8 +358,8 @@ export class AoasSky {
     const E = params.sunIlluminance;
     const withDisk = { ...params, sunDiskRadiance: [...E], sunAngularRadius: Math.max(params.sunAngularRadius, 0.005) };
     const without = { ...withDisk, sunDiskRadiance: [0, 0, 0] };
-    const [a] = this._probe([d], withDisk);
-    const [b] = this._probe([d], without);
+    const [a] = this._probe(this._state, [d], withDisk);
+    const [b] = this._probe(this._state, [d], without);
     const seen = [0, 1, 2].map((c) => (E[c] > 0 ? Math.max(a[c] - b[c], 0) : 0));
     const peak = Math.max(seen[0], seen[1], seen[2]);
     this.sunLight.position.set(d[0], d[1], d[2]);
@@ -318,18 +375,18 @@ export class AoasSky {
     const generator = pmrem ?? new THREE.PMREMGenerator(this.renderer);
     const scene = new THREE.Scene();
     const mesh = new THREE.Mesh(this.mesh.geometry, this._material(
-      skyFragmentShader(this._features, {}),
+      skyFragmentShader(this._state.features, {}),
       {
-        uSky: { value: skyUniformValue(this._params) },
+        uSky: { value: skyUniformValue(this._state.params) },
         uUp: { value: new THREE.Vector3(0, 1, 0) },
         uExposure: { value: 1 },
         uToneOperator: { value: 0 },
-        ...this._tableUniforms(),
+        ...this._tableUniforms(this._state),
       },
       { vertexShader: skyVertexShader, options: { side: THREE.BackSide, depthTest: false, depthWrite: false } },
     ));
     mesh.frustumCulled = false;
-    mesh.onBeforeRender = () => this._bindPattern();
+    mesh.onBeforeRender = () => this._bindPattern(this._state);
     scene.add(mesh);
     const target = generator.fromScene(scene, 0, 0.1, 100);
     mesh.material.dispose();
@@ -340,10 +397,10 @@ export class AoasSky {
   dispose() {
     this.mesh.material.dispose();
     this.mesh.geometry.dispose();
-    this._transmittance?.dispose();
-    this._multiple?.dispose();
     this._quad.dispose();
-    if (this._ubo) this.renderer.getContext().deleteBuffer(this._ubo);
-    this._ubo = null;
+    for (const material of this._passes.values()) material.dispose();
+    this._passes.clear();
+    this._release(this._state);
+    this._state = null;
   }
 }

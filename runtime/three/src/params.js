@@ -31,14 +31,6 @@ export function toneOperatorId(name) {
   return kTone[name] ?? 0;
 }
 
-// The tier the runtime draws a style with. "auto" is the aoas tool's choice against its
-// double-precision reference, which the runtime does not carry: it draws auto styles with lut,
-// the tier auto picks for most styles and the most exact of the fast ones.
-export function runtimeTier(style) {
-  const m = style.render.model;
-  return m === 'auto' ? 'lut' : m;
-}
-
 const add = (a, b) => [a[0] + b[0], a[1] + b[1], a[2] + b[2]];
 const scale = (a, s) => [a[0] * s, a[1] * s, a[2] * s];
 const mul = (a, b) => [a[0] * b[0], a[1] * b[1], a[2] * b[2]];

@@ -1,7 +1,8 @@
 // render.model "auto": the cheapest tier predicted to keep a style's error under
 // render.maxErrorPercent, chosen in a few milliseconds without running the reference.
 //
-// The rule (docs/model.md): the candidates, cheapest first, are oneil, lut at 18 samples
+// The rule (docs/model.md; the three.js runtime runs the same rule with these constants,
+// runtime/three/src/auto.js): the candidates, cheapest first, are oneil, lut at 18 samples
 // and lut at its default 30. Each is evaluated on 92 probe directions (32 over the sky, 60
 // in the horizon band) with a small transmittance table and compared with a proxy, lut at 48
 // samples on the same table: its predicted error is that disagreement (the larger RMS of sky
@@ -23,6 +24,18 @@ inline constexpr int kLutFastSamples = 18;
 inline constexpr int kLutPreciseSamples = 30;  // the lut tier's default (tierDefaults)
 inline constexpr int kProxySamples = 48;
 inline constexpr double kProxyBoundPercent = 0.2;
+// The probe's table: 64 x 16 bakes in about a millisecond. Every candidate is compared with
+// the same proxy (lut at kProxySamples on this table), so the table's own error cancels
+// between the lut candidates; it is covered by kProxyBoundPercent.
+inline constexpr int kProbeTableWidth = 64;
+inline constexpr int kProbeTableHeight = 16;
+// The probe directions: skyDirections(kProbeSkyDirections) and
+// horizonBandDirections(kProbeBandAzimuths, kProbeBandElevations) (sky_core/accuracy.h).
+inline constexpr int kProbeSkyDirections = 32;
+inline constexpr int kProbeBandAzimuths = 12;
+inline constexpr int kProbeBandElevations = 5;
+// A candidate's predicted error: its disagreement with the proxy times this, plus the proxy's bound.
+inline constexpr double kProxyErrorScale = 1.02;
 
 struct AutoChoice {
   ModelTier tier = ModelTier::Lut;
