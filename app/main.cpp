@@ -136,6 +136,15 @@ struct SampleArgs {
   std::uint64_t seed = 1;
 };
 
+// The model is finite on every style the loader accepts (tests/test_property.cpp); a value
+// that is not would be a bug, reported as one instead of printed as something that is not JSON.
+void requireFinite(const glm::dvec3& v, const glm::dvec3& direction) {
+  if (std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z)) return;
+  throw std::runtime_error("non-finite radiance [" + formatNumber(v.x) + ", " + formatNumber(v.y) + ", " + formatNumber(v.z) +
+                           "] along " + formatNumber(direction.x) + "," + formatNumber(direction.y) + "," +
+                           formatNumber(direction.z) + " (a bug: please report it with the style)");
+}
+
 int runSample(const SampleArgs& a) {
   sky::Style style = loadStyleOrDefault(a.style);
   std::vector<glm::dvec3> dirs;
@@ -153,27 +162,32 @@ int runSample(const SampleArgs& a) {
       o.maxOrder = int(n);
     }
     const sky::dbl::SkyParams p = sky::SkyEvaluator(style, sky::ModelTier::Reference).params();
-    std::cout << "[";
+    std::ostringstream out;
+    out << "[";
     for (size_t i = 0; i < dirs.size(); ++i) {
       const sky::PathTracedRadiance r = sky::pathTraceRadiance(p, dirs[i], {0.0, 1.0, 0.0}, o);
-      std::cout << (i ? ",\n " : "") << "{\"radiance\": [" << formatNumber(r.mean.x) << ", " << formatNumber(r.mean.y)
-                << ", " << formatNumber(r.mean.z) << "], \"standardError\": [" << formatNumber(r.standardError.x) << ", "
-                << formatNumber(r.standardError.y) << ", " << formatNumber(r.standardError.z) << "], \"paths\": " << r.paths
-                << "}";
+      requireFinite(r.mean, dirs[i]);
+      requireFinite(r.standardError, dirs[i]);
+      out << (i ? ",\n " : "") << "{\"radiance\": [" << formatNumber(r.mean.x) << ", " << formatNumber(r.mean.y)
+          << ", " << formatNumber(r.mean.z) << "], \"standardError\": [" << formatNumber(r.standardError.x) << ", "
+          << formatNumber(r.standardError.y) << ", " << formatNumber(r.standardError.z) << "], \"paths\": " << r.paths
+          << "}";
     }
-    std::cout << "]\n";
+    std::cout << out.str() << "]\n";
     return 0;
   }
   auto renderer = makeRenderer(style, a.backend, tierOption(a.model), 0);
-  std::cout << "[";
+  // Printed only once every value is known finite: the output is JSON or nothing.
+  std::ostringstream out;
+  out << "[";
   for (size_t i = 0; i < dirs.size(); ++i) {
     // A 1x1 view whose only texel centre looks exactly along the direction.
     const sky::RgbImage texel = renderer->renderView({dirs[i], glm::dvec3(0.0), glm::dvec3(0.0)}, 1, 1);
     const glm::dvec3 L(texel.pixels[0], texel.pixels[1], texel.pixels[2]);
-    std::cout << (i ? ",\n " : "") << "[" << formatNumber(L.x) << ", " << formatNumber(L.y) << ", "
-              << formatNumber(L.z) << "]";
+    requireFinite(L, dirs[i]);
+    out << (i ? ",\n " : "") << "[" << formatNumber(L.x) << ", " << formatNumber(L.y) << ", " << formatNumber(L.z) << "]";
   }
-  std::cout << "]\n";
+  std::cout << out.str() << "]\n";
   return 0;
 }
 

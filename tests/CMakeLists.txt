@@ -13,6 +13,7 @@ add_executable(aoas_core_tests
   test_cloud_layer.cpp
   test_style_json.cpp
   test_lut.cpp
+  test_property.cpp
 )
 target_link_libraries(aoas_core_tests PRIVATE sky::core doctest::doctest sky::warnings)
 target_compile_definitions(aoas_core_tests PRIVATE AOAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -103,3 +104,8 @@ set_tests_properties(runtime_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
 add_test(NAME runtime_params
          COMMAND ${CMAKE_COMMAND} -E env AOAS=$<TARGET_FILE:aoas>
                  bash ${CMAKE_CURRENT_SOURCE_DIR}/runtime/params_test.sh ${PROJECT_SOURCE_DIR} 40 1)
+
+# doctest_discover_tests splits a test's name at ';' into several ctest filters that match
+# nothing, and ctest then reports the never-run test as passed: no test name may hold one.
+add_test(NAME test_names_run_under_ctest
+         COMMAND bash -c "! grep -n 'TEST_CASE(\"[^\"]*;' ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")

@@ -358,7 +358,7 @@ TEST_CASE("the test's world bases are each engine's handedness: a rotation or a 
   }
 }
 
-TEST_CASE("lat-long EXRs carry OpenEXR's envmap attribute; cube layouts, which are not OpenEXR's cube, do not") {
+TEST_CASE("lat-long EXRs carry OpenEXR's envmap attribute, and cube layouts, which are not OpenEXR's cube, do not") {
   // OpenEXR's header attribute: name "envmap\0", type "envmap\0", size 1 (int32 LE), value
   // 0 = ENVMAP_LATLONG (ImfEnvmap.h). Read from the file's bytes, not through OpenImageIO.
   const std::string latlong("envmap\0envmap\0\x01\0\0\0\0", 18);
@@ -380,7 +380,7 @@ TEST_CASE("lat-long EXRs carry OpenEXR's envmap attribute; cube layouts, which a
   }
 }
 
-TEST_CASE("a missing output folder is made, as mkdir -p would; one that cannot be made is refused and nothing is left") {
+TEST_CASE("a missing output folder is made, as mkdir -p would, and one that cannot be made is refused and nothing is left") {
   TempDir dir;
   ExportOptions o = cpuOptions(dir, EngineTarget::OpenGL, 4);
   o.outputDir = (dir.path / "a" / "b" / "c").string();

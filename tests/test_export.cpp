@@ -13,6 +13,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <memory>
 #include <set>
@@ -36,6 +37,7 @@
 #include "sky_export/shader_assembly.h"
 #include "sky_export/targets.h"
 #include "export_test_support.h"
+#include "random_style.h"
 
 namespace {
 
@@ -174,6 +176,70 @@ TEST_CASE("GPU (headless EGL) and CPU backends agree on the presets with ambigui
 
 // Two GPU renderers alive at once each keep their own context (and destroying one does not
 // end the other's: EGL gives both the same display).
+// Issue 14: any style the loader accepts stays finite on the GPU too (its float arithmetic
+// flushes denormals and fuses operations differently from the CPU's), before the image
+// writer's guard: seeded random styles from the schema's whole range (tests/random_style.h),
+// every fast tier (AOAS_PROPERTY_GPU_STYLES=N runs N), a 16 x 8 panorama (zenith, nadir and the horizon rows included) and the
+// face towards the sun.
+TEST_CASE("property: every style the loader accepts is finite and non-negative on the GPU, every tier") {
+  const nlohmann::json schema = test::readStyleSchema();
+  const std::uint64_t seed = test::envNumber("AOAS_PROPERTY_SEED", 20261217);
+  const int count = int(test::envNumber("AOAS_PROPERTY_GPU_STYLES", 8));
+  test::Random random(seed + 1);
+  test::StyleGenerator generate(schema, random);
+  int pixels = 0;
+  int failures = 0;
+  for (int n = 0; n < count; ++n) {
+    nlohmann::json raw = generate.style();
+    // llvmpipe takes 5-15 s to compile a program with the pattern layer (the CPU property test
+    // runs the same code on every style): one style in eight keeps its pattern.
+    if (n % 8 != 0) {
+      raw["ambiguity"]["radiusDeg"] = 0;
+      raw["clouds"]["density"] = 0;
+    }
+    const std::string source = "random style " + std::to_string(n) + " (seed " + std::to_string(seed + 1) + ")";
+    const StyleLoadResult loaded = parseStyle(raw.dump(), source);
+    REQUIRE_MESSAGE(loaded.ok(), source << " was refused: " << (loaded.errors.empty() ? "" : loaded.errors[0]));
+    const Style& style = *loaded.style;
+    for (ModelTier tier : {ModelTier::ONeil, ModelTier::Integrated, ModelTier::Lut}) {
+      if (std::getenv("AOAS_PROPERTY_VERBOSE")) std::cerr << source << ", " << toString(tier) << ": " << raw.dump() << std::endl;
+      std::string error;
+      const std::unique_ptr<SkyRenderer> gpu = makeGpuRenderer(style, tier, &error);
+      REQUIRE_MESSAGE(gpu != nullptr, "cannot create the GPU renderer: " << error);
+      const glm::dvec3 sun = directionFromAzimuthElevation(style.sun.azimuthDeg, style.sun.elevationDeg);
+      for (const RgbImage& image : {gpu->renderEquirect(16, 9, 0.0), gpu->renderView(glFaceBasis(glCubeLookup(sun).face), 8, 8)}) {
+        for (std::size_t i = 0; i < image.pixels.size(); ++i) {
+          ++pixels;
+          const float v = image.pixels[i];
+          if (!(std::isfinite(v) && v >= 0.0f) && ++failures <= 8)
+            FAIL_CHECK(source << ", " << std::string(toString(tier)) << ": value " << v << " at " << i << "\n  style: " << raw.dump());
+        }
+      }
+    }
+  }
+  MESSAGE(count << " random styles on the GPU, " << pixels << " values, " << failures << " not finite or negative");
+  CHECK(failures == 0);
+}
+
+TEST_CASE("an image holding a NaN or an Inf is refused, not written as black") {
+  TempDir dir;
+  for (const float bad : {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity()}) {
+    for (const char* ext : {".png", ".exr", ".hdr"}) {
+      RgbImage image;
+      image.width = 4;
+      image.height = 3;
+      image.pixels.assign(4 * 3 * 3, 0.5f);
+      image.pixels[(2 * 4 + 1) * 3 + 2] = bad;  // pixel (1, 2), blue
+      const std::string path = (dir.path / (std::string("bad") + ext)).string();
+      const std::string error = writeImage(path, image, ImageWriteOptions{});
+      CHECK(error == path + ": internal error: 1 values are not finite (the first at pixel 1, 2); nothing written "
+                            "(a bug: please report it with the style)");
+      CHECK_FALSE(fs::exists(path));
+      CHECK(std::distance(fs::directory_iterator(dir.path), fs::directory_iterator()) == 0);
+    }
+  }
+}
+
 TEST_CASE("GPU renderers are independent while several are alive") {
   Style a = defaultStyle(), b = defaultStyle();
   b.sun.intensity = 2.0 * a.sun.intensity;  // the sky is linear in it: b renders exactly twice as bright
@@ -1013,7 +1079,7 @@ TEST_CASE("the shadow test and the ground are compiled out only where no view ra
 
 // Multiple scattering on the GPU: psi_ms baked in its own pass from the same model code agrees
 // with the CPU's bake, and every tier draws what the CPU draws with it on.
-TEST_CASE("multiple scattering: the GPU's psi_ms bake agrees with the CPU's; GPU and CPU draw the same sky with it") {
+TEST_CASE("multiple scattering: the GPU's psi_ms bake agrees with the CPU's, and GPU and CPU draw the same sky with it") {
   for (double elevation : {30.0, -4.0}) {
     CAPTURE(elevation);
     Style style = defaultStyle();

@@ -95,7 +95,7 @@ TEST_CASE("lut table: the sun's transmittance within 0.2 % of the reference abov
   }
 }
 
-TEST_CASE("lut table: every texel finite and in [0, 1] at the extremes; no atmosphere transmits everything") {
+TEST_CASE("lut table: every texel finite and in [0, 1] at the extremes, and no atmosphere transmits everything") {
   std::vector<Style> extremes;
   Style s = defaultStyle();
   s.scattering.rayleighPerKm = {0, 0, 0};
@@ -172,7 +172,7 @@ TEST_CASE("lut tier: within 0.5 % RMS and 2 % p99 of the reference from noon to 
 // finite and darkens monotonically; with the sun 18 degrees down the planet's shadow covers
 // the whole atmosphere (Earth's top is 60 km; the shadow stands 330 km high), so the sky is
 // black: night.
-TEST_CASE("twilight: down to -18 degrees the sky darkens monotonically; below it, night") {
+TEST_CASE("twilight: down to -18 degrees the sky darkens monotonically, and below it, night") {
   const std::vector<glm::dvec3> dirs = {azEl(0, 90), azEl(0, 5), azEl(90, 5), azEl(180, 5), azEl(0, 30)};
   for (ModelTier tier : {ModelTier::Lut, ModelTier::Integrated}) {
     const std::string tierName = toString(tier);
@@ -239,7 +239,7 @@ TEST_CASE("auto: the predicted oneil error is within lut's bound of oneil's meas
   }
 }
 
-TEST_CASE("style: a file without render.model stays oneil; auto and lut round-trip with their settings") {
+TEST_CASE("style: a file without render.model stays oneil, and auto and lut round-trip with their settings") {
   const std::string v1 = R"({"format": "aoas-style", "version": 1, "name": "old"})";
   const StyleLoadResult old = parseStyle(v1, "old.json");
   REQUIRE(old.ok());
@@ -298,7 +298,7 @@ TEST_CASE("multiple scattering: Earth's f_ms within Hillaire 2020's figures at 0
   }
 }
 
-TEST_CASE("multiple scattering: a file without the key is single scattering, to the bit; the keys round-trip") {
+TEST_CASE("multiple scattering: a file without the key is single scattering, to the bit, and the keys round-trip") {
   // The Earth sunset preset as it was before the key existed (the preset itself now opts in).
   const StyleLoadResult file =
       loadStyleFile(std::string(AOAS_SOURCE_DIR) + "/tests/old_styles/earth-sunset-before-multiple-scattering.json");
@@ -375,7 +375,7 @@ TEST_CASE("multiple scattering: finite when f_ms -> 1 (an absurdly dense, purely
     }
 }
 
-TEST_CASE("multiple scattering: it adds light to every tier, most in twilight; the total to single ratios") {
+TEST_CASE("multiple scattering: it adds light to every tier, most in twilight, and the total to single ratios") {
   // Recorded for the README: total / single scattering at the zenith and 2 degrees above the
   // horizon opposite the sun, Earth, with the lut tier.
   for (double e : {60.0, 10.0, 2.0, -2.0, -6.0}) {
@@ -435,7 +435,7 @@ TEST_CASE("path tracer: its first order is the single-scattering reference withi
   CHECK(compared == 12);
 }
 
-TEST_CASE("path tracer: deterministic for a seed; every order adds light; a black ground less than an albedo one") {
+TEST_CASE("path tracer: deterministic for a seed, and every order adds light, and a black ground less than an albedo one") {
   const Style s = sunAt(defaultStyle(), 10.0);
   dbl::SkyParams p = makeSkyParams(s, ModelTier::Integrated);
   p.groundAlbedo = glm::dvec3(0.3);

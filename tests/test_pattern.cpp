@@ -412,7 +412,7 @@ TEST_CASE("shapes: a point blob falls off smoothly with angular distance") {
   CHECK(gpu::cloudShapeMask(*q.single, toF(offsetDirection(centre, 30.0, 10.0))) == 0.0f);
 }
 
-TEST_CASE("shapes: the smiley's eyes peak where their points say; its mouth is an arc below them") {
+TEST_CASE("shapes: the smiley's eyes peak where their points say, and its mouth is an arc below them") {
   const Style s = winnieThePooh();
   const CloudShape& smiley = firstShapeOfKind(s, CloudShapeKind::Points);
   REQUIRE(smiley.points.size() == 2);
@@ -585,7 +585,7 @@ TEST_CASE("lighting: clouds turn orange at sunset") {
   }
 }
 
-TEST_CASE("lighting: a cloud in front of the sun dims the disk; thin cloud near the sun shines") {
+TEST_CASE("lighting: a cloud in front of the sun dims the disk, and thin cloud near the sun shines") {
   Style s;
   s.clouds.density = 2.0;
   s.clouds.shapes = {pointsShape({{s.sun.azimuthDeg, s.sun.elevationDeg}}, 3.0, 2.0)};

@@ -62,17 +62,25 @@ std::string writeImage(const std::string& path, RgbImage& image, const ImageWrit
   // The temporary keeps the real extension so that OpenImageIO picks the right writer.
   const fs::path temp = dir / (".tmp-" + std::to_string(::getpid()) + "-" + target.filename().string());
 
-  // Sanitise in place: nothing non-finite or negative reaches a file, half stays in range.
-  const bool half = ext == ".exr" && options.exrHalf;
-  const float limit = half ? 65504.0f : 3.0e38f;
+  // Nothing non-finite reaches a file: the model is finite on every style the loader accepts
+  // (tests/test_property.cpp), so a NaN or Inf here is a bug, refused instead of written as black.
   ImageWriteReport local;
   ImageWriteReport& rep = report ? *report : local;
   rep = ImageWriteReport{};
+  for (std::size_t i = 0; i < image.pixels.size(); ++i) {
+    if (std::isfinite(image.pixels[i])) continue;
+    if (rep.nonFinite++ == 0) rep.firstNonFinite = i / 3;
+  }
+  if (rep.nonFinite > 0) {
+    const std::size_t x = rep.firstNonFinite % std::size_t(image.width), y = rep.firstNonFinite / std::size_t(image.width);
+    return path + ": internal error: " + std::to_string(rep.nonFinite) + " values are not finite (the first at pixel " +
+           std::to_string(x) + ", " + std::to_string(y) + "); nothing written (a bug: please report it with the style)";
+  }
+  // Negative values (rounding below zero) become 0; half stays in range.
+  const bool half = ext == ".exr" && options.exrHalf;
+  const float limit = half ? 65504.0f : 3.0e38f;
   for (float& v : image.pixels) {
-    if (!std::isfinite(v)) {
-      ++rep.nonFinite;
-      v = 0.0f;
-    } else if (v < 0.0f) {
+    if (v < 0.0f) {
       v = 0.0f;
     } else if (v > limit) {
       ++rep.clampedToHalf;

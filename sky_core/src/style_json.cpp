@@ -134,12 +134,12 @@ struct Range {
 constexpr Range closedRange(double lo, double hi) { return {lo, hi, false, false}; }
 constexpr Range aboveZeroTo(double hi) { return {0.0, hi, true, false}; }
 
-constexpr Range kPlanetRadiusKm = aboveZeroTo(1e6);
-constexpr Range kAtmosphereHeightKm = aboveZeroTo(1e5);
-constexpr Range kScaleHeightKm = aboveZeroTo(1e4);
+constexpr Range kPlanetRadiusKm = closedRange(1e-3, 1e6);
+constexpr Range kAtmosphereHeightKm = closedRange(1e-3, 1e5);
+constexpr Range kScaleHeightKm = closedRange(1e-3, 1e4);
 constexpr Range kCoefficientPerKm = closedRange(0.0, 10.0);
 constexpr Range kOzonePeakAltitudeKm = closedRange(0.0, 1e5);
-constexpr Range kOzoneWidthKm = aboveZeroTo(1e5);
+constexpr Range kOzoneWidthKm = closedRange(1e-3, 1e5);
 constexpr Range kAnisotropy = closedRange(-1.0, 1.0);
 constexpr Range kMultipleScattering = closedRange(0.0, 2.0);
 constexpr Range kAzimuthDeg = closedRange(-360.0, 360.0);

@@ -25,12 +25,13 @@ struct ImageWriteOptions {
 
 struct ImageWriteReport {
   size_t clampedToHalf = 0;     // values above half float's 65504, clamped
-  size_t nonFinite = 0;         // NaN/Inf replaced by 0 (the model never produces them)
+  size_t nonFinite = 0;         // NaN/Inf values: the write is refused (the model never produces them)
+  size_t firstNonFinite = 0;    // the first such value's pixel (row-major)
 };
 
 // Writes `image` to `path` (format from the extension: .exr, .hdr, .png). The image's
-// values are sanitised in place (non-finite -> 0, negative -> 0, half range) so that no
-// second copy is made. Returns "" on success, else one line naming the path and the reason.
+// values are sanitised in place (negative -> 0, half range) so that no second copy is made;
+// an image holding a NaN or Inf is refused (nothing written). Returns "" on success, else one line naming the path and the reason.
 std::string writeImage(const std::string& path, RgbImage& image, const ImageWriteOptions& options,
                        ImageWriteReport* report = nullptr);
 
