@@ -10,6 +10,7 @@ add_library(aoas_editor_model STATIC
   editor/preview_schedule.cpp
   editor/accuracy_monitor.cpp
   editor/export_job.cpp
+  editor/key_presses.cpp
 )
 add_library(sky::editor_model ALIAS aoas_editor_model)
 target_include_directories(aoas_editor_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

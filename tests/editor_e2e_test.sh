@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # `aoas edit` end to end: a scripted session under a virtual X display (screenshots, an
-# edit, undo, redo, save, a clean quit), a failing script, and the no-display fallback export.
+# edit, undo, redo, save, a clean quit), quick key taps, a failing script, and the no-display
+# fallback export.
 # Env: AOAS (the binary), SRC (the source tree).
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 
@@ -11,6 +12,7 @@ fi
 
 # Settings, layout and the recovery file go to a folder of this test's own.
 export XDG_CONFIG_HOME="$work/config"
+cfg="$XDG_CONFIG_HOME/aoas"
 xvfb() { timeout 120 xvfb-run -a -s "-screen 0 1280x800x24" "$@"; }
 
 # A PNG's size and how varied its pixels are (8-bit RGB or RGBA, no external modules).
@@ -97,10 +99,32 @@ style = json.load(open(sys.argv[1]))
 assert style["sun"]["elevationDeg"] == 12, style["sun"]
 assert style["name"] == "Winnie-the-Pooh", style["name"]
 PY
-[ ! -e "$XDG_CONFIG_HOME/aoas/recovery.json" ] && pass || fail "a clean quit leaves no recovery file"
-grep -q "saved.json" "$XDG_CONFIG_HOME/aoas/editor-settings.json" 2>/dev/null && pass \
-  || fail "the saved file is in the recent files"
-[ -s "$XDG_CONFIG_HOME/aoas/imgui.ini" ] && pass || fail "the ImGui layout is remembered"
+[ ! -e "$cfg/recovery.json" ] && pass || fail "a clean quit leaves no recovery file"
+grep -q "saved.json" "$cfg/editor-settings.json" 2>/dev/null && pass || fail "the saved file is in the recent files"
+[ -s "$cfg/imgui.ini" ] && pass || fail "the ImGui layout is remembered"
+
+# A style file's sun elevation, as %g prints it (12, not 12.0).
+elevation() { python3 -c 'import json, sys; print("%g" % json.load(open(sys.argv[1]))["sun"]["elevationDeg"])' "$1"; }
+
+# --- quick taps: Ctrl+Z twice and Ctrl+S, each pressed and let go before the next frame (through
+# the window's key callback, as X delivers them), undo twice and save
+cp "$pooh" "$work/keys.json"
+cat > "$work/keys.txt" <<EOS
+frames 3
+set /sun/elevationDeg 12
+set /sun/elevationDeg 14
+set /sun/elevationDeg 16
+key ctrl+z ctrl+z
+key ctrl+s
+frames 2
+quit
+EOS
+if xvfb "$AOAS" edit "$work/keys.json" --script "$work/keys.txt" >"$work/keys.log" 2>&1; then
+  [ "$(elevation "$work/keys.json")" = "12" ] && pass \
+    || fail "two quick Ctrl+Z and a Ctrl+S leave the sun at 12 in keys.json, not $(elevation "$work/keys.json")"
+else
+  fail "the key-tap session failed: $(cat "$work/keys.log")"
+fi
 
 # --- a script that fails stops the editor with its line and the loader's message
 printf 'frames 1\nset /sun/elevationDeg 120\nquit\n' >"$work/bad.txt"

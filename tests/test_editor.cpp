@@ -1,6 +1,6 @@
 // The editor's window-less logic: the document (undo, coalescing, dirty, saving), shape
-// editing, picking round trips, the hue mapping, recovery, settings, scripts, the preview's
-// resolution schedule and the background jobs. No display, no GL.
+// editing, picking round trips, the hue mapping, recovery, settings, scripts, key presses, the
+// preview's resolution schedule and the background jobs. No display, no GL.
 #include <doctest/doctest.h>
 
 #include <chrono>
@@ -13,6 +13,7 @@
 #include "editor/accuracy_monitor.h"
 #include "editor/document.h"
 #include "editor/export_job.h"
+#include "editor/key_presses.h"
 #include "sky_core/hue.h"
 #include "editor/picking.h"
 #include "editor/preview_schedule.h"
@@ -477,6 +478,107 @@ TEST_CASE("settings: presets are the styles/ folder's files, each once, without 
 }
 
 // ---------------------------------------------------------------------------------------
+namespace {
+
+// The shortcuts among the presses (a tap's modifier keys are presses too, and none).
+std::vector<Shortcut> shortcutsOf(const std::vector<KeyPress>& presses) {
+  std::vector<Shortcut> shortcuts;
+  for (const KeyPress& press : presses)
+    if (const Shortcut shortcut = shortcutFor(press); shortcut != Shortcut::None) shortcuts.push_back(shortcut);
+  return shortcuts;
+}
+
+void recordAll(KeyPressQueue& queue, const std::vector<KeyEvent>& events) {
+  for (const KeyEvent& event : events) queue.record(event);
+}
+
+}  // namespace
+
+TEST_CASE("keys: a tap made and let go between two frames is one press, delivered once") {
+  const KeyChord ctrlS{'S', kModControl};
+  KeyPressQueue queue;
+  // Ctrl down, S down and up, Ctrl up, all before the frame looks: a frame that asked which
+  // keys are down would find none.
+  recordAll(queue, tapEvents(ctrlS));
+  CHECK(shortcutsOf(queue.takeAll()) == std::vector<Shortcut>{Shortcut::Save});
+  CHECK(queue.takeAll().empty());
+
+  // Two taps in one frame are two presses, in order.
+  recordAll(queue, tapEvents(ctrlS));
+  recordAll(queue, tapEvents({'Z', kModControl}));
+  CHECK(shortcutsOf(queue.takeAll()) == std::vector<Shortcut>{Shortcut::Save, Shortcut::Undo});
+  recordAll(queue, tapEvents({'Z', kModControl}));
+  recordAll(queue, tapEvents({'Z', kModControl}));
+  CHECK(shortcutsOf(queue.takeAll()) == std::vector<Shortcut>{Shortcut::Undo, Shortcut::Undo});
+
+  // A held key: the press and the system's repeats are recorded; only the press is a shortcut,
+  // so holding Ctrl+Z undoes once (as before), and never once more for the key still down.
+  queue.record({kKeyLeftControl, KeyAction::Press, 0});
+  queue.record({'Z', KeyAction::Press, kModControl});
+  for (int i = 0; i < 5; ++i) queue.record({'Z', KeyAction::Repeat, kModControl});
+  const std::vector<KeyPress> held = queue.takeAll();
+  REQUIRE(held.size() == 7);
+  CHECK(held[2].repeat);
+  CHECK(shortcutsOf(held) == std::vector<Shortcut>{Shortcut::Undo});
+  queue.record({'Z', KeyAction::Repeat, kModControl});  // still held in the next frame
+  CHECK(queue.takeAll().size() == 1);
+  queue.record({'Z', KeyAction::Repeat, kModControl});
+  CHECK(shortcutsOf(queue.takeAll()).empty());
+}
+
+TEST_CASE("keys: the modifiers are those held when the key went down") {
+  KeyPressQueue queue;
+  // Ctrl let go before Z: still Ctrl+Z.
+  queue.record({kKeyLeftControl, KeyAction::Press, 0});
+  queue.record({'Z', KeyAction::Press, kModControl});
+  queue.record({kKeyLeftControl, KeyAction::Release, kModControl});
+  queue.record({'Z', KeyAction::Release, 0});
+  // S first, Ctrl after: a plain S.
+  queue.record({'S', KeyAction::Press, 0});
+  queue.record({kKeyLeftControl, KeyAction::Press, 0});
+  queue.record({'S', KeyAction::Release, kModControl});
+  queue.record({kKeyLeftControl, KeyAction::Release, kModControl});
+  recordAll(queue, tapEvents({'Z', kModControl | kModShift}));
+  recordAll(queue, tapEvents({'S', kModControl | kModShift}));
+  recordAll(queue, tapEvents({'S', kModControl | kModAlt}));
+  std::vector<Shortcut> shortcuts;
+  for (const KeyPress& press : queue.takeAll())
+    if (press.key >= 'A' && press.key <= 'Z') shortcuts.push_back(shortcutFor(press));
+  CHECK(shortcuts == std::vector<Shortcut>{Shortcut::Undo, Shortcut::None, Shortcut::Redo, Shortcut::SaveAs,
+                                           Shortcut::None});
+
+  const std::pair<KeyChord, Shortcut> table[] = {
+      {{'N', kModControl}, Shortcut::New},    {{'O', kModControl}, Shortcut::Open},
+      {{'S', kModControl}, Shortcut::Save},   {{'S', kModControl | kModShift}, Shortcut::SaveAs},
+      {{'E', kModControl}, Shortcut::Export}, {{'Q', kModControl}, Shortcut::Quit},
+      {{'Z', kModControl}, Shortcut::Undo},   {{'Z', kModControl | kModShift}, Shortcut::Redo},
+      {{'Y', kModControl}, Shortcut::Redo},   {{'S', 0}, Shortcut::None},
+      {{'Q', kModControl | kModShift}, Shortcut::None}};
+  for (const auto& [chord, shortcut] : table) CHECK(shortcutFor({chord.key, chord.modifiers, false}) == shortcut);
+  // Text fields keep their own undo; saving works while typing.
+  CHECK(textFieldsKeep(Shortcut::Undo));
+  CHECK(textFieldsKeep(Shortcut::Redo));
+  CHECK_FALSE(textFieldsKeep(Shortcut::Save));
+}
+
+TEST_CASE("keys: chords as scripts write them, and the events of a tap") {
+  CHECK(parseKeyChord("ctrl+s") == KeyChord{'S', kModControl});
+  CHECK(parseKeyChord("Ctrl+Shift+z") == KeyChord{'Z', kModControl | kModShift});
+  CHECK(parseKeyChord("alt+1") == KeyChord{'1', kModAlt});
+  CHECK(parseKeyChord("q") == KeyChord{'Q', 0});
+  for (const char* bad : {"", "ctrl+", "ctrl+ss", "hyper+s", "ctrl+-", "+s"}) CHECK_FALSE(parseKeyChord(bad));
+
+  const std::vector<KeyEvent> events = tapEvents({'Z', kModControl | kModShift});
+  REQUIRE(events.size() == 6);
+  CHECK((events[0].key == kKeyLeftControl && events[0].action == KeyAction::Press && events[0].modifiers == 0));
+  CHECK((events[1].key == kKeyLeftShift && events[1].action == KeyAction::Press && events[1].modifiers == kModControl));
+  CHECK((events[2].key == 'Z' && events[2].action == KeyAction::Press &&
+         events[2].modifiers == (kModControl | kModShift)));
+  CHECK((events[3].key == 'Z' && events[3].action == KeyAction::Release));
+  CHECK((events[5].key == kKeyLeftShift && events[5].action == KeyAction::Release && events[5].modifiers == kModShift));
+}
+
+// ---------------------------------------------------------------------------------------
 TEST_CASE("script: parsing, with a line number on every error") {
   const ScriptParseResult ok = parseScript(
       "# a session\nframes 3\nset /sun/elevationDeg 12\n\nundo\nredo\nview dome\ncamera 10 5 60\n"
@@ -544,12 +646,16 @@ class FakeHost final : public ScriptHost {
   bool busy() const override { return busyFrames > 0; }
   void showView(PreviewView v) override { view = v; }
   void setCamera(const Camera& c) override { camera = c; }
+  void tapKeys(const std::vector<KeyChord>& chords) override {
+    taps.insert(taps.end(), chords.begin(), chords.end());
+  }
   void quit() override { quitRequested = true; }
 
   StyleDocument doc;
   std::vector<std::string> screenshots;
   PreviewView view = PreviewView::Camera;
   Camera camera;
+  std::vector<KeyChord> taps;
   bool quitRequested = false;
   int busyFrames = 0;
 };
@@ -597,6 +703,23 @@ TEST_CASE("script: the runner runs one command per frame and stops at the first 
   CHECK(badSet.step(other).find("g:1: set /sun/elevationDeg: /sun/elevationDeg: expected a number") == 0);
   ScriptRunner badOpen(parseScript("open nope.json\n", "h").commands);
   CHECK(badOpen.step(other) == "h:1: cannot open nope.json");
+}
+
+TEST_CASE("script: key taps chords through the host") {
+  const ScriptParseResult parsed =
+      parseScript("key ctrl+z ctrl+z\nkey ctrl+shift+s\n", "k");
+  REQUIRE(parsed.ok());
+  REQUIRE(parsed.commands.size() == 2);
+  CHECK(parsed.commands[0].chords == std::vector<KeyChord>{{'Z', kModControl}, {'Z', kModControl}});
+  ScriptRunner runner(parsed.commands);
+  FakeHost host;
+  while (!runner.finished()) REQUIRE(runner.step(host) == "");
+  CHECK(host.taps == std::vector<KeyChord>{{'Z', kModControl}, {'Z', kModControl}, {'S', kModControl | kModShift}});
+
+  const ScriptParseResult bad = parseScript("key\nkey ctrl+s hyper+s\n", "b");
+  REQUIRE(bad.errors.size() == 2);
+  CHECK(bad.errors[0] == "b:1: key: expected chords such as ctrl+s or ctrl+shift+z");
+  CHECK(bad.errors[1] == "b:2: key: expected chords such as ctrl+s or ctrl+shift+z, got \"hyper+s\"");
 }
 
 // ---------------------------------------------------------------------------------------

@@ -24,6 +24,7 @@
 #include "editor/document.h"
 #include "editor/editor_state.h"
 #include "editor/export_job.h"
+#include "editor/key_presses.h"
 #include "editor/panels.h"
 #include "editor/preview_window.h"
 #include "editor/recovery.h"
@@ -45,6 +46,26 @@ constexpr float kStylePanelWidth = 440.0f;
 constexpr int kMaxScreenshotWaitFrames = 3000;
 constexpr const char* kUiFont = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
 constexpr float kUiFontPixels = 15.0f;
+
+// key_presses.h speaks GLFW's numbers without including GLFW.
+static_assert(kKeyLeftShift == GLFW_KEY_LEFT_SHIFT && kKeyLeftControl == GLFW_KEY_LEFT_CONTROL &&
+              kKeyLeftAlt == GLFW_KEY_LEFT_ALT);
+static_assert(kModShift == GLFW_MOD_SHIFT && kModControl == GLFW_MOD_CONTROL && kModAlt == GLFW_MOD_ALT);
+static_assert(GLFW_KEY_A == 'A' && GLFW_KEY_Z == 'Z' && GLFW_KEY_0 == '0' && GLFW_KEY_9 == '9');
+
+KeyAction keyAction(int glfwAction) {
+  if (glfwAction == GLFW_PRESS) return KeyAction::Press;
+  return glfwAction == GLFW_REPEAT ? KeyAction::Repeat : KeyAction::Release;
+}
+
+int glfwAction(KeyAction action) {
+  switch (action) {
+    case KeyAction::Press: return GLFW_PRESS;
+    case KeyAction::Repeat: return GLFW_REPEAT;
+    case KeyAction::Release: return GLFW_RELEASE;
+  }
+  return GLFW_RELEASE;
+}
 
 // ---- Documents: what the artist asked for, applied after the frame.
 struct NewDocument {};
@@ -241,9 +262,18 @@ class EditorApp final : public ScriptHost {
     glfwSetDropCallback(window_.handle(), [](GLFWwindow* w, int count, const char** paths) {
       if (count > 0) static_cast<EditorApp*>(glfwGetWindowUserPointer(w))->requestOpen(paths[0]);
     });
+    // In front of the callback ImGui's backend installed, handing every event on to it (text
+    // fields, navigation).
+    imguiKeyCallback_ =
+        glfwSetKeyCallback(window_.handle(), [](GLFWwindow* w, int key, int scancode, int action, int mods) {
+          static_cast<EditorApp*>(glfwGetWindowUserPointer(w))->keyEvent(w, key, scancode, action, mods);
+        });
   }
 
-  ~EditorApp() override { glfwSetDropCallback(window_.handle(), nullptr); }
+  ~EditorApp() override {
+    glfwSetKeyCallback(window_.handle(), imguiKeyCallback_);
+    glfwSetDropCallback(window_.handle(), nullptr);
+  }
 
   EditorExit run() {
     while (running_) frame();
@@ -270,15 +300,21 @@ class EditorApp final : public ScriptHost {
     screenshotPath_ = path;
     return "";
   }
-  bool busy() const override { return screenshotPath_.has_value(); }
+  bool busy() const override {
+    return screenshotPath_.has_value() || !scriptedTaps_.empty();
+  }
   void showView(PreviewView view) override { view_.view = view; }
   void setCamera(const Camera& camera) override { view_.camera = camera; }
+  void tapKeys(const std::vector<KeyChord>& chords) override {
+    scriptedTaps_.insert(scriptedTaps_.end(), chords.begin(), chords.end());
+  }
   void quit() override { queued_.push_back(QuitEditor{}); }
 
  private:
   // ---- One frame.
   void frame() {
     waitForEvents();
+    tapScriptedKeys();
     if (glfwWindowShouldClose(window_.handle())) {
       glfwSetWindowShouldClose(window_.handle(), GLFW_FALSE);
       requestGuarded(QuitEditor{});
@@ -288,8 +324,10 @@ class EditorApp final : public ScriptHost {
     ImGui_ImplGlfw_NewFrame();
     ImGui::NewFrame();
 
-    runScriptStep();
+    // The shortcuts first: a scripted tap (delivered before this frame began) acts before the
+    // script's next command.
     handleShortcuts();
+    runScriptStep();
     drawMenuBar();
     drawStyleWindow();
     placePreviewWindowFirstTime();
@@ -348,24 +386,48 @@ class EditorApp final : public ScriptHost {
     if (!error.empty()) failScript(error);
   }
 
-  // ---- Shortcuts and menus.
-  static bool ctrlKey(int key, bool shift = false) {
-    const ImGuiIO& io = ImGui::GetIO();
-    return io.KeyCtrl && io.KeyShift == shift && !io.KeyAlt && ImGui::IsKeyPressed(key, false);
+  // ---- Keys, shortcuts and menus.
+  void keyEvent(GLFWwindow* window, int key, int scancode, int action, int mods) {
+    if (imguiKeyCallback_) imguiKeyCallback_(window, key, scancode, action, mods);
+    keyPresses_.record({key, keyAction(action), unsigned(mods)});
   }
 
+  // A script's taps come through the key callback between two frames, as the window system's do.
+  void tapScriptedKeys() {
+    for (const KeyChord& chord : scriptedTaps_)
+      for (const KeyEvent& event : tapEvents(chord))
+        keyEvent(window_.handle(), event.key, glfwGetKeyScancode(event.key), glfwAction(event.action),
+                 int(event.modifiers));
+    scriptedTaps_.clear();
+  }
+
+  // Every press since the last frame, each once (the key may be up again by now).
   void handleShortcuts() {
+    const std::vector<KeyPress> presses = keyPresses_.takeAll();
+    // A modal dialog has the keyboard: presses made meanwhile are dropped, not run once it closes.
     if (ImGui::IsPopupOpen(nullptr, ImGuiPopupFlags_AnyPopupId)) return;
-    if (ctrlKey(GLFW_KEY_N)) requestGuarded(NewDocument{});
-    if (ctrlKey(GLFW_KEY_O)) openFileDialog(fileDialog_, FilePurpose::Open, suggestedFolder());
-    if (ctrlKey(GLFW_KEY_S)) saveOrAsk();
-    if (ctrlKey(GLFW_KEY_S, true)) askSaveAs();
-    if (ctrlKey(GLFW_KEY_E)) exportDialog_.visible = true;
-    if (ctrlKey(GLFW_KEY_Q)) requestGuarded(QuitEditor{});
-    // Text fields keep Ctrl+Z for their own undo.
-    if (ImGui::GetIO().WantTextInput) return;
-    if (ctrlKey(GLFW_KEY_Z)) undo();
-    if (ctrlKey(GLFW_KEY_Z, true) || ctrlKey(GLFW_KEY_Y)) redo();
+    const bool typing = ImGui::GetIO().WantTextInput;
+    for (const KeyPress& press : presses) {
+      const Shortcut shortcut = shortcutFor(press);
+      if (typing && textFieldsKeep(shortcut)) continue;
+      runShortcut(shortcut);
+      // The presses after one that opened a dialog were meant for the dialog.
+      if (fileDialog_.openRequested || unsaved_.openRequested || message_.openRequested) break;
+    }
+  }
+
+  void runShortcut(Shortcut shortcut) {
+    switch (shortcut) {
+      case Shortcut::New: requestGuarded(NewDocument{}); break;
+      case Shortcut::Open: openFileDialog(fileDialog_, FilePurpose::Open, suggestedFolder()); break;
+      case Shortcut::Save: saveOrAsk(); break;
+      case Shortcut::SaveAs: askSaveAs(); break;
+      case Shortcut::Export: exportDialog_.visible = true; break;
+      case Shortcut::Quit: requestGuarded(QuitEditor{}); break;
+      case Shortcut::Undo: undo(); break;
+      case Shortcut::Redo: redo(); break;
+      case Shortcut::None: break;
+    }
   }
 
   void drawMenuBar() {
@@ -735,6 +797,10 @@ class EditorApp final : public ScriptHost {
   RecoveryOfferState recoveryOffer_;
   ExportDialogState exportDialog_;
   std::optional<RecoveredSession> recovered_;
+
+  KeyPressQueue keyPresses_;
+  GLFWkeyfun imguiKeyCallback_ = nullptr;
+  std::vector<KeyChord> scriptedTaps_;  // delivered at the start of the next frame
 
   std::vector<DocumentAction> queued_;
   std::optional<DocumentAction> awaited_;      // asked about unsaved changes

@@ -49,6 +49,7 @@ const std::pair<const char*, ScriptVerb> kVerbs[] = {
     {"frames", ScriptVerb::Frames},
     {"view", ScriptVerb::View},
     {"camera", ScriptVerb::Camera},
+    {"key", ScriptVerb::Key},
     {"quit", ScriptVerb::Quit},
 };
 
@@ -97,6 +98,16 @@ std::string parseArguments(const std::string& verbWord, const std::string& rest,
       c.camera = {*y, *p, *f};
       return "";
     }
+    case ScriptVerb::Key: {
+      std::istringstream words(rest);
+      for (std::string word; words >> word;) {
+        const std::optional<KeyChord> chord = parseKeyChord(word);
+        if (!chord) return "key: expected chords such as ctrl+s or ctrl+shift+z, got \"" + word + "\"";
+        c.chords.push_back(*chord);
+      }
+      if (c.chords.empty()) return "key: expected chords such as ctrl+s or ctrl+shift+z";
+      return "";
+    }
     case ScriptVerb::Undo:
     case ScriptVerb::Redo:
     case ScriptVerb::New:
@@ -128,8 +139,8 @@ ScriptParseResult parseScript(std::string_view text, const std::string& sourceNa
       }
     if (!known) {
       result.errors.push_back(command.where + ": unknown command \"" + verbWord +
-                              "\" (expected set, undo, redo, new, open, save, screenshot, frames, view, camera "
-                              "or quit)");
+                              "\" (expected set, undo, redo, new, open, save, screenshot, frames, view, camera, "
+                              "key or quit)");
       continue;
     }
     if (const std::string error = parseArguments(verbWord, rest, command); !error.empty()) {
@@ -203,6 +214,7 @@ std::string ScriptRunner::run(const ScriptCommand& c, ScriptHost& host) {
     case ScriptVerb::Frames: waitFrames_ = c.frames - 1; return "";
     case ScriptVerb::View: host.showView(c.view); return "";
     case ScriptVerb::Camera: host.setCamera(c.camera); return "";
+    case ScriptVerb::Key: host.tapKeys(c.chords); return "";
     case ScriptVerb::Quit: host.quit(); return "";
   }
   return "";

@@ -7,6 +7,8 @@
 //   frames N            let N frames go by (the preview refines, timers report)
 //   view camera|dome|cross
 //   camera YAW PITCH FOV  (degrees)
+//   key CHORD...        quick taps (ctrl+s, ctrl+shift+z), each pressed and released through
+//                       the window's key events before the next frame looks at the keyboard
 // Commands never ask: open and new drop unsaved changes, quit leaves as a clean quit does.
 // A command that fails stops the script with "FILE:LINE: what went wrong".
 #pragma once
@@ -17,11 +19,12 @@
 #include <vector>
 
 #include "editor/document.h"
+#include "editor/key_presses.h"
 #include "editor/picking.h"
 
 namespace sky::editor {
 
-enum class ScriptVerb { Set, Undo, Redo, New, Open, Save, Screenshot, Frames, View, Camera, Quit };
+enum class ScriptVerb { Set, Undo, Redo, New, Open, Save, Screenshot, Frames, View, Camera, Key, Quit };
 
 struct ScriptCommand {
   ScriptVerb verb = ScriptVerb::Quit;
@@ -30,6 +33,7 @@ struct ScriptCommand {
   int frames = 0;                          // frames
   PreviewView view = PreviewView::Camera;  // view
   Camera camera;                           // camera
+  std::vector<KeyChord> chords;            // key
   std::string where;                       // "FILE:LINE", prefixed to its errors
 };
 
@@ -67,6 +71,9 @@ class ScriptHost {
   virtual bool busy() const = 0;
   virtual void showView(PreviewView view) = 0;
   virtual void setCamera(const Camera& camera) = 0;
+  // Taps the chords through the window's key callback at the start of the next frame; busy()
+  // until then.
+  virtual void tapKeys(const std::vector<KeyChord>& chords) = 0;
   // Leaves the editor as a clean quit does, unsaved changes discarded.
   virtual void quit() = 0;
 };
