@@ -8,6 +8,9 @@
 #include <filesystem>
 #include <fstream>
 #include <thread>
+
+#include <csignal>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "editor/accuracy_monitor.h"
@@ -430,6 +433,136 @@ TEST_CASE("recovery: the schedule writes changes every few seconds and removes t
   CHECK((schedule.next(4.0, 4, false) == RecoveryAction::Remove));  // saved
   schedule.removed();
   CHECK((schedule.next(5.0, 4, false) == RecoveryAction::None));
+}
+
+TEST_CASE("recovery: two editors write and remove only their own files") {
+  TempFolder folder;
+  std::string error;
+  // Two claims in one process hold separate locks (flock locks belong to the open file), as two
+  // editor processes do.
+  RecoveryFileLock first = claimRecoveryFile(folder.path().string(), &error);
+  RecoveryFileLock second = claimRecoveryFile(folder.path().string(), &error);
+  REQUIRE(error == "");
+  REQUIRE(first.locked());
+  REQUIRE(second.locked());
+  const std::string pid = std::to_string(::getpid());
+  CHECK(fs::path(first.recoveryFile()).filename() == "recovery-" + pid + ".json");
+  CHECK(fs::path(second.recoveryFile()).filename() == "recovery-" + pid + "-1.json");
+  CHECK(fs::exists(recoveryLockFile(first.recoveryFile())));
+
+  StyleDocument one, two;
+  one.apply(styleWithElevation(11.0));
+  two.apply(styleWithElevation(22.0));
+  REQUIRE(writeRecoveryFile(first.recoveryFile(), one) == "");
+  REQUIRE(writeRecoveryFile(second.recoveryFile(), two) == "");
+  CHECK(readRecoveryFile(first.recoveryFile()).session->style.sun.elevationDeg == 11.0);
+  CHECK(readRecoveryFile(second.recoveryFile()).session->style.sun.elevationDeg == 22.0);
+  // Neither is offered while both are held.
+  std::vector<std::string> warnings;
+  CHECK(findOrphanedRecoveryFiles(folder.path().string(), &warnings).empty());
+  CHECK(warnings.empty());
+
+  // The second quits cleanly: its files go, the first's stay.
+  CHECK(second.removeFiles() == "");
+  CHECK_FALSE(second.locked());
+  CHECK_FALSE(fs::exists(folder.file("recovery-" + pid + "-1.json")));
+  CHECK_FALSE(fs::exists(folder.file("recovery-" + pid + "-1.lock")));
+  CHECK(readRecoveryFile(first.recoveryFile()).session->style.sun.elevationDeg == 11.0);
+
+  // A crashed editor that had this process id left recovery-<pid>.json: a new claim does not
+  // reuse (and so overwrite) it.
+  RecoveryFileLock held = std::move(first);
+  CHECK_FALSE(first.locked());
+  held = RecoveryFileLock();  // its editor is gone; its file stays
+  CHECK(fs::exists(folder.file("recovery-" + pid + ".json")));
+  RecoveryFileLock next = claimRecoveryFile(folder.path().string(), &error);
+  REQUIRE(next.locked());
+  CHECK(fs::path(next.recoveryFile()).filename() == "recovery-" + pid + "-1.json");
+  CHECK(readRecoveryFile(folder.file("recovery-" + pid + ".json")).session->style.sun.elevationDeg == 11.0);
+
+  // No folder: no claim, and a line that names the lock file and why.
+  RecoveryFileLock none = claimRecoveryFile(folder.file("missing"), &error);
+  CHECK_FALSE(none.locked());
+  CHECK(error.find("cannot open the recovery lock file " + folder.file("missing")) == 0);
+  CHECK(error.find("No such file or directory") != std::string::npos);
+}
+
+TEST_CASE("recovery: a running editor's file is not offered; once it crashes, it is") {
+  TempFolder folder;
+  int ready[2];
+  REQUIRE(::pipe(ready) == 0);
+  const pid_t editor = ::fork();
+  REQUIRE(editor >= 0);
+  if (editor == 0) {  // a stand-in editor: claims, writes, then runs until it is killed
+    ::close(ready[0]);
+    std::string error;
+    RecoveryFileLock own = claimRecoveryFile(folder.path().string(), &error);
+    StyleDocument doc;
+    doc.apply(styleWithElevation(13.0));
+    const bool ok = own.locked() && writeRecoveryFile(own.recoveryFile(), doc).empty();
+    const char answer = ok ? 'y' : 'n';
+    if (::write(ready[1], &answer, 1) != 1) ::_exit(1);
+    while (true) ::pause();
+  }
+  ::close(ready[1]);
+  char answer = 0;
+  REQUIRE(::read(ready[0], &answer, 1) == 1);
+  ::close(ready[0]);
+  REQUIRE(answer == 'y');
+  const std::string file = folder.file("recovery-" + std::to_string(editor) + ".json");
+  REQUIRE(fs::exists(file));
+
+  std::vector<std::string> warnings;
+  CHECK(findOrphanedRecoveryFiles(folder.path().string(), &warnings).empty());
+  // Nor may this process claim its name.
+  std::string error;
+  CHECK_FALSE(RecoveryFileLock::tryLock(file, &error).locked());
+  CHECK(error == "");
+
+  ::kill(editor, SIGKILL);  // a crash: no clean quit removes the file, the lock goes with it
+  int status = 0;
+  REQUIRE(::waitpid(editor, &status, 0) == editor);
+  std::vector<RecoveryFileLock> orphans = findOrphanedRecoveryFiles(folder.path().string(), &warnings);
+  CHECK(warnings.empty());
+  REQUIRE(orphans.size() == 1);
+  CHECK(orphans[0].recoveryFile() == file);
+  CHECK(readRecoveryFile(file).session->style.sun.elevationDeg == 13.0);
+  // While this editor offers it, a third one starting does not offer it too.
+  CHECK(findOrphanedRecoveryFiles(folder.path().string(), &warnings).empty());
+  // Recovered or discarded: both files go.
+  CHECK(orphans[0].removeFiles() == "");
+  CHECK_FALSE(fs::exists(file));
+  CHECK_FALSE(fs::exists(recoveryLockFile(file)));
+  CHECK(findOrphanedRecoveryFiles(folder.path().string(), &warnings).empty());
+}
+
+TEST_CASE("recovery: every crashed editor's file is offered, newest first, the legacy recovery.json too") {
+  TempFolder folder;
+  StyleDocument doc;
+  doc.apply(styleWithElevation(5.0));
+  // recovery.json, from a version that kept one file for every editor, is the oldest.
+  const auto now = fs::file_time_type::clock::now();
+  const std::pair<const char*, int> files[] = {
+      {"recovery.json", 300}, {"recovery-4242.json", 10}, {"recovery-4243-1.json", 100}};
+  for (const auto& [name, ageSeconds] : files) {
+    REQUIRE(writeRecoveryFile(folder.file(name), doc) == "");
+    fs::last_write_time(folder.file(name), now - std::chrono::seconds(ageSeconds));
+  }
+  // Not recovery files: the settings, a temporary file a crash left mid-write, a stray lock.
+  std::ofstream(folder.file("editor-settings.json")) << "{}";
+  std::ofstream(folder.file("recovery-4242.json.tmp-4242")) << "{";
+  std::ofstream(folder.file("recovery-77.lock"));
+
+  std::vector<std::string> warnings;
+  std::vector<RecoveryFileLock> orphans = findOrphanedRecoveryFiles(folder.path().string(), &warnings);
+  CHECK(warnings.empty());
+  REQUIRE(orphans.size() == 3);
+  CHECK(orphans[0].recoveryFile() == folder.file("recovery-4242.json"));
+  CHECK(orphans[1].recoveryFile() == folder.file("recovery-4243-1.json"));
+  CHECK(orphans[2].recoveryFile() == folder.file("recovery.json"));
+  CHECK(fs::exists(folder.file("recovery.lock")));
+  for (const RecoveryFileLock& orphan : orphans) CHECK(orphan.locked());
+  CHECK(readRecoveryFile(orphans[2].recoveryFile()).session->style.sun.elevationDeg == 5.0);
 }
 
 // ---------------------------------------------------------------------------------------
