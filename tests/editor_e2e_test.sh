@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # `aoas edit` end to end: a scripted session under a virtual X display (screenshots, an
-# edit, undo, redo, save, a clean quit), quick key taps, a failing script, and the no-display
-# fallback export.
+# edit, undo, redo, save, a clean quit), quick key taps, two editors at once and the recovery
+# of crashed ones, a failing script, and the no-display fallback export.
 # Env: AOAS (the binary), SRC (the source tree).
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 
@@ -10,7 +10,7 @@ if ! command -v xvfb-run >/dev/null; then
   exit 77
 fi
 
-# Settings, layout and the recovery file go to a folder of this test's own.
+# Settings, layout and the recovery files go to a folder of this test's own.
 export XDG_CONFIG_HOME="$work/config"
 cfg="$XDG_CONFIG_HOME/aoas"
 xvfb() { timeout 120 xvfb-run -a -s "-screen 0 1280x800x24" "$@"; }
@@ -99,7 +99,8 @@ style = json.load(open(sys.argv[1]))
 assert style["sun"]["elevationDeg"] == 12, style["sun"]
 assert style["name"] == "Winnie-the-Pooh", style["name"]
 PY
-[ ! -e "$cfg/recovery.json" ] && pass || fail "a clean quit leaves no recovery file"
+recovery_files() { ls "$cfg" | grep '^recovery' | tr '\n' ' '; }
+[ -z "$(recovery_files)" ] && pass || fail "a clean quit leaves no recovery or lock file: $(recovery_files)"
 grep -q "saved.json" "$cfg/editor-settings.json" 2>/dev/null && pass || fail "the saved file is in the recent files"
 [ -s "$cfg/imgui.ini" ] && pass || fail "the ImGui layout is remembered"
 
@@ -124,6 +125,68 @@ if xvfb "$AOAS" edit "$work/keys.json" --script "$work/keys.txt" >"$work/keys.lo
     || fail "two quick Ctrl+Z and a Ctrl+S leave the sun at 12 in keys.json, not $(elevation "$work/keys.json")"
 else
   fail "the key-tap session failed: $(cat "$work/keys.log")"
+fi
+
+# --- two editors at once: each keeps its own recovery file, and neither offers, overwrites or
+# removes the other's
+cat > "$work/crashing.txt" <<EOS
+set /sun/elevationDeg 11
+frames 100000
+EOS
+xvfb "$AOAS" edit --script "$work/crashing.txt" >"$work/crashing.log" 2>&1 &
+crashing_job=$!
+# Its file, recovery-<pid>.json, is written with the first unsaved change.
+for _ in $(seq 1 300); do ls "$cfg" | grep -q '^recovery-[0-9]*\.json$' && break; sleep 0.2; done
+crashing_file=$(ls "$cfg" | grep '^recovery-[0-9]*\.json$' | head -1)
+crashing_pid=${crashing_file#recovery-}
+crashing_pid=${crashing_pid%.json}
+if [ -n "$crashing_file" ]; then
+  pass
+  cat > "$work/second.txt" <<EOS
+set /sun/elevationDeg 22
+frames 10
+save $work/second.json
+# The running editor's file is not offered here: this command fails, and the script with it.
+recovery discard
+EOS
+  xvfb "$AOAS" edit --script "$work/second.txt" >"$work/second.log" 2>&1
+  grep -q "second.txt:5: recovery: no recovery file is offered" "$work/second.log" && pass \
+    || fail "a second editor does not offer a running editor's recovery file: $(cat "$work/second.log")"
+  python3 - "$cfg/$crashing_file" <<'PY' && pass || fail "the second editor left the first's recovery file as it was"
+import json, sys
+assert json.load(open(sys.argv[1]))["style"]["sun"]["elevationDeg"] == 11
+PY
+  [ "$(recovery_files)" = "$crashing_file ${crashing_file%.json}.lock " ] && pass \
+    || fail "the second editor's clean quit removed its own files only: $(recovery_files)"
+
+  # A crash: nothing removes the file, and the lock goes with the process.
+  kill -9 "$crashing_pid"
+  wait "$crashing_job" 2>/dev/null
+  # A recovery.json from an earlier version (one file for every editor), older than the crash.
+  python3 - "$cfg/$crashing_file" "$cfg/recovery.json" <<'PY'
+import json, os, sys, time
+recovery = json.load(open(sys.argv[1]))
+recovery["style"]["sun"]["elevationDeg"] = 33
+json.dump(recovery, open(sys.argv[2], "w"))
+os.utime(sys.argv[2], (time.time() - 3600, time.time() - 3600))
+PY
+  # Both are offered, one after the other, the newest first.
+  cat > "$work/recover.txt" <<EOS
+recovery recover
+save $work/recovered-1.json
+recovery recover
+save $work/recovered-2.json
+quit
+EOS
+  if xvfb "$AOAS" edit --script "$work/recover.txt" >"$work/recover.log" 2>&1; then
+    [ "$(elevation "$work/recovered-1.json")" = "11" ] && [ "$(elevation "$work/recovered-2.json")" = "33" ] \
+      && pass || fail "the crashed editor's changes (11) and then the legacy file's (33) are recovered"
+    [ -z "$(recovery_files)" ] && pass || fail "recovered files and their locks are removed: $(recovery_files)"
+  else
+    fail "recovering after a crash failed: $(cat "$work/recover.log")"
+  fi
+else
+  fail "the first editor wrote no recovery-<pid>.json: $(ls "$cfg") $(cat "$work/crashing.log")"  # its timeout ends it
 fi
 
 # --- a script that fails stops the editor with its line and the loader's message

@@ -782,6 +782,11 @@ class FakeHost final : public ScriptHost {
   void tapKeys(const std::vector<KeyChord>& chords) override {
     taps.insert(taps.end(), chords.begin(), chords.end());
   }
+  std::string answerRecovery(bool recover) override {
+    if (!recoveryOffered) return "recovery: no recovery file is offered";
+    recoveryAnswers.push_back(recover);
+    return "";
+  }
   void quit() override { quitRequested = true; }
 
   StyleDocument doc;
@@ -789,6 +794,8 @@ class FakeHost final : public ScriptHost {
   PreviewView view = PreviewView::Camera;
   Camera camera;
   std::vector<KeyChord> taps;
+  bool recoveryOffered = false;
+  std::vector<bool> recoveryAnswers;
   bool quitRequested = false;
   int busyFrames = 0;
 };
@@ -838,21 +845,31 @@ TEST_CASE("script: the runner runs one command per frame and stops at the first 
   CHECK(badOpen.step(other) == "h:1: cannot open nope.json");
 }
 
-TEST_CASE("script: key taps chords through the host") {
+TEST_CASE("script: key taps chords through the host; recovery answers its offer") {
   const ScriptParseResult parsed =
-      parseScript("key ctrl+z ctrl+z\nkey ctrl+shift+s\n", "k");
+      parseScript("key ctrl+z ctrl+z\nkey ctrl+shift+s\nrecovery recover\nrecovery discard\n", "k");
   REQUIRE(parsed.ok());
-  REQUIRE(parsed.commands.size() == 2);
+  REQUIRE(parsed.commands.size() == 4);
   CHECK(parsed.commands[0].chords == std::vector<KeyChord>{{'Z', kModControl}, {'Z', kModControl}});
+  CHECK(parsed.commands[2].recover);
+  CHECK_FALSE(parsed.commands[3].recover);
   ScriptRunner runner(parsed.commands);
   FakeHost host;
+  host.recoveryOffered = true;
   while (!runner.finished()) REQUIRE(runner.step(host) == "");
   CHECK(host.taps == std::vector<KeyChord>{{'Z', kModControl}, {'Z', kModControl}, {'S', kModControl | kModShift}});
+  CHECK(host.recoveryAnswers == std::vector<bool>{true, false});
 
-  const ScriptParseResult bad = parseScript("key\nkey ctrl+s hyper+s\n", "b");
-  REQUIRE(bad.errors.size() == 2);
+  FakeHost nothingOffered;
+  ScriptRunner answer(parseScript("recovery discard\n", "r").commands);
+  CHECK(answer.step(nothingOffered) == "r:1: recovery: no recovery file is offered");
+
+  const ScriptParseResult bad = parseScript("key\nkey ctrl+s hyper+s\nrecovery\nrecovery maybe\n", "b");
+  REQUIRE(bad.errors.size() == 4);
   CHECK(bad.errors[0] == "b:1: key: expected chords such as ctrl+s or ctrl+shift+z");
   CHECK(bad.errors[1] == "b:2: key: expected chords such as ctrl+s or ctrl+shift+z, got \"hyper+s\"");
+  CHECK(bad.errors[2] == "b:3: recovery: expected recover or discard, got \"\"");
+  CHECK(bad.errors[3] == "b:4: recovery: expected recover or discard, got \"maybe\"");
 }
 
 // ---------------------------------------------------------------------------------------

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <system_error>
+#include <utility>
 
 #include <imgui.h>
 #include <imgui_stdlib.h>
@@ -198,16 +199,22 @@ RecoveryChoice drawRecoveryDialog(RecoveryOfferState& dialog) {
   openWhenFree(dialog.openRequested, kRecoveryId);
   centreNextWindow();
   if (!ImGui::BeginPopupModal(kRecoveryId, nullptr,
-                              ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoSavedSettings))
-    return RecoveryChoice::Pending;
-  ImGui::TextUnformatted("The last session ended without saving its changes.");
+                              ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoSavedSettings)) {
+    if (!dialog.answer) return RecoveryChoice::Pending;
+    dialog.openRequested = false;  // answered before it could open
+    return *std::exchange(dialog.answer, std::nullopt);
+  }
+  ImGui::TextUnformatted("An editor session ended without saving its changes.");
   ImGui::Text("Recover the unsaved version of %s?", dialog.documentName.c_str());
   ImGui::TextDisabled("(kept in %s)", dialog.recoveryFile.c_str());
+  if (dialog.more > 0)
+    ImGui::TextDisabled("%zu more recovery file%s, offered after this one.", dialog.more, dialog.more == 1 ? "" : "s");
   ImGui::Spacing();
   RecoveryChoice choice = RecoveryChoice::Pending;
   if (wideButton("Recover")) choice = RecoveryChoice::Recover;
   ImGui::SameLine();
   if (wideButton("Discard")) choice = RecoveryChoice::Discard;
+  if (dialog.answer) choice = *std::exchange(dialog.answer, std::nullopt);
   if (choice != RecoveryChoice::Pending) ImGui::CloseCurrentPopup();
   ImGui::EndPopup();
   return choice;

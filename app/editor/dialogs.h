@@ -5,6 +5,7 @@
 // on it after the frame.
 #pragma once
 
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <vector>
@@ -60,6 +61,8 @@ struct RecoveryOfferState {
   bool openRequested = false;
   std::string documentName;
   std::string recoveryFile;
+  std::size_t more = 0;                 // other recovery files, offered after this one
+  std::optional<RecoveryChoice> answer;  // given by a script: the dialog closes with it
 };
 RecoveryChoice drawRecoveryDialog(RecoveryOfferState& dialog);
 

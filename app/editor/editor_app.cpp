@@ -219,7 +219,6 @@ struct ConfigFiles {
   std::string folder;
   std::string settings;
   std::string imguiIni;
-  std::string recovery;
 };
 
 ConfigFiles configFiles() {
@@ -236,7 +235,6 @@ ConfigFiles configFiles() {
   const fs::path folder(files.folder);
   files.settings = (folder / "editor-settings.json").string();
   files.imguiIni = (folder / "imgui.ini").string();
-  files.recovery = (folder / "recovery.json").string();
   return files;
 }
 
@@ -257,7 +255,8 @@ class EditorApp final : public ScriptHost {
     std::string error;
     preview_ = SkyPreview::create(document_.style(), &error);
     if (!preview_) rendererError_ = "No GPU preview: " + error;
-    offerRecovery();
+    claimRecoveryFiles();
+    offerNextRecoveryFile();
     glfwSetWindowUserPointer(window_.handle(), this);
     glfwSetDropCallback(window_.handle(), [](GLFWwindow* w, int count, const char** paths) {
       if (count > 0) static_cast<EditorApp*>(glfwGetWindowUserPointer(w))->requestOpen(paths[0]);
@@ -301,12 +300,17 @@ class EditorApp final : public ScriptHost {
     return "";
   }
   bool busy() const override {
-    return screenshotPath_.has_value() || !scriptedTaps_.empty();
+    return screenshotPath_.has_value() || !scriptedTaps_.empty() || recoveryOffer_.answer.has_value();
   }
   void showView(PreviewView view) override { view_.view = view; }
   void setCamera(const Camera& camera) override { view_.camera = camera; }
   void tapKeys(const std::vector<KeyChord>& chords) override {
     scriptedTaps_.insert(scriptedTaps_.end(), chords.begin(), chords.end());
+  }
+  std::string answerRecovery(bool recover) override {
+    if (!offered_ || recoveryOffer_.answer) return "recovery: no recovery file is offered";
+    recoveryOffer_.answer = recover ? RecoveryChoice::Recover : RecoveryChoice::Discard;
+    return "";
   }
   void quit() override { queued_.push_back(QuitEditor{}); }
 
@@ -350,6 +354,7 @@ class EditorApp final : public ScriptHost {
     glfwSwapBuffers(window_.handle());
 
     applyQueuedActions();
+    offerNextRecoveryFile();
     updateTitle();
     keepRecoveryFile(now);
     measureAccuracyWhenSettled(now);
@@ -544,10 +549,7 @@ class EditorApp final : public ScriptHost {
     drawMessageDialog(message_);
     switch (drawRecoveryDialog(recoveryOffer_)) {
       case RecoveryChoice::Recover: recover(); break;
-      case RecoveryChoice::Discard:
-        removeRecoveryFile(files_.recovery);
-        recovered_.reset();
-        break;
+      case RecoveryChoice::Discard: discardRecovery(); break;
       case RecoveryChoice::Pending: break;
     }
   }
@@ -707,38 +709,80 @@ class EditorApp final : public ScriptHost {
   }
 
   // ---- Recovery.
-  void offerRecovery() {
-    if (files_.recovery.empty()) return;
-    RecoveryReadResult read = readRecoveryFile(files_.recovery);
-    if (!read.error.empty()) {
-      std::cerr << "aoas edit: warning: " << read.error << "; removing it\n";
-      removeRecoveryFile(files_.recovery);
-      return;
+  // This editor's own recovery file, and those of editors that ended without a clean quit.
+  void claimRecoveryFiles() {
+    if (files_.folder.empty()) return;
+    std::string error;
+    ownRecovery_ = claimRecoveryFile(files_.folder, &error);
+    if (!error.empty()) std::cerr << "aoas edit: warning: " << error << "; recovery is off\n";
+    std::vector<std::string> warnings;
+    orphans_ = findOrphanedRecoveryFiles(files_.folder, &warnings);
+    for (const std::string& warning : warnings) std::cerr << "aoas edit: warning: " << warning << "\n";
+  }
+
+  // One file at a time, and only while the document has no unsaved changes: recovering replaces
+  // the document, and must not replace the unsaved changes recovered from the file before.
+  void offerNextRecoveryFile() {
+    while (!offered_ && !orphans_.empty() && !document_.dirty()) {
+      RecoveryFileLock file = std::move(orphans_.front());
+      orphans_.erase(orphans_.begin());
+      RecoveryReadResult read = readRecoveryFile(file.recoveryFile());
+      if (!read.session) {  // damaged, or removed meanwhile
+        if (!read.error.empty()) std::cerr << "aoas edit: warning: " << read.error << "; removing it\n";
+        file.removeFiles();
+        continue;
+      }
+      recoveryOffer_.documentName =
+          read.session->documentPath.empty() ? std::string("an untitled style") : read.session->documentPath;
+      recoveryOffer_.recoveryFile = file.recoveryFile();
+      recoveryOffer_.more = orphans_.size();
+      recoveryOffer_.openRequested = true;
+      offered_ = RecoveryOffer{std::move(file), std::move(*read.session)};
     }
-    if (!read.session) return;
-    recovered_ = std::move(read.session);
-    recoveryOffer_.documentName =
-        recovered_->documentPath.empty() ? std::string("an untitled style") : recovered_->documentPath;
-    recoveryOffer_.recoveryFile = files_.recovery;
-    recoveryOffer_.openRequested = true;
   }
 
   void recover() {
-    if (!recovered_) return;
-    replaceDocument(StyleDocument::recovered(std::move(recovered_->style), recovered_->documentPath));
-    recovered_.reset();
+    if (!offered_) return;
+    RecoveryOffer offer = std::move(*offered_);
+    offered_.reset();
+    replaceDocument(StyleDocument::recovered(std::move(offer.session.style), offer.session.documentPath));
     status_ = "Recovered the unsaved changes: save them to keep them.";
+    if (!orphans_.empty())
+      status_ += " The next of " + std::to_string(orphans_.size()) + " more recovery files is offered once they are.";
+    // The changes move to this editor's own recovery file before the other one goes.
+    if (!ownRecovery_.locked()) {
+      status_ += " (" + offer.file.recoveryFile() + " is kept: this editor has no recovery file of its own.)";
+      return;
+    }
+    if (const std::string error = writeOwnRecoveryFile(glfwGetTime()); !error.empty()) {
+      status_ = error + "; " + offer.file.recoveryFile() + " is kept";
+      return;
+    }
+    if (const std::string error = offer.file.removeFiles(); !error.empty())
+      std::cerr << "aoas edit: warning: " << error << "\n";
+  }
+
+  void discardRecovery() {
+    if (!offered_) return;
+    if (const std::string error = offered_->file.removeFiles(); !error.empty())
+      std::cerr << "aoas edit: warning: " << error << "\n";
+    offered_.reset();
+  }
+
+  std::string writeOwnRecoveryFile(double now) {
+    const std::string error = writeRecoveryFile(ownRecovery_.recoveryFile(), document_);
+    autosave_.written(now, document_.revision());
+    return error;
   }
 
   void keepRecoveryFile(double now) {
-    if (files_.recovery.empty() || recovered_) return;  // the offer is still open: keep its file
+    if (!ownRecovery_.locked()) return;
     switch (autosave_.next(now, document_.revision(), document_.dirty())) {
       case RecoveryAction::Write:
-        if (const std::string error = writeRecoveryFile(files_.recovery, document_); !error.empty()) status_ = error;
-        autosave_.written(now, document_.revision());
+        if (const std::string error = writeOwnRecoveryFile(now); !error.empty()) status_ = error;
         break;
       case RecoveryAction::Remove:
-        removeRecoveryFile(files_.recovery);
+        removeRecoveryFile(ownRecovery_.recoveryFile());
         autosave_.removed();
         break;
       case RecoveryAction::None: break;
@@ -757,10 +801,12 @@ class EditorApp final : public ScriptHost {
     accuracyRevision_ = lastRevision_;
   }
 
-  // A clean quit: the recovery file goes, the window's size and the recent files stay.
+  // A clean quit: this editor's recovery file goes (others' not yet offered or answered stay),
+  // the window's size and the recent files stay.
   void finish() {
     if (scripted_) reportTimings();
-    if (!files_.recovery.empty()) removeRecoveryFile(files_.recovery);
+    if (const std::string error = ownRecovery_.removeFiles(); !error.empty())
+      std::cerr << "aoas edit: warning: " << error << "\n";
     if (exportJob_.running()) exportJob_.cancel();
     glfwGetWindowSize(window_.handle(), &settings_.windowWidth, &settings_.windowHeight);
     persistSettings();
@@ -796,11 +842,18 @@ class EditorApp final : public ScriptHost {
   MessageState message_;
   RecoveryOfferState recoveryOffer_;
   ExportDialogState exportDialog_;
-  std::optional<RecoveredSession> recovered_;
 
   KeyPressQueue keyPresses_;
   GLFWkeyfun imguiKeyCallback_ = nullptr;
   std::vector<KeyChord> scriptedTaps_;  // delivered at the start of the next frame
+
+  struct RecoveryOffer {
+    RecoveryFileLock file;
+    RecoveredSession session;
+  };
+  RecoveryFileLock ownRecovery_;
+  std::vector<RecoveryFileLock> orphans_;  // not offered yet, newest first
+  std::optional<RecoveryOffer> offered_;
 
   std::vector<DocumentAction> queued_;
   std::optional<DocumentAction> awaited_;      // asked about unsaved changes

@@ -50,6 +50,7 @@ const std::pair<const char*, ScriptVerb> kVerbs[] = {
     {"view", ScriptVerb::View},
     {"camera", ScriptVerb::Camera},
     {"key", ScriptVerb::Key},
+    {"recovery", ScriptVerb::Recovery},
     {"quit", ScriptVerb::Quit},
 };
 
@@ -108,6 +109,10 @@ std::string parseArguments(const std::string& verbWord, const std::string& rest,
       if (c.chords.empty()) return "key: expected chords such as ctrl+s or ctrl+shift+z";
       return "";
     }
+    case ScriptVerb::Recovery:
+      if (rest != "recover" && rest != "discard") return "recovery: expected recover or discard, got \"" + rest + "\"";
+      c.recover = rest == "recover";
+      return "";
     case ScriptVerb::Undo:
     case ScriptVerb::Redo:
     case ScriptVerb::New:
@@ -140,7 +145,7 @@ ScriptParseResult parseScript(std::string_view text, const std::string& sourceNa
     if (!known) {
       result.errors.push_back(command.where + ": unknown command \"" + verbWord +
                               "\" (expected set, undo, redo, new, open, save, screenshot, frames, view, camera, "
-                              "key or quit)");
+                              "key, recovery or quit)");
       continue;
     }
     if (const std::string error = parseArguments(verbWord, rest, command); !error.empty()) {
@@ -215,6 +220,7 @@ std::string ScriptRunner::run(const ScriptCommand& c, ScriptHost& host) {
     case ScriptVerb::View: host.showView(c.view); return "";
     case ScriptVerb::Camera: host.setCamera(c.camera); return "";
     case ScriptVerb::Key: host.tapKeys(c.chords); return "";
+    case ScriptVerb::Recovery: return host.answerRecovery(c.recover);
     case ScriptVerb::Quit: host.quit(); return "";
   }
   return "";

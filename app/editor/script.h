@@ -9,6 +9,7 @@
 //   camera YAW PITCH FOV  (degrees)
 //   key CHORD...        quick taps (ctrl+s, ctrl+shift+z), each pressed and released through
 //                       the window's key events before the next frame looks at the keyboard
+//   recovery recover|discard   answers the crash-recovery offer shown now
 // Commands never ask: open and new drop unsaved changes, quit leaves as a clean quit does.
 // A command that fails stops the script with "FILE:LINE: what went wrong".
 #pragma once
@@ -24,7 +25,7 @@
 
 namespace sky::editor {
 
-enum class ScriptVerb { Set, Undo, Redo, New, Open, Save, Screenshot, Frames, View, Camera, Key, Quit };
+enum class ScriptVerb { Set, Undo, Redo, New, Open, Save, Screenshot, Frames, View, Camera, Key, Recovery, Quit };
 
 struct ScriptCommand {
   ScriptVerb verb = ScriptVerb::Quit;
@@ -34,6 +35,7 @@ struct ScriptCommand {
   PreviewView view = PreviewView::Camera;  // view
   Camera camera;                           // camera
   std::vector<KeyChord> chords;            // key
+  bool recover = false;                    // recovery: recover (else discard)
   std::string where;                       // "FILE:LINE", prefixed to its errors
 };
 
@@ -74,6 +76,9 @@ class ScriptHost {
   // Taps the chords through the window's key callback at the start of the next frame; busy()
   // until then.
   virtual void tapKeys(const std::vector<KeyChord>& chords) = 0;
+  // Recover or discard the recovery file offered now; busy() until it is done. "" or why not
+  // (none is offered).
+  virtual std::string answerRecovery(bool recover) = 0;
   // Leaves the editor as a clean quit does, unsaved changes discarded.
   virtual void quit() = 0;
 };

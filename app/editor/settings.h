@@ -1,6 +1,6 @@
 // What the editor remembers between runs (recent files, the window's size), where it keeps
 // it (the config folder: $XDG_CONFIG_HOME/aoas, else ~/.config/aoas, which also holds
-// imgui.ini and the recovery file), and where it finds the preset styles.
+// imgui.ini and the recovery files), and where it finds the preset styles.
 #pragma once
 
 #include <cstddef>
