@@ -259,7 +259,7 @@ TEST_CASE("shapes: every edit keeps a style the loader accepts") {
 }
 
 // ---------------------------------------------------------------------------------------
-TEST_CASE("document: a new document is clean; edits make it dirty and undoable") {
+TEST_CASE("document: a new document is clean, edits make it dirty and undoable") {
   StyleDocument doc;
   CHECK_FALSE(doc.dirty());
   CHECK(doc.untitled());
@@ -366,7 +366,7 @@ TEST_CASE("document: saving is atomic, clears dirty, keeps the history") {
     CHECK(entry.path().filename().string().find(".tmp-") == std::string::npos);
 }
 
-TEST_CASE("document: shape edits are undoable; a point drag is one step") {
+TEST_CASE("document: shape edits are undoable, a point drag is one step") {
   StyleDocument doc;
   const auto shape = doc.addShape(CloudShapeKind::Spline, {{0, 10}, {10, 10}});
   REQUIRE(shape);
@@ -487,7 +487,7 @@ TEST_CASE("recovery: two editors write and remove only their own files") {
   CHECK(error.find("No such file or directory") != std::string::npos);
 }
 
-TEST_CASE("recovery: a running editor's file is not offered; once it crashes, it is") {
+TEST_CASE("recovery: a running editor's file is not offered, and once it crashes it is") {
   TempFolder folder;
   int ready[2];
   REQUIRE(::pipe(ready) == 0);
@@ -845,7 +845,7 @@ TEST_CASE("script: the runner runs one command per frame and stops at the first 
   CHECK(badOpen.step(other) == "h:1: cannot open nope.json");
 }
 
-TEST_CASE("script: key taps chords through the host; recovery answers its offer") {
+TEST_CASE("script: key taps chords through the host, recovery answers its offer") {
   const ScriptParseResult parsed =
       parseScript("key ctrl+z ctrl+z\nkey ctrl+shift+s\nrecovery recover\nrecovery discard\n", "k");
   REQUIRE(parsed.ok());
