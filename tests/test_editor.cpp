@@ -1,6 +1,6 @@
 // The editor's window-less logic: the document (undo, coalescing, dirty, saving), shape
-// editing, picking round trips, the hue mapping, recovery, settings, scripts, the preview's
-// resolution schedule and the background jobs. No display, no GL.
+// editing, picking round trips, the hue mapping, recovery, settings, scripts, key presses, the
+// preview's resolution schedule and the background jobs. No display, no GL.
 #include <doctest/doctest.h>
 
 #include <chrono>
@@ -8,11 +8,15 @@
 #include <filesystem>
 #include <fstream>
 #include <thread>
+
+#include <csignal>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "editor/accuracy_monitor.h"
 #include "editor/document.h"
 #include "editor/export_job.h"
+#include "editor/key_presses.h"
 #include "sky_core/hue.h"
 #include "editor/picking.h"
 #include "editor/preview_schedule.h"
@@ -255,7 +259,7 @@ TEST_CASE("shapes: every edit keeps a style the loader accepts") {
 }
 
 // ---------------------------------------------------------------------------------------
-TEST_CASE("document: a new document is clean; edits make it dirty and undoable") {
+TEST_CASE("document: a new document is clean, edits make it dirty and undoable") {
   StyleDocument doc;
   CHECK_FALSE(doc.dirty());
   CHECK(doc.untitled());
@@ -362,7 +366,7 @@ TEST_CASE("document: saving is atomic, clears dirty, keeps the history") {
     CHECK(entry.path().filename().string().find(".tmp-") == std::string::npos);
 }
 
-TEST_CASE("document: shape edits are undoable; a point drag is one step") {
+TEST_CASE("document: shape edits are undoable, a point drag is one step") {
   StyleDocument doc;
   const auto shape = doc.addShape(CloudShapeKind::Spline, {{0, 10}, {10, 10}});
   REQUIRE(shape);
@@ -431,6 +435,136 @@ TEST_CASE("recovery: the schedule writes changes every few seconds and removes t
   CHECK((schedule.next(5.0, 4, false) == RecoveryAction::None));
 }
 
+TEST_CASE("recovery: two editors write and remove only their own files") {
+  TempFolder folder;
+  std::string error;
+  // Two claims in one process hold separate locks (flock locks belong to the open file), as two
+  // editor processes do.
+  RecoveryFileLock first = claimRecoveryFile(folder.path().string(), &error);
+  RecoveryFileLock second = claimRecoveryFile(folder.path().string(), &error);
+  REQUIRE(error == "");
+  REQUIRE(first.locked());
+  REQUIRE(second.locked());
+  const std::string pid = std::to_string(::getpid());
+  CHECK(fs::path(first.recoveryFile()).filename() == "recovery-" + pid + ".json");
+  CHECK(fs::path(second.recoveryFile()).filename() == "recovery-" + pid + "-1.json");
+  CHECK(fs::exists(recoveryLockFile(first.recoveryFile())));
+
+  StyleDocument one, two;
+  one.apply(styleWithElevation(11.0));
+  two.apply(styleWithElevation(22.0));
+  REQUIRE(writeRecoveryFile(first.recoveryFile(), one) == "");
+  REQUIRE(writeRecoveryFile(second.recoveryFile(), two) == "");
+  CHECK(readRecoveryFile(first.recoveryFile()).session->style.sun.elevationDeg == 11.0);
+  CHECK(readRecoveryFile(second.recoveryFile()).session->style.sun.elevationDeg == 22.0);
+  // Neither is offered while both are held.
+  std::vector<std::string> warnings;
+  CHECK(findOrphanedRecoveryFiles(folder.path().string(), &warnings).empty());
+  CHECK(warnings.empty());
+
+  // The second quits cleanly: its files go, the first's stay.
+  CHECK(second.removeFiles() == "");
+  CHECK_FALSE(second.locked());
+  CHECK_FALSE(fs::exists(folder.file("recovery-" + pid + "-1.json")));
+  CHECK_FALSE(fs::exists(folder.file("recovery-" + pid + "-1.lock")));
+  CHECK(readRecoveryFile(first.recoveryFile()).session->style.sun.elevationDeg == 11.0);
+
+  // A crashed editor that had this process id left recovery-<pid>.json: a new claim does not
+  // reuse (and so overwrite) it.
+  RecoveryFileLock held = std::move(first);
+  CHECK_FALSE(first.locked());
+  held = RecoveryFileLock();  // its editor is gone; its file stays
+  CHECK(fs::exists(folder.file("recovery-" + pid + ".json")));
+  RecoveryFileLock next = claimRecoveryFile(folder.path().string(), &error);
+  REQUIRE(next.locked());
+  CHECK(fs::path(next.recoveryFile()).filename() == "recovery-" + pid + "-1.json");
+  CHECK(readRecoveryFile(folder.file("recovery-" + pid + ".json")).session->style.sun.elevationDeg == 11.0);
+
+  // No folder: no claim, and a line that names the lock file and why.
+  RecoveryFileLock none = claimRecoveryFile(folder.file("missing"), &error);
+  CHECK_FALSE(none.locked());
+  CHECK(error.find("cannot open the recovery lock file " + folder.file("missing")) == 0);
+  CHECK(error.find("No such file or directory") != std::string::npos);
+}
+
+TEST_CASE("recovery: a running editor's file is not offered, and once it crashes it is") {
+  TempFolder folder;
+  int ready[2];
+  REQUIRE(::pipe(ready) == 0);
+  const pid_t editor = ::fork();
+  REQUIRE(editor >= 0);
+  if (editor == 0) {  // a stand-in editor: claims, writes, then runs until it is killed
+    ::close(ready[0]);
+    std::string error;
+    RecoveryFileLock own = claimRecoveryFile(folder.path().string(), &error);
+    StyleDocument doc;
+    doc.apply(styleWithElevation(13.0));
+    const bool ok = own.locked() && writeRecoveryFile(own.recoveryFile(), doc).empty();
+    const char answer = ok ? 'y' : 'n';
+    if (::write(ready[1], &answer, 1) != 1) ::_exit(1);
+    while (true) ::pause();
+  }
+  ::close(ready[1]);
+  char answer = 0;
+  REQUIRE(::read(ready[0], &answer, 1) == 1);
+  ::close(ready[0]);
+  REQUIRE(answer == 'y');
+  const std::string file = folder.file("recovery-" + std::to_string(editor) + ".json");
+  REQUIRE(fs::exists(file));
+
+  std::vector<std::string> warnings;
+  CHECK(findOrphanedRecoveryFiles(folder.path().string(), &warnings).empty());
+  // Nor may this process claim its name.
+  std::string error;
+  CHECK_FALSE(RecoveryFileLock::tryLock(file, &error).locked());
+  CHECK(error == "");
+
+  ::kill(editor, SIGKILL);  // a crash: no clean quit removes the file, the lock goes with it
+  int status = 0;
+  REQUIRE(::waitpid(editor, &status, 0) == editor);
+  std::vector<RecoveryFileLock> orphans = findOrphanedRecoveryFiles(folder.path().string(), &warnings);
+  CHECK(warnings.empty());
+  REQUIRE(orphans.size() == 1);
+  CHECK(orphans[0].recoveryFile() == file);
+  CHECK(readRecoveryFile(file).session->style.sun.elevationDeg == 13.0);
+  // While this editor offers it, a third one starting does not offer it too.
+  CHECK(findOrphanedRecoveryFiles(folder.path().string(), &warnings).empty());
+  // Recovered or discarded: both files go.
+  CHECK(orphans[0].removeFiles() == "");
+  CHECK_FALSE(fs::exists(file));
+  CHECK_FALSE(fs::exists(recoveryLockFile(file)));
+  CHECK(findOrphanedRecoveryFiles(folder.path().string(), &warnings).empty());
+}
+
+TEST_CASE("recovery: every crashed editor's file is offered, newest first, the legacy recovery.json too") {
+  TempFolder folder;
+  StyleDocument doc;
+  doc.apply(styleWithElevation(5.0));
+  // recovery.json, from a version that kept one file for every editor, is the oldest.
+  const auto now = fs::file_time_type::clock::now();
+  const std::pair<const char*, int> files[] = {
+      {"recovery.json", 300}, {"recovery-4242.json", 10}, {"recovery-4243-1.json", 100}};
+  for (const auto& [name, ageSeconds] : files) {
+    REQUIRE(writeRecoveryFile(folder.file(name), doc) == "");
+    fs::last_write_time(folder.file(name), now - std::chrono::seconds(ageSeconds));
+  }
+  // Not recovery files: the settings, a temporary file a crash left mid-write, a stray lock.
+  std::ofstream(folder.file("editor-settings.json")) << "{}";
+  std::ofstream(folder.file("recovery-4242.json.tmp-4242")) << "{";
+  std::ofstream(folder.file("recovery-77.lock"));
+
+  std::vector<std::string> warnings;
+  std::vector<RecoveryFileLock> orphans = findOrphanedRecoveryFiles(folder.path().string(), &warnings);
+  CHECK(warnings.empty());
+  REQUIRE(orphans.size() == 3);
+  CHECK(orphans[0].recoveryFile() == folder.file("recovery-4242.json"));
+  CHECK(orphans[1].recoveryFile() == folder.file("recovery-4243-1.json"));
+  CHECK(orphans[2].recoveryFile() == folder.file("recovery.json"));
+  CHECK(fs::exists(folder.file("recovery.lock")));
+  for (const RecoveryFileLock& orphan : orphans) CHECK(orphan.locked());
+  CHECK(readRecoveryFile(orphans[2].recoveryFile()).session->style.sun.elevationDeg == 5.0);
+}
+
 // ---------------------------------------------------------------------------------------
 TEST_CASE("settings: config folder, round trip, recent files") {
   CHECK(configDirectoryFor("/x/config", "/home/a") == "/x/config/aoas");
@@ -474,6 +608,107 @@ TEST_CASE("settings: presets are the styles/ folder's files, each once, without 
     hasPooh = hasPooh || p.name == "winnie-the-pooh";
   }
   CHECK(hasPooh);
+}
+
+// ---------------------------------------------------------------------------------------
+namespace {
+
+// The shortcuts among the presses (a tap's modifier keys are presses too, and none).
+std::vector<Shortcut> shortcutsOf(const std::vector<KeyPress>& presses) {
+  std::vector<Shortcut> shortcuts;
+  for (const KeyPress& press : presses)
+    if (const Shortcut shortcut = shortcutFor(press); shortcut != Shortcut::None) shortcuts.push_back(shortcut);
+  return shortcuts;
+}
+
+void recordAll(KeyPressQueue& queue, const std::vector<KeyEvent>& events) {
+  for (const KeyEvent& event : events) queue.record(event);
+}
+
+}  // namespace
+
+TEST_CASE("keys: a tap made and let go between two frames is one press, delivered once") {
+  const KeyChord ctrlS{'S', kModControl};
+  KeyPressQueue queue;
+  // Ctrl down, S down and up, Ctrl up, all before the frame looks: a frame that asked which
+  // keys are down would find none.
+  recordAll(queue, tapEvents(ctrlS));
+  CHECK(shortcutsOf(queue.takeAll()) == std::vector<Shortcut>{Shortcut::Save});
+  CHECK(queue.takeAll().empty());
+
+  // Two taps in one frame are two presses, in order.
+  recordAll(queue, tapEvents(ctrlS));
+  recordAll(queue, tapEvents({'Z', kModControl}));
+  CHECK(shortcutsOf(queue.takeAll()) == std::vector<Shortcut>{Shortcut::Save, Shortcut::Undo});
+  recordAll(queue, tapEvents({'Z', kModControl}));
+  recordAll(queue, tapEvents({'Z', kModControl}));
+  CHECK(shortcutsOf(queue.takeAll()) == std::vector<Shortcut>{Shortcut::Undo, Shortcut::Undo});
+
+  // A held key: the press and the system's repeats are recorded; only the press is a shortcut,
+  // so holding Ctrl+Z undoes once (as before), and never once more for the key still down.
+  queue.record({kKeyLeftControl, KeyAction::Press, 0});
+  queue.record({'Z', KeyAction::Press, kModControl});
+  for (int i = 0; i < 5; ++i) queue.record({'Z', KeyAction::Repeat, kModControl});
+  const std::vector<KeyPress> held = queue.takeAll();
+  REQUIRE(held.size() == 7);
+  CHECK(held[2].repeat);
+  CHECK(shortcutsOf(held) == std::vector<Shortcut>{Shortcut::Undo});
+  queue.record({'Z', KeyAction::Repeat, kModControl});  // still held in the next frame
+  CHECK(queue.takeAll().size() == 1);
+  queue.record({'Z', KeyAction::Repeat, kModControl});
+  CHECK(shortcutsOf(queue.takeAll()).empty());
+}
+
+TEST_CASE("keys: the modifiers are those held when the key went down") {
+  KeyPressQueue queue;
+  // Ctrl let go before Z: still Ctrl+Z.
+  queue.record({kKeyLeftControl, KeyAction::Press, 0});
+  queue.record({'Z', KeyAction::Press, kModControl});
+  queue.record({kKeyLeftControl, KeyAction::Release, kModControl});
+  queue.record({'Z', KeyAction::Release, 0});
+  // S first, Ctrl after: a plain S.
+  queue.record({'S', KeyAction::Press, 0});
+  queue.record({kKeyLeftControl, KeyAction::Press, 0});
+  queue.record({'S', KeyAction::Release, kModControl});
+  queue.record({kKeyLeftControl, KeyAction::Release, kModControl});
+  recordAll(queue, tapEvents({'Z', kModControl | kModShift}));
+  recordAll(queue, tapEvents({'S', kModControl | kModShift}));
+  recordAll(queue, tapEvents({'S', kModControl | kModAlt}));
+  std::vector<Shortcut> shortcuts;
+  for (const KeyPress& press : queue.takeAll())
+    if (press.key >= 'A' && press.key <= 'Z') shortcuts.push_back(shortcutFor(press));
+  CHECK(shortcuts == std::vector<Shortcut>{Shortcut::Undo, Shortcut::None, Shortcut::Redo, Shortcut::SaveAs,
+                                           Shortcut::None});
+
+  const std::pair<KeyChord, Shortcut> table[] = {
+      {{'N', kModControl}, Shortcut::New},    {{'O', kModControl}, Shortcut::Open},
+      {{'S', kModControl}, Shortcut::Save},   {{'S', kModControl | kModShift}, Shortcut::SaveAs},
+      {{'E', kModControl}, Shortcut::Export}, {{'Q', kModControl}, Shortcut::Quit},
+      {{'Z', kModControl}, Shortcut::Undo},   {{'Z', kModControl | kModShift}, Shortcut::Redo},
+      {{'Y', kModControl}, Shortcut::Redo},   {{'S', 0}, Shortcut::None},
+      {{'Q', kModControl | kModShift}, Shortcut::None}};
+  for (const auto& [chord, shortcut] : table) CHECK(shortcutFor({chord.key, chord.modifiers, false}) == shortcut);
+  // Text fields keep their own undo; saving works while typing.
+  CHECK(textFieldsKeep(Shortcut::Undo));
+  CHECK(textFieldsKeep(Shortcut::Redo));
+  CHECK_FALSE(textFieldsKeep(Shortcut::Save));
+}
+
+TEST_CASE("keys: chords as scripts write them, and the events of a tap") {
+  CHECK(parseKeyChord("ctrl+s") == KeyChord{'S', kModControl});
+  CHECK(parseKeyChord("Ctrl+Shift+z") == KeyChord{'Z', kModControl | kModShift});
+  CHECK(parseKeyChord("alt+1") == KeyChord{'1', kModAlt});
+  CHECK(parseKeyChord("q") == KeyChord{'Q', 0});
+  for (const char* bad : {"", "ctrl+", "ctrl+ss", "hyper+s", "ctrl+-", "+s"}) CHECK_FALSE(parseKeyChord(bad));
+
+  const std::vector<KeyEvent> events = tapEvents({'Z', kModControl | kModShift});
+  REQUIRE(events.size() == 6);
+  CHECK((events[0].key == kKeyLeftControl && events[0].action == KeyAction::Press && events[0].modifiers == 0));
+  CHECK((events[1].key == kKeyLeftShift && events[1].action == KeyAction::Press && events[1].modifiers == kModControl));
+  CHECK((events[2].key == 'Z' && events[2].action == KeyAction::Press &&
+         events[2].modifiers == (kModControl | kModShift)));
+  CHECK((events[3].key == 'Z' && events[3].action == KeyAction::Release));
+  CHECK((events[5].key == kKeyLeftShift && events[5].action == KeyAction::Release && events[5].modifiers == kModShift));
 }
 
 // ---------------------------------------------------------------------------------------
@@ -544,12 +779,23 @@ class FakeHost final : public ScriptHost {
   bool busy() const override { return busyFrames > 0; }
   void showView(PreviewView v) override { view = v; }
   void setCamera(const Camera& c) override { camera = c; }
+  void tapKeys(const std::vector<KeyChord>& chords) override {
+    taps.insert(taps.end(), chords.begin(), chords.end());
+  }
+  std::string answerRecovery(bool recover) override {
+    if (!recoveryOffered) return "recovery: no recovery file is offered";
+    recoveryAnswers.push_back(recover);
+    return "";
+  }
   void quit() override { quitRequested = true; }
 
   StyleDocument doc;
   std::vector<std::string> screenshots;
   PreviewView view = PreviewView::Camera;
   Camera camera;
+  std::vector<KeyChord> taps;
+  bool recoveryOffered = false;
+  std::vector<bool> recoveryAnswers;
   bool quitRequested = false;
   int busyFrames = 0;
 };
@@ -597,6 +843,33 @@ TEST_CASE("script: the runner runs one command per frame and stops at the first 
   CHECK(badSet.step(other).find("g:1: set /sun/elevationDeg: /sun/elevationDeg: expected a number") == 0);
   ScriptRunner badOpen(parseScript("open nope.json\n", "h").commands);
   CHECK(badOpen.step(other) == "h:1: cannot open nope.json");
+}
+
+TEST_CASE("script: key taps chords through the host, recovery answers its offer") {
+  const ScriptParseResult parsed =
+      parseScript("key ctrl+z ctrl+z\nkey ctrl+shift+s\nrecovery recover\nrecovery discard\n", "k");
+  REQUIRE(parsed.ok());
+  REQUIRE(parsed.commands.size() == 4);
+  CHECK(parsed.commands[0].chords == std::vector<KeyChord>{{'Z', kModControl}, {'Z', kModControl}});
+  CHECK(parsed.commands[2].recover);
+  CHECK_FALSE(parsed.commands[3].recover);
+  ScriptRunner runner(parsed.commands);
+  FakeHost host;
+  host.recoveryOffered = true;
+  while (!runner.finished()) REQUIRE(runner.step(host) == "");
+  CHECK(host.taps == std::vector<KeyChord>{{'Z', kModControl}, {'Z', kModControl}, {'S', kModControl | kModShift}});
+  CHECK(host.recoveryAnswers == std::vector<bool>{true, false});
+
+  FakeHost nothingOffered;
+  ScriptRunner answer(parseScript("recovery discard\n", "r").commands);
+  CHECK(answer.step(nothingOffered) == "r:1: recovery: no recovery file is offered");
+
+  const ScriptParseResult bad = parseScript("key\nkey ctrl+s hyper+s\nrecovery\nrecovery maybe\n", "b");
+  REQUIRE(bad.errors.size() == 4);
+  CHECK(bad.errors[0] == "b:1: key: expected chords such as ctrl+s or ctrl+shift+z");
+  CHECK(bad.errors[1] == "b:2: key: expected chords such as ctrl+s or ctrl+shift+z, got \"hyper+s\"");
+  CHECK(bad.errors[2] == "b:3: recovery: expected recover or discard, got \"\"");
+  CHECK(bad.errors[3] == "b:4: recovery: expected recover or discard, got \"maybe\"");
 }
 
 // ---------------------------------------------------------------------------------------

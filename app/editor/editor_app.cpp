@@ -24,6 +24,7 @@
 #include "editor/document.h"
 #include "editor/editor_state.h"
 #include "editor/export_job.h"
+#include "editor/key_presses.h"
 #include "editor/panels.h"
 #include "editor/preview_window.h"
 #include "editor/recovery.h"
@@ -45,6 +46,26 @@ constexpr float kStylePanelWidth = 440.0f;
 constexpr int kMaxScreenshotWaitFrames = 3000;
 constexpr const char* kUiFont = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
 constexpr float kUiFontPixels = 15.0f;
+
+// key_presses.h speaks GLFW's numbers without including GLFW.
+static_assert(kKeyLeftShift == GLFW_KEY_LEFT_SHIFT && kKeyLeftControl == GLFW_KEY_LEFT_CONTROL &&
+              kKeyLeftAlt == GLFW_KEY_LEFT_ALT);
+static_assert(kModShift == GLFW_MOD_SHIFT && kModControl == GLFW_MOD_CONTROL && kModAlt == GLFW_MOD_ALT);
+static_assert(GLFW_KEY_A == 'A' && GLFW_KEY_Z == 'Z' && GLFW_KEY_0 == '0' && GLFW_KEY_9 == '9');
+
+KeyAction keyAction(int glfwAction) {
+  if (glfwAction == GLFW_PRESS) return KeyAction::Press;
+  return glfwAction == GLFW_REPEAT ? KeyAction::Repeat : KeyAction::Release;
+}
+
+int glfwAction(KeyAction action) {
+  switch (action) {
+    case KeyAction::Press: return GLFW_PRESS;
+    case KeyAction::Repeat: return GLFW_REPEAT;
+    case KeyAction::Release: return GLFW_RELEASE;
+  }
+  return GLFW_RELEASE;
+}
 
 // ---- Documents: what the artist asked for, applied after the frame.
 struct NewDocument {};
@@ -198,7 +219,6 @@ struct ConfigFiles {
   std::string folder;
   std::string settings;
   std::string imguiIni;
-  std::string recovery;
 };
 
 ConfigFiles configFiles() {
@@ -215,7 +235,6 @@ ConfigFiles configFiles() {
   const fs::path folder(files.folder);
   files.settings = (folder / "editor-settings.json").string();
   files.imguiIni = (folder / "imgui.ini").string();
-  files.recovery = (folder / "recovery.json").string();
   return files;
 }
 
@@ -236,14 +255,24 @@ class EditorApp final : public ScriptHost {
     std::string error;
     preview_ = SkyPreview::create(document_.style(), &error);
     if (!preview_) rendererError_ = "No GPU preview: " + error;
-    offerRecovery();
+    claimRecoveryFiles();
+    offerNextRecoveryFile();
     glfwSetWindowUserPointer(window_.handle(), this);
     glfwSetDropCallback(window_.handle(), [](GLFWwindow* w, int count, const char** paths) {
       if (count > 0) static_cast<EditorApp*>(glfwGetWindowUserPointer(w))->requestOpen(paths[0]);
     });
+    // In front of the callback ImGui's backend installed, handing every event on to it (text
+    // fields, navigation).
+    imguiKeyCallback_ =
+        glfwSetKeyCallback(window_.handle(), [](GLFWwindow* w, int key, int scancode, int action, int mods) {
+          static_cast<EditorApp*>(glfwGetWindowUserPointer(w))->keyEvent(w, key, scancode, action, mods);
+        });
   }
 
-  ~EditorApp() override { glfwSetDropCallback(window_.handle(), nullptr); }
+  ~EditorApp() override {
+    glfwSetKeyCallback(window_.handle(), imguiKeyCallback_);
+    glfwSetDropCallback(window_.handle(), nullptr);
+  }
 
   EditorExit run() {
     while (running_) frame();
@@ -270,15 +299,26 @@ class EditorApp final : public ScriptHost {
     screenshotPath_ = path;
     return "";
   }
-  bool busy() const override { return screenshotPath_.has_value(); }
+  bool busy() const override {
+    return screenshotPath_.has_value() || !scriptedTaps_.empty() || recoveryOffer_.answer.has_value();
+  }
   void showView(PreviewView view) override { view_.view = view; }
   void setCamera(const Camera& camera) override { view_.camera = camera; }
+  void tapKeys(const std::vector<KeyChord>& chords) override {
+    scriptedTaps_.insert(scriptedTaps_.end(), chords.begin(), chords.end());
+  }
+  std::string answerRecovery(bool recover) override {
+    if (!offered_ || recoveryOffer_.answer) return "recovery: no recovery file is offered";
+    recoveryOffer_.answer = recover ? RecoveryChoice::Recover : RecoveryChoice::Discard;
+    return "";
+  }
   void quit() override { queued_.push_back(QuitEditor{}); }
 
  private:
   // ---- One frame.
   void frame() {
     waitForEvents();
+    tapScriptedKeys();
     if (glfwWindowShouldClose(window_.handle())) {
       glfwSetWindowShouldClose(window_.handle(), GLFW_FALSE);
       requestGuarded(QuitEditor{});
@@ -288,8 +328,10 @@ class EditorApp final : public ScriptHost {
     ImGui_ImplGlfw_NewFrame();
     ImGui::NewFrame();
 
-    runScriptStep();
+    // The shortcuts first: a scripted tap (delivered before this frame began) acts before the
+    // script's next command.
     handleShortcuts();
+    runScriptStep();
     drawMenuBar();
     drawStyleWindow();
     placePreviewWindowFirstTime();
@@ -312,6 +354,7 @@ class EditorApp final : public ScriptHost {
     glfwSwapBuffers(window_.handle());
 
     applyQueuedActions();
+    offerNextRecoveryFile();
     updateTitle();
     keepRecoveryFile(now);
     measureAccuracyWhenSettled(now);
@@ -348,24 +391,48 @@ class EditorApp final : public ScriptHost {
     if (!error.empty()) failScript(error);
   }
 
-  // ---- Shortcuts and menus.
-  static bool ctrlKey(int key, bool shift = false) {
-    const ImGuiIO& io = ImGui::GetIO();
-    return io.KeyCtrl && io.KeyShift == shift && !io.KeyAlt && ImGui::IsKeyPressed(key, false);
+  // ---- Keys, shortcuts and menus.
+  void keyEvent(GLFWwindow* window, int key, int scancode, int action, int mods) {
+    if (imguiKeyCallback_) imguiKeyCallback_(window, key, scancode, action, mods);
+    keyPresses_.record({key, keyAction(action), unsigned(mods)});
   }
 
+  // A script's taps come through the key callback between two frames, as the window system's do.
+  void tapScriptedKeys() {
+    for (const KeyChord& chord : scriptedTaps_)
+      for (const KeyEvent& event : tapEvents(chord))
+        keyEvent(window_.handle(), event.key, glfwGetKeyScancode(event.key), glfwAction(event.action),
+                 int(event.modifiers));
+    scriptedTaps_.clear();
+  }
+
+  // Every press since the last frame, each once (the key may be up again by now).
   void handleShortcuts() {
+    const std::vector<KeyPress> presses = keyPresses_.takeAll();
+    // A modal dialog has the keyboard: presses made meanwhile are dropped, not run once it closes.
     if (ImGui::IsPopupOpen(nullptr, ImGuiPopupFlags_AnyPopupId)) return;
-    if (ctrlKey(GLFW_KEY_N)) requestGuarded(NewDocument{});
-    if (ctrlKey(GLFW_KEY_O)) openFileDialog(fileDialog_, FilePurpose::Open, suggestedFolder());
-    if (ctrlKey(GLFW_KEY_S)) saveOrAsk();
-    if (ctrlKey(GLFW_KEY_S, true)) askSaveAs();
-    if (ctrlKey(GLFW_KEY_E)) exportDialog_.visible = true;
-    if (ctrlKey(GLFW_KEY_Q)) requestGuarded(QuitEditor{});
-    // Text fields keep Ctrl+Z for their own undo.
-    if (ImGui::GetIO().WantTextInput) return;
-    if (ctrlKey(GLFW_KEY_Z)) undo();
-    if (ctrlKey(GLFW_KEY_Z, true) || ctrlKey(GLFW_KEY_Y)) redo();
+    const bool typing = ImGui::GetIO().WantTextInput;
+    for (const KeyPress& press : presses) {
+      const Shortcut shortcut = shortcutFor(press);
+      if (typing && textFieldsKeep(shortcut)) continue;
+      runShortcut(shortcut);
+      // The presses after one that opened a dialog were meant for the dialog.
+      if (fileDialog_.openRequested || unsaved_.openRequested || message_.openRequested) break;
+    }
+  }
+
+  void runShortcut(Shortcut shortcut) {
+    switch (shortcut) {
+      case Shortcut::New: requestGuarded(NewDocument{}); break;
+      case Shortcut::Open: openFileDialog(fileDialog_, FilePurpose::Open, suggestedFolder()); break;
+      case Shortcut::Save: saveOrAsk(); break;
+      case Shortcut::SaveAs: askSaveAs(); break;
+      case Shortcut::Export: exportDialog_.visible = true; break;
+      case Shortcut::Quit: requestGuarded(QuitEditor{}); break;
+      case Shortcut::Undo: undo(); break;
+      case Shortcut::Redo: redo(); break;
+      case Shortcut::None: break;
+    }
   }
 
   void drawMenuBar() {
@@ -482,10 +549,7 @@ class EditorApp final : public ScriptHost {
     drawMessageDialog(message_);
     switch (drawRecoveryDialog(recoveryOffer_)) {
       case RecoveryChoice::Recover: recover(); break;
-      case RecoveryChoice::Discard:
-        removeRecoveryFile(files_.recovery);
-        recovered_.reset();
-        break;
+      case RecoveryChoice::Discard: discardRecovery(); break;
       case RecoveryChoice::Pending: break;
     }
   }
@@ -645,38 +709,80 @@ class EditorApp final : public ScriptHost {
   }
 
   // ---- Recovery.
-  void offerRecovery() {
-    if (files_.recovery.empty()) return;
-    RecoveryReadResult read = readRecoveryFile(files_.recovery);
-    if (!read.error.empty()) {
-      std::cerr << "aoas edit: warning: " << read.error << "; removing it\n";
-      removeRecoveryFile(files_.recovery);
-      return;
+  // This editor's own recovery file, and those of editors that ended without a clean quit.
+  void claimRecoveryFiles() {
+    if (files_.folder.empty()) return;
+    std::string error;
+    ownRecovery_ = claimRecoveryFile(files_.folder, &error);
+    if (!error.empty()) std::cerr << "aoas edit: warning: " << error << "; recovery is off\n";
+    std::vector<std::string> warnings;
+    orphans_ = findOrphanedRecoveryFiles(files_.folder, &warnings);
+    for (const std::string& warning : warnings) std::cerr << "aoas edit: warning: " << warning << "\n";
+  }
+
+  // One file at a time, and only while the document has no unsaved changes: recovering replaces
+  // the document, and must not replace the unsaved changes recovered from the file before.
+  void offerNextRecoveryFile() {
+    while (!offered_ && !orphans_.empty() && !document_.dirty()) {
+      RecoveryFileLock file = std::move(orphans_.front());
+      orphans_.erase(orphans_.begin());
+      RecoveryReadResult read = readRecoveryFile(file.recoveryFile());
+      if (!read.session) {  // damaged, or removed meanwhile
+        if (!read.error.empty()) std::cerr << "aoas edit: warning: " << read.error << "; removing it\n";
+        file.removeFiles();
+        continue;
+      }
+      recoveryOffer_.documentName =
+          read.session->documentPath.empty() ? std::string("an untitled style") : read.session->documentPath;
+      recoveryOffer_.recoveryFile = file.recoveryFile();
+      recoveryOffer_.more = orphans_.size();
+      recoveryOffer_.openRequested = true;
+      offered_ = RecoveryOffer{std::move(file), std::move(*read.session)};
     }
-    if (!read.session) return;
-    recovered_ = std::move(read.session);
-    recoveryOffer_.documentName =
-        recovered_->documentPath.empty() ? std::string("an untitled style") : recovered_->documentPath;
-    recoveryOffer_.recoveryFile = files_.recovery;
-    recoveryOffer_.openRequested = true;
   }
 
   void recover() {
-    if (!recovered_) return;
-    replaceDocument(StyleDocument::recovered(std::move(recovered_->style), recovered_->documentPath));
-    recovered_.reset();
+    if (!offered_) return;
+    RecoveryOffer offer = std::move(*offered_);
+    offered_.reset();
+    replaceDocument(StyleDocument::recovered(std::move(offer.session.style), offer.session.documentPath));
     status_ = "Recovered the unsaved changes: save them to keep them.";
+    if (!orphans_.empty())
+      status_ += " The next of " + std::to_string(orphans_.size()) + " more recovery files is offered once they are.";
+    // The changes move to this editor's own recovery file before the other one goes.
+    if (!ownRecovery_.locked()) {
+      status_ += " (" + offer.file.recoveryFile() + " is kept: this editor has no recovery file of its own.)";
+      return;
+    }
+    if (const std::string error = writeOwnRecoveryFile(glfwGetTime()); !error.empty()) {
+      status_ = error + "; " + offer.file.recoveryFile() + " is kept";
+      return;
+    }
+    if (const std::string error = offer.file.removeFiles(); !error.empty())
+      std::cerr << "aoas edit: warning: " << error << "\n";
+  }
+
+  void discardRecovery() {
+    if (!offered_) return;
+    if (const std::string error = offered_->file.removeFiles(); !error.empty())
+      std::cerr << "aoas edit: warning: " << error << "\n";
+    offered_.reset();
+  }
+
+  std::string writeOwnRecoveryFile(double now) {
+    const std::string error = writeRecoveryFile(ownRecovery_.recoveryFile(), document_);
+    autosave_.written(now, document_.revision());
+    return error;
   }
 
   void keepRecoveryFile(double now) {
-    if (files_.recovery.empty() || recovered_) return;  // the offer is still open: keep its file
+    if (!ownRecovery_.locked()) return;
     switch (autosave_.next(now, document_.revision(), document_.dirty())) {
       case RecoveryAction::Write:
-        if (const std::string error = writeRecoveryFile(files_.recovery, document_); !error.empty()) status_ = error;
-        autosave_.written(now, document_.revision());
+        if (const std::string error = writeOwnRecoveryFile(now); !error.empty()) status_ = error;
         break;
       case RecoveryAction::Remove:
-        removeRecoveryFile(files_.recovery);
+        removeRecoveryFile(ownRecovery_.recoveryFile());
         autosave_.removed();
         break;
       case RecoveryAction::None: break;
@@ -695,10 +801,12 @@ class EditorApp final : public ScriptHost {
     accuracyRevision_ = lastRevision_;
   }
 
-  // A clean quit: the recovery file goes, the window's size and the recent files stay.
+  // A clean quit: this editor's recovery file goes (others' not yet offered or answered stay),
+  // the window's size and the recent files stay.
   void finish() {
     if (scripted_) reportTimings();
-    if (!files_.recovery.empty()) removeRecoveryFile(files_.recovery);
+    if (const std::string error = ownRecovery_.removeFiles(); !error.empty())
+      std::cerr << "aoas edit: warning: " << error << "\n";
     if (exportJob_.running()) exportJob_.cancel();
     glfwGetWindowSize(window_.handle(), &settings_.windowWidth, &settings_.windowHeight);
     persistSettings();
@@ -734,7 +842,18 @@ class EditorApp final : public ScriptHost {
   MessageState message_;
   RecoveryOfferState recoveryOffer_;
   ExportDialogState exportDialog_;
-  std::optional<RecoveredSession> recovered_;
+
+  KeyPressQueue keyPresses_;
+  GLFWkeyfun imguiKeyCallback_ = nullptr;
+  std::vector<KeyChord> scriptedTaps_;  // delivered at the start of the next frame
+
+  struct RecoveryOffer {
+    RecoveryFileLock file;
+    RecoveredSession session;
+  };
+  RecoveryFileLock ownRecovery_;
+  std::vector<RecoveryFileLock> orphans_;  // not offered yet, newest first
+  std::optional<RecoveryOffer> offered_;
 
   std::vector<DocumentAction> queued_;
   std::optional<DocumentAction> awaited_;      // asked about unsaved changes
