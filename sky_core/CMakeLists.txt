@@ -16,6 +16,7 @@ add_library(aoas_sky_core
   src/accuracy.cpp
   src/bench.cpp
   src/style_json.cpp
+  src/staged_write.cpp
 )
 add_library(sky::core ALIAS aoas_sky_core)
 target_include_directories(aoas_sky_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -14,10 +14,11 @@ add_executable(aoas_core_tests
   test_style_json.cpp
   test_lut.cpp
   test_property.cpp
+  test_staged_write.cpp
 )
 target_link_libraries(aoas_core_tests PRIVATE sky::core doctest::doctest sky::warnings)
 target_compile_definitions(aoas_core_tests PRIVATE AOAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-doctest_discover_tests(aoas_core_tests)
+doctest_discover_tests(aoas_core_tests PROPERTIES LABELS unit)
 
 # End-to-end tests of the aoas command line.
 add_test(NAME cli COMMAND ${CMAKE_COMMAND} -E env AOAS=$<TARGET_FILE:aoas> SRC=${PROJECT_SOURCE_DIR}
@@ -43,7 +44,7 @@ add_executable(aoas_export_tests test_main.cpp test_export.cpp test_engines.cpp)
 target_link_libraries(aoas_export_tests PRIVATE sky::export sky::core doctest::doctest PkgConfig::OpenImageIO
                       sky::warnings)
 target_compile_definitions(aoas_export_tests PRIVATE AOAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-doctest_discover_tests(aoas_export_tests)
+doctest_discover_tests(aoas_export_tests PROPERTIES LABELS unit)
 
 # The editor's window-less logic (document, undo, picking, scripts, recovery, jobs).
 add_executable(aoas_editor_tests
@@ -52,7 +53,7 @@ add_executable(aoas_editor_tests
 )
 target_link_libraries(aoas_editor_tests PRIVATE sky::editor_model doctest::doctest sky::warnings)
 target_compile_definitions(aoas_editor_tests PRIVATE AOAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-doctest_discover_tests(aoas_editor_tests)
+doctest_discover_tests(aoas_editor_tests PROPERTIES LABELS unit)
 
 # `aoas edit` end to end under a virtual X display (the script runs xvfb-run -a itself, so that
 # it can also run the editor without any display): a scripted session (screenshots, edit, undo,
@@ -105,7 +106,14 @@ add_test(NAME runtime_params
          COMMAND ${CMAKE_COMMAND} -E env AOAS=$<TARGET_FILE:aoas>
                  bash ${CMAKE_CURRENT_SOURCE_DIR}/runtime/params_test.sh ${PROJECT_SOURCE_DIR} 40 1)
 
+# The sanitized build (scripts/sanitized-tests.sh) runs the unit suites and these.
+set_tests_properties(cli export_cli editor_e2e PROPERTIES LABELS cli)
+
 # doctest_discover_tests splits a test's name at ';' into several ctest filters that match
 # nothing, and ctest then reports the never-run test as passed: no test name may hold one.
 add_test(NAME test_names_run_under_ctest
          COMMAND bash -c "! grep -n 'TEST_CASE(\"[^\"]*;' ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
+
+if(AOAS_FUZZ)
+  add_subdirectory(fuzz)
+endif()

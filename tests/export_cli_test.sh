@@ -7,7 +7,7 @@ source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 # No staged or temporary file may be left in a folder, ever.
 no_leftovers() {
   local dir="$1" what="$2" left
-  left=$(find "$dir" -maxdepth 1 \( -name '.aoas-staged-*' -o -name '.tmp-*' \) 2>/dev/null)
+  left=$(find "$dir" -maxdepth 1 \( -name '.*.aoas-tmp-*' -o -name '.aoas-staged-*' -o -name '.tmp-*' \) 2>/dev/null)
   [ -z "$left" ] && pass || fail "$what: left behind: $left"
 }
 
@@ -129,6 +129,50 @@ expect_fail "godot cross" "--layout cross: Godot 4 loads equirect, strip (" exp 
 expect_fail "threejs cross" "--layout cross: three.js loads faces, equirect" exp -o "$work/err" --size 4 --target threejs --layout cross
 expect_fail "missing style file" "nope.json" exp "$work/nope.json" -o "$work/err" --size 4
 expect_empty "failed exports" "$work/err"
+
+# --- a full disk (issue 14): every file goes through one staged write that checks each write,
+# the flush and the close; on failure nothing is left and the message names the file asked for
+# and the system's reason. By fault injection (AOAS_FAULT_WRITE_AFTER=N: the write carrying the
+# process's byte N+1 fails with ENOSPC) at the first byte, inside an image, and in the last file
+# of an export (its sidecar); then on a real 1 MiB tmpfs where this machine can mount one.
+mkdir "$work/full"
+for ext in png exr hdr; do
+  for n in 0 1000; do
+    AOAS_FAULT_WRITE_AFTER=$n expect_fail "render .$ext on a disk full after $n bytes" \
+      "$work/full/sky.$ext: cannot write: No space left on device" \
+      "$AOAS" render -o "$work/full/sky.$ext" --size 96x54 --model oneil --backend cpu
+  done
+done
+expect_empty "render on a full disk" "$work/full"
+mkdir "$work/fullexp"
+exp -o "$work/fullexp" --size 8 --name sky >/dev/null && pass || fail "export for the full-disk sizes"
+total=$(cat "$work/fullexp"/* | wc -c)
+sidecar_bytes=$(wc -c < "$work/fullexp/sky.aoas.json")
+rm -f "$work/fullexp"/*
+AOAS_FAULT_WRITE_AFTER=$((total - sidecar_bytes / 2)) expect_fail "export with the disk full in the sidecar" \
+  "$work/fullexp/sky.aoas.json: cannot write: No space left on device" exp -o "$work/fullexp" --size 8 --name sky
+expect_empty "export with the disk full in the sidecar" "$work/fullexp"
+AOAS_FAULT_WRITE_AFTER=10 expect_fail "export with the disk full in the first face" \
+  "$work/fullexp/sky_px.exr: cannot write: No space left on device" exp -o "$work/fullexp" --size 8 --name sky
+expect_empty "export with the disk full in the first face" "$work/fullexp"
+if unshare -m true 2>/dev/null; then
+  # A private mount namespace: the tmpfs is gone when the shell is.
+  out=$(unshare -m bash -c '
+    set -u
+    d="$1"; aoas="$2"
+    mkdir -p "$d" && mount -t tmpfs -o size=1m tmpfs "$d" || { echo "cannot mount"; exit 3; }
+    "$aoas" render -o "$d/sky.png" --size 2400x1200 --model oneil --backend cpu 2>&1; echo "render rc=$?"
+    "$aoas" export -q --backend cpu -o "$d/exp" --size 1024 --format hdr --name sky 2>&1; echo "export rc=$?"
+    echo "left: [$(ls -A "$d" | tr "\n" " ")]"
+  ' bash "$work/tmpfs" "$AOAS")
+  [[ "$out" == *"$work/tmpfs/sky.png: cannot write: No space left on device"*"render rc=1"* ]] && pass \
+    || fail "render on a 1 MiB tmpfs: $out"
+  [[ "$out" == *"$work/tmpfs/exp/sky_"*": cannot write: No space left on device"*"export rc=1"* ]] && pass \
+    || fail "export on a 1 MiB tmpfs: $out"
+  [[ "$out" == *"left: []"* ]] && pass || fail "a 1 MiB tmpfs kept files after the failed writes: $out"
+else
+  echo "note: no mount namespace here (unshare -m): the real-tmpfs check is left to fault injection"
+fi
 
 # --- existing files: refused without --force (untouched), replaced with it
 sum_before=$(cat "$work/out"/* | md5sum)

@@ -500,7 +500,6 @@ TEST_CASE("style: the canonical form: documented key order, one final newline") 
 
 TEST_CASE("style: saving replaces the file atomically and never leaves a truncated one") {
   TempDir dir;
-  const std::string temp = ".tmp-" + std::to_string(::getpid());
 
   SUBCASE("success replaces the old file, keeps its mode, leaves no temporary file") {
     const std::string path = dir / "style.json";
@@ -527,7 +526,7 @@ TEST_CASE("style: saving replaces the file atomically and never leaves a truncat
     writeFile(parent, "x");
     const std::string path = parent + "/style.json";
     CHECK(sky::saveStyleFile(sky::defaultStyle(), path) ==
-          "cannot save " + path + ": cannot create " + path + temp + ": Not a directory");
+          "cannot save " + path + ": Not a directory");
     CHECK(readFile(parent) == "x");
   }
   SUBCASE("the rename fails (the target is a non-empty folder): it stays, the temporary file goes") {
@@ -535,7 +534,7 @@ TEST_CASE("style: saving replaces the file atomically and never leaves a truncat
     fs::create_directory(path);
     writeFile(path + "/keep.txt", "keep");
     CHECK(sky::saveStyleFile(sky::defaultStyle(), path) ==
-          "cannot save " + path + ": renaming " + path + temp + " to " + path + ": Is a directory");
+          "cannot save " + path + ": Is a directory");
     CHECK(readFile(path + "/keep.txt") == "keep");
     CHECK(listFolder(dir.path()) == std::vector<std::string>{"style.json"});
   }
@@ -551,7 +550,7 @@ TEST_CASE("style: saving replaces the file atomically and never leaves a truncat
     const std::string error = sky::saveStyleFile(sky::defaultStyle(), path);
     REQUIRE(::setrlimit(RLIMIT_FSIZE, &previous) == 0);
     std::signal(SIGXFSZ, previousHandler);
-    CHECK(error == "cannot save " + path + ": writing " + path + temp + ": File too large");
+    CHECK(error == "cannot save " + path + ": File too large");
     CHECK(readFile(path) == "old content\n");
     CHECK(listFolder(dir.path()) == std::vector<std::string>{"style.json"});
   }

@@ -11,10 +11,13 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <string>
+#include <string_view>
 #include <system_error>
 #include <variant>
 #include <vector>
@@ -32,6 +35,7 @@
 #include "editor/script.h"
 #include "editor/settings.h"
 #include "editor/sky_preview.h"
+#include "sky_core/staged_write.h"
 #include "sky_core/style_json.h"
 #include "sky_export/exporter.h"
 
@@ -181,7 +185,16 @@ class EditorWindow {
     ImGui::CreateContext();
     w->imguiCreated_ = true;
     ImGuiIO& io = ImGui::GetIO();
-    io.IniFilename = w->iniFile_.empty() ? nullptr : w->iniFile_.c_str();
+    // The layout file is read and written here, not by ImGui (whose writer checks nothing):
+    // written through the staged write when ImGui asks (saveLayout) and at the end.
+    io.IniFilename = nullptr;
+    if (!w->iniFile_.empty()) {
+      std::ifstream in(w->iniFile_, std::ios::binary);
+      std::ostringstream text;
+      text << in.rdbuf();
+      const std::string ini = text.str();
+      if (!ini.empty()) ImGui::LoadIniSettingsFromMemory(ini.data(), ini.size());
+    }
     std::error_code ec;
     if (fs::exists(kUiFont, ec)) io.Fonts->AddFontFromFileTTF(kUiFont, kUiFontPixels);
     ImGui::StyleColorsDark();
@@ -193,6 +206,10 @@ class EditorWindow {
   }
 
   ~EditorWindow() {
+    if (imguiCreated_) {
+      ImGui::GetIO().WantSaveIniSettings = true;
+      if (const std::string error = saveLayout(); !error.empty()) std::cerr << "aoas edit: " << error << "\n";
+    }
     if (backendsReady_) {
       ImGui_ImplOpenGL3_Shutdown();
       ImGui_ImplGlfw_Shutdown();
@@ -205,6 +222,17 @@ class EditorWindow {
   EditorWindow& operator=(const EditorWindow&) = delete;
 
   GLFWwindow* handle() const { return window_; }
+
+  // The window layout (ImGui's ini text), when ImGui says it changed: "" or the error.
+  std::string saveLayout() {
+    ImGuiIO& io = ImGui::GetIO();
+    if (iniFile_.empty() || !io.WantSaveIniSettings) return "";
+    io.WantSaveIniSettings = false;
+    std::size_t size = 0;
+    const char* ini = ImGui::SaveIniSettingsToMemory(&size);
+    const std::string reason = writeFileStaged(iniFile_, std::string_view(ini, size));
+    return reason.empty() ? "" : "cannot write the window layout " + iniFile_ + ": " + reason;
+  }
 
  private:
   EditorWindow() = default;
@@ -343,6 +371,7 @@ class EditorApp final : public ScriptHost {
     if (document_.editOpen() && !ImGui::IsAnyItemActive()) document_.commitEdit();
 
     ImGui::Render();
+    if (const std::string error = window_.saveLayout(); !error.empty()) status_ = error;
     int width = 0, height = 0;
     glfwGetFramebufferSize(window_.handle(), &width, &height);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);

@@ -15,6 +15,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "sky_core/staged_write.h"
 #include "sky_core/style_json.h"
 
 namespace sky::editor {
@@ -38,23 +39,8 @@ std::string writeRecoveryFile(const std::string& file, const StyleDocument& docu
   const fs::path absolute = document.untitled() ? fs::path() : fs::absolute(document.path(), ec);
   recovery["documentPath"] = ec ? document.path() : absolute.lexically_normal().string();
   recovery["style"] = styleToJson(document.style());
-  const std::string temp = file + ".tmp-" + std::to_string(::getpid());
-  {
-    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    out << recovery.dump(2) << "\n";
-    out.flush();
-    if (!out) {
-      std::error_code ignored;
-      fs::remove(temp, ignored);
-      return "cannot write the recovery file " + temp + ": " + std::strerror(errno);
-    }
-  }
-  fs::rename(temp, file, ec);
-  if (ec) {
-    fs::remove(temp, ec);
-    return "cannot write the recovery file " + file + ": " + ec.message();
-  }
-  return "";
+  const std::string reason = writeFileStaged(file, recovery.dump(2) + "\n");
+  return reason.empty() ? "" : "cannot write the recovery file " + file + ": " + reason;
 }
 
 RecoveryReadResult readRecoveryFile(const std::string& file) {
@@ -64,7 +50,11 @@ RecoveryReadResult readRecoveryFile(const std::string& file) {
   std::stringstream text;
   text << in.rdbuf();
   if (!in) return {std::nullopt, "cannot read the recovery file " + file};
-  const nlohmann::json recovery = nlohmann::json::parse(text.str(), nullptr, false);
+  return parseRecoveryText(text.str(), file);
+}
+
+RecoveryReadResult parseRecoveryText(std::string_view text, const std::string& file) {
+  const nlohmann::json recovery = nlohmann::json::parse(text, nullptr, false);
   if (recovery.is_discarded() || !recovery.is_object() || recovery.value("format", "") != kRecoveryFormatName ||
       !recovery.contains("style") || !recovery["style"].is_object())
     return {std::nullopt, file + ": not an AOAS recovery file"};

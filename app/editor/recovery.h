@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "editor/document.h"
@@ -32,6 +33,8 @@ struct RecoveryReadResult {
   std::string error;                        // the file exists but cannot be used
 };
 RecoveryReadResult readRecoveryFile(const std::string& file);
+// The same from the file's text (`file` names it in messages): the fuzzer's entry.
+RecoveryReadResult parseRecoveryText(std::string_view text, const std::string& file);
 
 // Removes the file if it exists; "" on success or when there was none.
 std::string removeRecoveryFile(const std::string& file);

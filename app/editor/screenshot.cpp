@@ -6,7 +6,10 @@
 #include <memory>
 #include <vector>
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
+
+#include "sky_core/staged_write.h"
 
 namespace sky::editor {
 
@@ -30,14 +33,19 @@ std::string saveScreenshot(const std::string& path, int width, int height) {
     std::memcpy(top, bottom, rowBytes);
     std::memcpy(bottom, row.data(), rowBytes);
   }
+  // Encoded in memory, written through the staged write (sky_core/staged_write.h).
   std::unique_ptr<OIIO::ImageOutput> out = OIIO::ImageOutput::create(path);
   if (!out) return "screenshot " + path + ": " + OIIO::geterror();
+  std::vector<unsigned char> bytes;
+  OIIO::Filesystem::IOVecOutput memory(bytes);
+  if (!out->set_ioproxy(&memory)) return "screenshot " + path + ": this image format cannot be written to memory";
   OIIO::ImageSpec spec(width, height, 3, OIIO::TypeDesc::UINT8);
   spec.attribute("oiio:ColorSpace", "sRGB");
   spec.attribute("Software", "AOAS Sky Studio editor");
   if (!out->open(path, spec) || !out->write_image(OIIO::TypeDesc::UINT8, rgb.data()) || !out->close())
     return "screenshot " + path + ": " + out->geterror();
-  return "";
+  const std::string reason = writeFileStaged(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+  return reason.empty() ? "" : "screenshot " + path + ": cannot write: " + reason;
 }
 
 }  // namespace sky::editor

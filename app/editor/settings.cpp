@@ -11,6 +11,8 @@
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
+#include "sky_core/staged_write.h"
+
 namespace sky::editor {
 namespace fs = std::filesystem;
 
@@ -29,7 +31,12 @@ EditorSettings loadSettings(const std::string& file, std::string* warning) {
   std::ifstream in(file, std::ios::binary);
   std::stringstream text;
   text << in.rdbuf();
-  const nlohmann::json j = nlohmann::json::parse(text.str(), nullptr, false);
+  return parseSettingsText(text.str(), file, warning);
+}
+
+EditorSettings parseSettingsText(std::string_view text, const std::string& file, std::string* warning) {
+  EditorSettings settings;
+  const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
   const auto damaged = [&] {
     if (warning) *warning = file + ": not a settings file, using the defaults";
     return settings;
@@ -57,21 +64,8 @@ std::string saveSettings(const EditorSettings& settings, const std::string& file
   j["window"] = {{"width", settings.windowWidth}, {"height", settings.windowHeight}};
   std::error_code ec;
   fs::create_directories(fs::path(file).parent_path(), ec);
-  const std::string temp = file + ".tmp-" + std::to_string(::getpid());
-  {
-    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    out << j.dump(2) << "\n";
-    if (!out.flush()) {
-      fs::remove(temp, ec);
-      return "cannot write " + file;
-    }
-  }
-  fs::rename(temp, file, ec);
-  if (ec) {
-    fs::remove(temp, ec);
-    return "cannot write " + file + ": " + ec.message();
-  }
-  return "";
+  const std::string reason = writeFileStaged(file, j.dump(2) + "\n");
+  return reason.empty() ? "" : "cannot write " + file + ": " + reason;
 }
 
 void rememberRecentFile(EditorSettings& settings, const std::string& path) {

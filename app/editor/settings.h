@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace sky::editor {
@@ -26,6 +27,8 @@ inline constexpr int kMaxWindowSize = 16384;
 // A missing file gives the defaults; a damaged one gives the defaults and *warning (values it
 // can read are kept).
 EditorSettings loadSettings(const std::string& file, std::string* warning = nullptr);
+// The same from the file's text (`file` names it in the warning): the fuzzer's entry.
+EditorSettings parseSettingsText(std::string_view text, const std::string& file, std::string* warning = nullptr);
 // Atomic (temporary file, rename); "" on success.
 std::string saveSettings(const EditorSettings& settings, const std::string& file);
 

@@ -12,6 +12,7 @@
 
 #include "sky_core/reference.h"
 #include "sky_core/sky_params.h"
+#include "sky_core/staged_write.h"
 #include "sky_core/style_json.h"
 #include "sky_export/image_io.h"
 #include "sky_export/irradiance_sh.h"
@@ -182,27 +183,32 @@ ExportResult exportSky(const Style& style, const ExportOptions& options,
   // Every file is first written under a staged name in the output folder and renamed only
   // when the whole set is done: a failed or cancelled export leaves no image behind and
   // never touches an existing file.
+  // (The staged write, sky_core/staged_write.h: each file checked to its last byte and flushed.)
   std::vector<std::pair<std::string, std::string>> staged;  // (staged path, final path)
-  auto stagedPath = [&](const std::string& finalPath) {
-    return (dir / (".aoas-staged-" + std::to_string(::getpid()) + "-" + fs::path(finalPath).filename().string())).string();
-  };
   auto cleanup = [&] {
-    for (const auto& [temp, final] : staged) fs::remove(temp, ec);
+    for (const auto& [temp, final] : staged) abandonStagedFile(temp);
     for (auto it = madeFolders.rbegin(); it != madeFolders.rend(); ++it) fs::remove(*it, ec);  // only if empty
   };
   auto cancelled = [&] { return cancel && cancel->load(); };
+  auto stage = [&](const std::string& path, std::string_view bytes) -> bool {
+    std::string temp;
+    if (const std::string reason = stageFile(path, bytes, &temp); !reason.empty()) {
+      result.error = path + ": cannot write: " + reason;
+      return false;
+    }
+    staged.emplace_back(temp, path);
+    return true;
+  };
   auto write = [&](const std::string& path, RgbImage& image) -> bool {
     report(0.0, "writing " + fs::path(path).filename().string());
     ImageWriteReport rep;
-    const std::string temp = stagedPath(path);
-    const std::string error = writeImage(temp, image, writeOptions, &rep);
-    if (!error.empty()) {
-      result.error = path + error.substr(std::min(error.size(), temp.size()));  // name the real file
+    std::vector<unsigned char> bytes;
+    if (std::string error = encodeImage(path, image, writeOptions, bytes, &rep); !error.empty()) {
+      result.error = std::move(error);
       return false;
     }
     clamped += rep.clampedToHalf;
-    staged.emplace_back(temp, path);
-    return true;
+    return stage(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
   };
 
   ShAccumulator sh;  // the exported radiance, for the sidecar's irradiance
@@ -221,9 +227,9 @@ ExportResult exportSky(const Style& style, const ExportOptions& options,
     if (layout != CubeLayout::Faces) assembled.pixels.assign(size_t(assembled.width) * assembled.height * 3, 0.0f);
     for (int face = 0; face < 6; ++face) {
       if (cancelled()) return cleanup(), fail("cancelled");
-      const std::string stage = std::string("rendering ") + kFaceAxes[size_t(face)];
+      const std::string rendering = std::string("rendering ") + kFaceAxes[size_t(face)];
       RgbImage img = renderer->renderView(targetFaceBasis(target, face), options.size, options.size,
-                                          [&](double f) { report(f, stage); });
+                                          [&](double f) { report(f, rendering); });
       ++rendered;
       if (img.pixels.empty()) return cleanup(), fail(renderer->lastError());
       accumulateSh(sh, img, targetFaceBasis(target, face));  // before writing: PNG tone-maps
@@ -310,25 +316,16 @@ ExportResult exportSky(const Style& style, const ExportOptions& options,
   }
   side["howToLoad"] = target.howToLoad;
   side["style"] = styleToJson(style);
-  {
-    const std::string temp = stagedPath(sidecar);
-    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    out << side.dump(2) << "\n";
-    out.close();
-    if (!out) {
-      fs::remove(temp, ec);
-      cleanup();
-      return fail(sidecar + ": cannot write");
-    }
-    staged.emplace_back(temp, sidecar);
+  if (!stage(sidecar, side.dump(2) + "\n")) {
+    const std::string error = result.error;
+    cleanup();
+    return fail(error);
   }
   if (cancelled()) return cleanup(), fail("cancelled");
   std::vector<std::string> created;  // renamed into place where no file was before
   for (const auto& [temp, final] : staged) {
     const bool existed = fs::exists(final, ec);
-    fs::rename(temp, final, ec);
-    if (ec) {
-      const std::string reason = ec.message();
+    if (const std::string reason = commitStagedFile(temp, final); !reason.empty()) {
       cleanup();
       for (const std::string& f : created) fs::remove(f, ec);  // no partial set is left behind
       result.files.clear();

@@ -1,5 +1,6 @@
 #include "sky_export/image_io.h"
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imageio.h>
 
@@ -12,6 +13,7 @@
 
 #include "sky_core/model.h"
 #include "sky_core/sky_params.h"
+#include "sky_core/staged_write.h"
 
 namespace sky {
 namespace {
@@ -45,8 +47,8 @@ float ditherNoise(uint32_t x, uint32_t y, uint32_t c) {
 
 }  // namespace
 
-std::string writeImage(const std::string& path, RgbImage& image, const ImageWriteOptions& options,
-                       ImageWriteReport* report) {
+std::string encodeImage(const std::string& path, RgbImage& image, const ImageWriteOptions& options,
+                        std::vector<unsigned char>& bytes, ImageWriteReport* report) {
   const std::string ext = lowerExtension(path);
   if (ext != ".png" && ext != ".exr" && ext != ".hdr")
     return path + ": unsupported image extension \"" + ext + "\" (expected .png, .exr or .hdr)";
@@ -54,13 +56,6 @@ std::string writeImage(const std::string& path, RgbImage& image, const ImageWrit
       image.pixels.size() != size_t(image.width) * size_t(image.height) * 3)
     return path + ": internal error: image of " + std::to_string(image.width) + "x" + std::to_string(image.height) +
            " has " + std::to_string(image.pixels.size()) + " values";
-
-  const fs::path target(path);
-  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec)) return path + ": output folder \"" + dir.string() + "\" does not exist";
-  // The temporary keeps the real extension so that OpenImageIO picks the right writer.
-  const fs::path temp = dir / (".tmp-" + std::to_string(::getpid()) + "-" + target.filename().string());
 
   // Nothing non-finite reaches a file: the model is finite on every style the loader accepts
   // (tests/test_property.cpp), so a NaN or Inf here is a bug, refused instead of written as black.
@@ -102,18 +97,18 @@ std::string writeImage(const std::string& path, RgbImage& image, const ImageWrit
   if (ldr) spec.attribute("oiio:ColorSpace", "sRGB");
   else spec.attribute("oiio:ColorSpace", "linear");
 
-  auto out = OIIO::ImageOutput::create(temp.string());
+  // Encoded into memory (OpenImageIO's writer picks the format from the name's extension); the
+  // bytes reach the disk through the one staged write (sky_core/staged_write.h).
+  auto out = OIIO::ImageOutput::create(path);
   if (!out) return path + ": cannot create an image writer: " + OIIO::geterror();
+  bytes.clear();
+  OIIO::Filesystem::IOVecOutput memory(bytes);
+  if (!out->set_ioproxy(&memory)) return path + ": internal error: the " + ext + " writer cannot write to memory";
   auto abandon = [&](const std::string& why) {
     out->close();
-    fs::remove(temp, ec);
-    return path + ": cannot write: " + why;
+    return path + ": cannot encode: " + why;
   };
-  if (!out->open(temp.string(), spec)) {
-    const std::string err = out->geterror();
-    fs::remove(temp, ec);
-    return path + ": cannot write: " + err;
-  }
+  if (!out->open(path, spec)) return path + ": cannot encode: " + out->geterror();
   const int op = toneOperatorId(options.tonemap.op);
   const float exposure = float(options.tonemap.exposure);
   const float scale = options.png16 ? 65535.0f : 255.0f;
@@ -139,18 +134,20 @@ std::string writeImage(const std::string& path, RgbImage& image, const ImageWrit
     }
     if (!out->write_scanlines(y0, y1, 0, OIIO::TypeDesc::FLOAT, rows)) return abandon(out->geterror());
   }
-  if (!out->close()) {
-    const std::string err = out->geterror();
-    fs::remove(temp, ec);
-    return path + ": cannot write: " + err;
-  }
-  fs::rename(temp, target, ec);
-  if (ec) {
-    const std::string reason = ec.message();
-    fs::remove(temp, ec);
-    return path + ": cannot replace the file: " + reason;
-  }
+  if (!out->close()) return path + ": cannot encode: " + out->geterror();
   return {};
+}
+
+std::string writeImage(const std::string& path, RgbImage& image, const ImageWriteOptions& options,
+                       ImageWriteReport* report) {
+  const fs::path target(path);
+  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return path + ": output folder \"" + dir.string() + "\" does not exist";
+  std::vector<unsigned char> bytes;
+  if (std::string error = encodeImage(path, image, options, bytes, report); !error.empty()) return error;
+  const std::string reason = writeFileStaged(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+  return reason.empty() ? "" : path + ": cannot write: " + reason;
 }
 
 std::string readImage(const std::string& path, RgbImage& image, std::string* styleJson) {

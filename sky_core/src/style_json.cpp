@@ -1,6 +1,7 @@
 #include "sky_core/style_json.h"
 
 #include "sky_core/lut.h"
+#include "sky_core/staged_write.h"
 
 #include <array>
 #include <cerrno>
@@ -1170,52 +1171,8 @@ std::string saveStyleFile(const Style& style, const std::string& path) {
 }
 
 std::string writeFileAtomically(const std::string& path, const std::string& text) {
-  // Write through a symbolic link to its target rather than replacing the link.
-  std::string target = path;
-  struct stat st {};
-  if (::lstat(path.c_str(), &st) == 0 && S_ISLNK(st.st_mode)) {
-    if (char* resolved = ::realpath(path.c_str(), nullptr)) {
-      target = resolved;
-      std::free(resolved);
-    }
-  }
-  const bool replacing = ::stat(target.c_str(), &st) == 0 && S_ISREG(st.st_mode);
-
-  const std::string temp = target + ".tmp-" + std::to_string(::getpid());
-  const auto failure = [&](const std::string& step, int err) {
-    ::unlink(temp.c_str());
-    return "cannot save " + path + ": " + step + ": " + errnoText(err);
-  };
-  const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
-  if (fd < 0) {
-    const int err = errno;
-    return "cannot save " + path + ": cannot create " + temp + ": " + errnoText(err);
-  }
-  const auto failAndClose = [&](const std::string& step) {
-    const int err = errno;
-    ::close(fd);
-    return failure(step, err);
-  };
-  if (replacing && ::fchmod(fd, st.st_mode & 07777) != 0) return failAndClose("setting the mode of " + temp);
-  for (std::size_t written = 0; written < text.size();) {
-    const ssize_t n = ::write(fd, text.data() + written, text.size() - written);
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) return failAndClose("writing " + temp);
-    written += static_cast<std::size_t>(n);
-  }
-  if (::fsync(fd) != 0) return failAndClose("flushing " + temp);
-  if (::close(fd) != 0) return failure("closing " + temp, errno);
-  if (::rename(temp.c_str(), target.c_str()) != 0) return failure("renaming " + temp + " to " + target, errno);
-
-  // Make the rename itself durable; the new file is in place either way.
-  const auto slash = target.find_last_of('/');
-  const std::string folder = slash == std::string::npos ? "." : slash == 0 ? "/" : target.substr(0, slash);
-  const int dirFd = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (dirFd >= 0) {
-    ::fsync(dirFd);
-    ::close(dirFd);
-  }
-  return "";
+  const std::string reason = writeFileStaged(path, text);
+  return reason.empty() ? "" : "cannot save " + path + ": " + reason;
 }
 
 const Style& defaultStyle() {

@@ -29,11 +29,17 @@ struct ImageWriteReport {
   size_t firstNonFinite = 0;    // the first such value's pixel (row-major)
 };
 
-// Writes `image` to `path` (format from the extension: .exr, .hdr, .png). The image's
+// Writes `image` to `path` (format from the extension: .exr, .hdr, .png) through the staged
+// write (sky_core/staged_write.h): all of it or nothing, "PATH: cannot write: REASON". The image's
 // values are sanitised in place (negative -> 0, half range) so that no second copy is made;
 // an image holding a NaN or Inf is refused (nothing written). Returns "" on success, else one line naming the path and the reason.
 std::string writeImage(const std::string& path, RgbImage& image, const ImageWriteOptions& options,
                        ImageWriteReport* report = nullptr);
+
+// writeImage's first half: the file's bytes in memory (the format from path's extension), for
+// a caller that stages a set of files itself (sky_core/staged_write.h). Same messages.
+std::string encodeImage(const std::string& path, RgbImage& image, const ImageWriteOptions& options,
+                        std::vector<unsigned char>& bytes, ImageWriteReport* report = nullptr);
 
 // Reads an image back as RGB floats (tests, tools): the stored values — linear radiance
 // for .exr/.hdr, the sRGB-encoded, tone-mapped values in [0, 1] for .png. Returns "" on

@@ -62,8 +62,8 @@ std::string serializeStyle(const Style& style);
 // value set in memory) is refused before anything is written.
 std::string saveStyleFile(const Style& style, const std::string& path);
 
-// The same atomic replacement for any text file ("" on success, else one line naming the
-// file and the step that failed).
+// The same staged replacement for any text file (sky_core/staged_write.h): "" on success,
+// else "cannot save PATH: REASON" (the system's reason, e.g. "No space left on device").
 std::string writeFileAtomically(const std::string& path, const std::string& text);
 
 // The built-in default: Style{} named and described as styles/default.json.
