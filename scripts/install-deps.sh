@@ -4,6 +4,7 @@
 set -euo pipefail
 packages=(
   cmake ninja-build g++ pkg-config python3
+  clang libclang-rt-dev
   libglm-dev nlohmann-json3-dev libcli11-dev doctest-dev libbenchmark-dev
   libopenimageio-dev openimageio-tools
   libegl-dev libgl-dev libepoxy-dev libglfw3-dev libimgui-dev libstb-dev

@@ -11,5 +11,5 @@ dir="${1:-build-sanitize}"
 CC=clang CXX=clang++ cmake -S . -B "$dir" -G Ninja -DAOAS_SANITIZE=ON -DAOAS_FUZZ=ON \
   -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g"
 cmake --build "$dir" --target aoas aoas_core_tests aoas_export_tests aoas_editor_tests \
-  aoas_fuzz_style aoas_fuzz_editor_files aoas_fuzz_dict
+  aoas_fuzz_style aoas_fuzz_editor_files aoas_fuzz_dict aoas_leak_probe
 ctest --test-dir "$dir" -j2 -L 'unit|cli|fuzz' --output-on-failure

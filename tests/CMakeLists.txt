@@ -117,3 +117,11 @@ add_test(NAME test_names_run_under_ctest
 if(AOAS_FUZZ)
   add_subdirectory(fuzz)
 endif()
+
+if(AOAS_SANITIZE)
+  add_executable(aoas_leak_probe sanitizers/leak_probe.cpp)
+  target_link_libraries(aoas_leak_probe PRIVATE sky::export sky::core sky::warnings)
+  add_test(NAME sanitizer_leak_check
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sanitizers/leak_probe_test.sh $<TARGET_FILE:aoas_leak_probe>)
+  set_tests_properties(sanitizer_leak_check PROPERTIES LABELS unit)
+endif()

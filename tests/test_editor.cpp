@@ -397,6 +397,17 @@ TEST_CASE("document: a recovered document has unsaved changes") {
 }
 
 // ---------------------------------------------------------------------------------------
+TEST_CASE("recovery: a damaged file is refused with a message, never a crash (fuzzer regressions)") {
+  // tests/fuzz/regressions/editor_files/recovery-format-not-a-string: json::value threw.
+  for (const char* text : {R"({"format": {"format": "aoas-style"}, "style": {}})", R"({"format": 1, "style": {}})",
+                           R"([1, 2])", R"({"format": "aoas-recovery", "style": []})", "\xff"}) {
+    CAPTURE(text);
+    const RecoveryReadResult r = parseRecoveryText(text, "recovery.json");
+    CHECK_FALSE(r.session);
+    CHECK(r.error == "recovery.json: not an AOAS recovery file");
+  }
+}
+
 TEST_CASE("recovery: write, read back, remove") {
   TempFolder folder;
   const std::string file = folder.file("recovery.json");

@@ -765,8 +765,11 @@ TEST_CASE("the GPU's transmittance bake agrees with the CPU's within 1e-3 relati
 // The view table too: the GPU bakes it in one pass (three outputs) from the same model code;
 // its planes (logarithms of the sums) agree with the CPU's within 1e-3, i.e. 1e-3 relative.
 TEST_CASE("the GPU's view-table bake agrees with the CPU's within 1e-3 relative, every texel") {
-  for (const auto& [preset, elevation] : {std::pair<std::string, double>{"default.json", 20.0},
-                                          {"mars-sunset.json", 2.0}, {"default.json", -5.0}}) {
+  // (Not a structured binding: clang 14 cannot capture one in CAPTURE's lambda.)
+  for (const auto& example : {std::pair<std::string, double>{"default.json", 20.0}, {"mars-sunset.json", 2.0},
+                              {"default.json", -5.0}}) {
+    const std::string& preset = example.first;
+    const double elevation = example.second;
     CAPTURE(preset);
     CAPTURE(elevation);
     Style style = loadPreset(fs::path(AOAS_SOURCE_DIR) / "styles" / preset);

@@ -54,7 +54,9 @@ std::vector<std::pair<std::string, Style>> accuracySkies() {
 }  // namespace
 
 TEST_CASE("lut table: texel centres and rays round-trip through Bruneton's parameterisation") {
-  for (const auto& [name, style] : accuracySkies()) {
+  for (const auto& entry : accuracySkies()) {
+    const auto& name = entry.first;  // not a structured binding: clang 14 cannot CAPTURE one
+    const auto& style = entry.second;
     CAPTURE(name);
     const dbl::SkyParams p = makeSkyParams(style, ModelTier::Lut);
     double worst = 0;
@@ -80,8 +82,9 @@ TEST_CASE("lut table: the sun's transmittance within 0.2 % of the reference abov
   const gpu::SkyParams f = toFloat(p);
   const TransmittanceTable table = bakeTransmittanceTable(f);
   const TransmittanceTableScope scope(&table);
-  for (const auto& [elevation, bound] : {std::pair{90.0, 0.002}, {30.0, 0.002}, {10.0, 0.002}, {5.0, 0.002},
-                                        {2.0, 0.003}, {1.0, 0.005}, {0.0, 0.01}}) {
+  for (const auto& limit : {std::pair{90.0, 0.002}, {30.0, 0.002}, {10.0, 0.002}, {5.0, 0.002}, {2.0, 0.003},
+                            {1.0, 0.005}, {0.0, 0.01}}) {
+    const double elevation = limit.first, bound = limit.second;  // not a structured binding: clang 14 cannot CAPTURE one
     CAPTURE(elevation);
     double worst = 0;
     for (double h : {0.0, 0.5, 2.0, 8.0, 20.0, 40.0}) {

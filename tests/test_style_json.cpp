@@ -308,7 +308,9 @@ TEST_CASE("style: each bad file is refused (or warned about) with exactly the ex
     if (entry.path().filename() != "expected.txt") corpus.insert(entry.path().filename().string());
   for (const auto& name : corpus) CHECK_MESSAGE(expected.count(name), "expected.txt has no entry for " << name);
 
-  for (const auto& [name, lines] : expected) {
+  for (const auto& entry : expected) {
+    const std::string& name = entry.first;  // not a structured binding: clang 14 cannot CAPTURE one
+    const auto& lines = entry.second;
     CAPTURE(name);
     REQUIRE_MESSAGE(corpus.count(name), "expected.txt lists a file that does not exist: " << name);
     const bool refused = std::any_of(lines.begin(), lines.end(), [](const std::string& l) { return l.rfind("error: ", 0) == 0; });
@@ -424,7 +426,9 @@ TEST_CASE("style: unknown keys are warned about, kept, and written back where th
 
   const std::string saved = sky::serializeStyle(*r.style);
   const json written = json::parse(saved);
-  for (const auto& [pointer, value] : expectedUnknown.items()) {
+  for (const auto& item : expectedUnknown.items()) {
+    const std::string pointer = item.key();  // not a structured binding: clang 14 cannot CAPTURE one
+    const auto& value = item.value();
     CAPTURE(pointer);
     CHECK(written.at(json::json_pointer(pointer)) == value);
   }

@@ -55,7 +55,11 @@ RecoveryReadResult readRecoveryFile(const std::string& file) {
 
 RecoveryReadResult parseRecoveryText(std::string_view text, const std::string& file) {
   const nlohmann::json recovery = nlohmann::json::parse(text, nullptr, false);
-  if (recovery.is_discarded() || !recovery.is_object() || recovery.value("format", "") != kRecoveryFormatName ||
+  // (Each key's type is checked before it is read: json::value throws on a mismatch, and a
+  // damaged recovery file must not stop the editor from starting; found by the fuzzer.)
+  const auto format = recovery.is_object() ? recovery.find("format") : recovery.end();
+  if (recovery.is_discarded() || !recovery.is_object() || format == recovery.end() || !format->is_string() ||
+      format->get<std::string>() != kRecoveryFormatName ||
       !recovery.contains("style") || !recovery["style"].is_object())
     return {std::nullopt, file + ": not an AOAS recovery file"};
   StyleLoadResult loaded = parseStyle(recovery["style"].dump(), file + "#/style");

@@ -111,7 +111,7 @@ MultipleScatteringTable bakeMultipleScatteringTable(gpu::SkyParams& p, const Tra
   // once for all its suns instead of once per texel.
   auto rows = [&](int first, int step) {
     const TransmittanceTableScope scope(&transmittance);
-    std::vector<gpu::MsRay> rays(size_t(gpu::kMsZeniths));
+    std::vector<gpu::MsRay> rays(static_cast<size_t>(gpu::kMsZeniths));
     const float count = float(gpu::kMsZeniths * gpu::kMsAzimuths);
     for (int y = first; y < t.height; y += step) {
       const float h = gpu::multipleScatteringTexelRay(bake, 0, y).y;
