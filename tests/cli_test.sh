@@ -78,6 +78,23 @@ for m, e, r in zip(one["radiance"], one["standardError"], ref):
     assert 0 < e < 0.1 * r and abs(m - r) <= 4 * e, (m, e, r)
 assert all(x > y for x, y in zip(every["radiance"], one["radiance"]))
 PY
+# Issue 14: the style that printed [-nan, -nan, -nan] (not JSON) is refused with its field, and
+# the smallest and largest worlds the ranges now accept print JSON, finite, in every tier.
+printf '%s' '{"format":"aoas-style","version":1,"atmosphere":{"planetRadiusKm":1e-45},"render":{"model":"integrated"}}' > "$work/tiny.json"
+expect_fail "sample a planet of 1e-45 km" "/atmosphere/planetRadiusKm: expected a number in [0.001, 1000000], got 1e-45" \
+  "$AOAS" sample "$work/tiny.json" --dir 0,-1,0
+printf '%s' '{"format":"aoas-style","version":1,"atmosphere":{"planetRadiusKm":0.001,"atmosphereHeightKm":100000,"rayleighScaleHeightKm":0.001,"mieScaleHeightKm":10000}}' > "$work/small-world.json"
+printf '%s' '{"format":"aoas-style","version":1,"atmosphere":{"planetRadiusKm":1000000,"atmosphereHeightKm":0.001,"rayleighScaleHeightKm":10000,"mieScaleHeightKm":0.001},"viewer":{"altitudeKm":100000}}' > "$work/big-world.json"
+for world in small-world big-world; do
+  for model in oneil integrated lut reference; do
+    out=$("$AOAS" sample "$work/$world.json" --model "$model" --dir 0,-1,0 --dir 0,1,0 --dir 1,0,0 --dir 1,-0.0001,0)
+    python3 - "$out" <<'PY' && pass || fail "sample $world with $model: not JSON with finite values: $out"
+import json, math, sys
+v = json.loads(sys.argv[1])
+assert len(v) == 4 and all(len(c) == 3 and all(math.isfinite(x) and x >= 0 for x in c) for c in v)
+PY
+  done
+done
 expect_fail "sample orders without the reference" '--orders all: needs --model reference' "$AOAS" sample --model lut --orders all --dir 0,1,0
 expect_fail "sample bad orders" '--orders zero: expected all or 1 to 1000' "$AOAS" sample --model reference --orders zero --dir 0,1,0
 expect_fail "sample bad direction" '--dir: expected three numbers x,y,z, got "1,2"' "$AOAS" sample --dir 1,2
