@@ -48,7 +48,10 @@ endif()
 
 # Warnings for our own targets only.
 add_library(aoas_warnings INTERFACE)
-target_compile_options(aoas_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
+target_compile_options(aoas_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
+  # The embedded shader sources are one literal per file (sky_model.glsl is over 64 KiB, the
+  # minimum the standard asks compilers to support); gcc and clang take far longer ones.
+  $<$<CXX_COMPILER_ID:Clang>:-Wno-overlength-strings>)
 add_library(sky::warnings ALIAS aoas_warnings)
 
 enable_testing()
