@@ -7,6 +7,7 @@
 import { execFileSync } from 'node:child_process';
 import { writeFileSync } from 'node:fs';
 import { join } from 'node:path';
+import { mulberry32 } from './mulberry32.mjs';
 
 const [work, countText = '60', seedText = '1'] = process.argv.slice(2);
 const { normalizeStyle } = await import(join(work, 'src', 'style.js'));
@@ -14,15 +15,7 @@ const { makeSkyParams, makePatternParams } = await import(join(work, 'src', 'par
 const { styleSchema } = await import(join(work, 'generated', 'aoas-generated.js'));
 const aoas = process.env.AOAS;
 
-// A small deterministic generator (mulberry32).
-let state = Number(seedText) >>> 0;
-const random = () => {
-  state = (state + 0x6d2b79f5) >>> 0;
-  let t = state;
-  t = Math.imul(t ^ (t >>> 15), t | 1);
-  t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-  return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-};
+const random = mulberry32(seedText);
 const resolve = (node) => (node.$ref ? { ...styleSchema.$defs[node.$ref.split('/').pop()], ...node } : node);
 
 function number(node) {

@@ -12,6 +12,7 @@ import { readFileSync, readdirSync, existsSync, statSync } from 'node:fs';
 import { join, extname } from 'node:path';
 import { execFileSync } from 'node:child_process';
 import { createRequire } from 'node:module';
+import { mulberry32 } from './mulberry32.mjs';
 
 const [src, cache, work, ...only] = process.argv.slice(2);
 const require = createRequire(join(cache, 'package.json'));
@@ -243,14 +244,7 @@ for (const preset of presets) {
 // azimuth, budgets from 0.2 to 100 % (a third above 15 %, where oneil can win), multiple
 // scattering from 0 to 2), runtime against tool.
 {
-  let seed = 20261217;
-  const random = () => {
-    seed = (seed + 0x6d2b79f5) >>> 0;
-    let t = seed;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
+  const random = mulberry32(20261217);
   const { writeFileSync } = await import('node:fs');
   const count = Number(process.env.AUTO_STYLES ?? 12);
   const chosen = {};
