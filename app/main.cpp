@@ -317,8 +317,10 @@ int runBench(const BenchArgs& a) {
     sky::ExportBenchOptions options;
     options.quick = a.quick;
     std::cout << sky::formatPreviewBench(sky::runPreviewBench(style, options)) << "\n";
-    std::cout << sky::formatGpuFeatureBench(sky::runGpuFeatureBench(style, options)) << "\n";
-    if (!a.previewOnly) std::cout << sky::formatExportBench(sky::runExportBench(style, options, log), gpu);
+    if (!a.previewOnly) {
+      std::cout << sky::formatGpuFeatureBench(sky::runGpuFeatureBench(style, options)) << "\n";
+      std::cout << sky::formatExportBench(sky::runExportBench(style, options, log), gpu);
+    }
   }
   return 0;
 }

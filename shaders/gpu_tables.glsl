@@ -34,6 +34,12 @@ vec3 multipleScatteringFiltered(int plane, vec2 uv) {
 vec3 transmittanceTableFiltered(vec2 uv) { return texture(uTransmittance, uv).rgb; }
 #endif
 #if defined(AOAS_VIEW_TABLE) && AOAS_VIEW_TABLE == 2
+uniform sampler2D uPreviewLight;
+uniform sampler2D uPreviewMie;
+vec3 previewTableFilteredTexel(int plane, vec2 uv) {
+  if (plane == 1) return texture(uPreviewMie, uv).rgb;
+  return texture(uPreviewLight, uv).rgb;
+}
 vec3 viewTableFilteredTexel(int plane, vec2 uv) {
   if (plane == 0) return texture(uViewRayleigh, uv).rgb;
   if (plane == 1) return texture(uViewMie, uv).rgb;

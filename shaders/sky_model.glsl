@@ -1138,12 +1138,17 @@ Real tierPlanetRadius(IN(SkyParams) p) {
 // What the viewer sees along d given the tier's sample s: the sky plus the sun disk, or
 // the ground as the style asks. horizonInscatter (the sky just above the horizon at d's
 // azimuth) is read only in ground mode "horizon". Linear HDR, never negative.
+// The ground as the style's ground mode draws it, for a sample s that meets it.
+Real3 groundRadiance(IN(SkyParams) p, IN(SkySample) s, IN(Real3) horizonInscatter) {
+  if (groundModeOf(p) == kGroundLit) return s.inscatter + s.transmittance * p.groundColor * s.groundIrradiance / kPi;
+  if (groundModeOf(p) == kGroundHorizon) return horizonInscatter;
+  return p.groundColor * p.sunIlluminance / kPi;
+}
+
 Real3 composeRadiance(IN(SkyParams) p, IN(Real3) d, IN(SkySample) s, IN(Real3) horizonInscatter) {
   Real3 L;
   if (!s.hitsGround) L = s.inscatter + sunDisk(p, d, s.transmittance);
-  else if (groundModeOf(p) == kGroundLit) L = s.inscatter + s.transmittance * p.groundColor * s.groundIrradiance / kPi;
-  else if (groundModeOf(p) == kGroundHorizon) L = horizonInscatter;
-  else L = p.groundColor * p.sunIlluminance / kPi;
+  else L = groundRadiance(p, s, horizonInscatter);
   return max(L, Real3(0));
 }
 
@@ -1239,16 +1244,22 @@ Real viewSunCosine(Real mu, Real mu_s, Real cosAz) {
   return clampCosine(mu * mu_s + safeSqrt(Real(1) - mu * mu) * safeSqrt(Real(1) - mu_s * mu_s) * cosAz);
 }
 
-// One texel of the bake, encoded: the sums along the ray it stands for, the sun at the
-// table's zenith cosine p.viewTableMuS.
-LutView viewTableBakeTexel(IN(SkyParams) p, int x, int y) {
+// The ray texel (x, y) stands for, the sun at the table's zenith cosine p.viewTableMuS: its
+// zenith cosine mu and its cosine nu from the sun.
+Real2 viewTableTexelRay(IN(SkyParams) p, int x, int y) {
   int m = p.viewTableHeight / 2;
   bool ground = y >= m;
   int row = ground ? y - m : y;
   Real2 uc = Real2(Real(x) / Real(max(p.viewTableWidth - 1, 1)), Real(row) / Real(max(m - 1, 1)));
+  Real2 ray = viewTableRay(p.planetRadius, max(p.viewerAltitude, Real(0)), uc, ground);
+  return Real2(ray.x, viewSunCosine(ray.x, p.viewTableMuS, ray.y));
+}
+
+// One texel of the bake, encoded: the sums along the ray it stands for.
+LutView viewTableBakeTexel(IN(SkyParams) p, int x, int y) {
   Real h = max(p.viewerAltitude, Real(0));
-  Real2 ray = viewTableRay(p.planetRadius, h, uc, ground);
-  LutView v = lutView(p, h, ray.x, p.viewTableMuS, viewSunCosine(ray.x, p.viewTableMuS, ray.y));
+  Real2 ray = viewTableTexelRay(p, x, y);
+  LutView v = lutView(p, h, ray.x, p.viewTableMuS, ray.y);
   v.rayleigh = viewTableEncode(p, 0, v.rayleigh);
   v.mie = viewTableEncode(p, 1, v.mie);
   v.transmittance = viewTableEncode(p, 2, v.transmittance);
@@ -1334,22 +1345,115 @@ bool viewTableSteep(IN(ViewTableQuad) q) {
   return max(hi.x - lo.x, max(hi.y - lo.y, hi.z - lo.z)) > kViewTableMaxLogStep;
 }
 
+// A texel of the table as the bake stored it, decoded.
+LutView viewTableDecodedTexel(IN(SkyParams) p, int x, int y) {
+  LutView v;
+  v.rayleigh = viewTableDecode(p, 0, viewTableTexel(0, x, y));
+  v.mie = viewTableDecode(p, 1, viewTableTexel(1, x, y));
+  v.transmittance = viewTableDecode(p, 2, viewTableTexel(2, x, y));
+  v.multiple = multipleScatteringOn(p) ? viewTableDecode(p, 3, viewTableTexel(3, x, y)) : Real3(0);
+  return v;
+}
+
+// The preview table (GPU previews, AOAS_VIEW_TABLE 2; baked per edit from the view table by
+// preview_table.frag.glsl): per texel of the view table, what a preview pixel needs, so that a
+// pixel is two filtered reads instead of four plus the phase functions, the ground and the
+// transmittance table (llvmpipe: a filtered read of a 1280 x 720 frame costs ~4 ms).
+//  * rayleigh: in the sky half, the Rayleigh sums with their phase plus multiple scattering;
+//    in the ground half, the whole ground as the style's ground mode draws it;
+//  * mie: in the sky half, the Mie sums (a pixel applies their phase: its forward peak can be
+//    sharper than the table); 0 in the ground half. Where the table is fine enough for the
+//    style's peak (AOAS_PREVIEW_MIE_IN_TABLE, the host's previewTableCarriesMiePhase), the Mie
+//    sums go into the first plane through their phase and a pixel reads only that one.
+// Both are encoded as the view table's planes 0 and 1.
+LutView previewTableTexel(IN(SkyParams) p, int x, int y) {
+  int m = p.viewTableHeight / 2;
+  Real h = max(p.viewerAltitude, Real(0));
+  Real mu_s = p.viewTableMuS;
+  Real2 ray = viewTableTexelRay(p, x, y);
+  LutView v = viewTableDecodedTexel(p, x, y);
+  LutView t;
+  t.transmittance = Real3(1);
+  t.multiple = Real3(0);
+  if (y < m) {
+#if defined(AOAS_PREVIEW_MIE_IN_TABLE) && AOAS_PREVIEW_MIE_IN_TABLE
+    t.rayleigh = v.rayleigh * rayleighPhase(ray.y) + v.mie * cornetteShanksPhase(p.mieG, ray.y) + v.multiple;
+    t.mie = Real3(0);
+#else
+    t.rayleigh = v.rayleigh * rayleighPhase(ray.y) + v.multiple;
+    t.mie = v.mie;
+#endif
+  } else {
+    SkySample s = lutSample(p, v, h, ray.x, mu_s, ray.y);
+    Real3 horizon = Real3(0);
+    if (groundModeOf(p) == kGroundHorizon) {  // the sky's last row, at the horizon
+      Real2 up = viewTableTexelRay(p, x, m - 1);
+      horizon = lutSample(p, viewTableDecodedTexel(p, x, m - 1), h, up.x, mu_s, up.y).inscatter;
+    }
+    t.rayleigh = max(groundRadiance(p, s, horizon), Real3(0));
+    t.mie = Real3(0);
+  }
+  t.rayleigh = viewTableEncode(p, 0, t.rayleigh);
+  t.mie = viewTableEncode(p, 1, t.mie);
+  return t;
+}
+
+// Texture coordinates of a direction's position in the table (for the texture unit's filter).
+Real2 viewTableFilterUv(IN(SkyParams) p, IN(ViewTablePosition) at) {
+  Real row = at.ground ? at.y + Real(p.viewTableHeight / 2) : at.y;
+  return Real2((at.x + Real(0.5)) / Real(p.viewTableWidth), (row + Real(0.5)) / Real(p.viewTableHeight));
+}
+
 #if defined(AOAS_VIEW_TABLE) && AOAS_VIEW_TABLE == 2
 // Interactive previews (GPU only) filter in the texture unit: one filtered fetch per plane at
 // texture coordinates uv (the host sets the planes' filter to linear). A texel centre falls on
 // every row end, so the filter never blends the sky half with the ground half.
 Real3 viewTableFilteredTexel(int plane, Real2 uv);
+Real3 previewTableFilteredTexel(int plane, Real2 uv);
 
 LutView viewTableLookup(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
-  ViewTablePosition at = viewTablePosition(p, h, mu, mu_s, nu);
-  Real row = at.ground ? at.y + Real(p.viewTableHeight / 2) : at.y;
-  Real2 uv = Real2((at.x + Real(0.5)) / Real(p.viewTableWidth), (row + Real(0.5)) / Real(p.viewTableHeight));
+  Real2 uv = viewTableFilterUv(p, viewTablePosition(p, h, mu, mu_s, nu));
   LutView v;
   v.rayleigh = viewTableDecode(p, 0, viewTableFilteredTexel(0, uv));
   v.mie = viewTableDecode(p, 1, viewTableFilteredTexel(1, uv));
   v.transmittance = viewTableDecode(p, 2, viewTableFilteredTexel(2, uv));
   v.multiple = multipleScatteringOn(p) ? viewTableDecode(p, 3, viewTableFilteredTexel(3, uv)) : Real3(0);
   return v;
+}
+
+// sunDisk for previews, without its inverse sine (a software rasteriser runs every line of a
+// shader for every pixel, so sunDisk's early out saves nothing there): the angle from the chord c,
+// 2 asin(c / 2) = c + c^3 / 24 + 3 c^5 / 640 + ..., to 1e-4 up to 30 degrees from the sun.
+Real3 previewSunDisk(IN(SkyParams) p, IN(Real3) viewDir, IN(Real3) transmittance) {
+  Real alpha = max(p.sunAngularRadius, Real(1e-9));
+  Real chord = length(viewDir - p.sunDirection);
+  Real c2 = chord * chord;
+  Real theta = chord * (Real(1) + c2 * (Real(1) / Real(24) + c2 * Real(3.0 / 640.0)));
+  Real edge = Real(0.05) * alpha;
+  Real coverage = Real(1) - smoothstep(alpha - edge, alpha + edge, theta);
+  Real x = min(theta / alpha, Real(1));
+  Real limb = Real(1) - p.sunLimbDarkening * (Real(1) - safeSqrt(Real(1) - x * x));
+  return (p.sunAngularRadius > Real(0) ? coverage * limb : Real(0)) * p.sunDiskRadiance * transmittance;
+}
+
+// What a preview pixel shows along d (clear skies; up: the viewer's apex), from the preview
+// table: the sky's light, the Mie sums through their phase, the sun disk. The disk's
+// transmittance is the host's along the ray to the sun's centre, sunT, varying across the disk
+// with the view's zenith cosine at the rate sunTSlope (d T / d mu; sunset reddens its lower
+// limb): a preview reads no transmittance per pixel.
+Real3 previewRadiance(IN(SkyParams) p, IN(Real3) d, IN(Real3) up, IN(Real3) sunT, IN(Real3) sunTSlope) {
+  Real h = max(p.viewerAltitude, Real(0));
+  Real mu = clampCosine(dot(d, up));
+  Real mu_s = clampCosine(dot(p.sunDirection, up));
+  Real nu = clampCosine(dot(d, p.sunDirection));
+  ViewTablePosition at = viewTablePosition(p, h, mu, mu_s, nu);
+  Real2 uv = viewTableFilterUv(p, at);
+  Real3 L = viewTableDecode(p, 0, previewTableFilteredTexel(0, uv));
+#if AOAS_ENABLE_MIE && !(defined(AOAS_PREVIEW_MIE_IN_TABLE) && AOAS_PREVIEW_MIE_IN_TABLE)
+  L += viewTableDecode(p, 1, previewTableFilteredTexel(1, uv)) * cornetteShanksPhase(p.mieG, nu);
+#endif
+  if (!at.ground) L += previewSunDisk(p, d, max(sunT + sunTSlope * (mu - mu_s), Real3(0)));
+  return max(L, Real3(0));
 }
 #else
 // The table's sums for a view ray (h is the viewer's altitude the table was baked for):

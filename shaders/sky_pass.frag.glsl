@@ -21,6 +21,8 @@ uniform int uRowsDown;        // 1: GL row 0 is the image's top row (offscreen r
 uniform vec3 uUp;             // the viewer's apex (local up)
 uniform float uExposure;
 uniform int uToneOperator;
+uniform vec3 uSunTransmittance;       // previews (AOAS_VIEW_TABLE 2): the sun disk's transmittance
+uniform vec3 uSunTransmittanceSlope;  // and its rate along the zenith cosine (previewRadiance)
 // The pattern layer's parameters (pattern_types.glsl), std140; inactive (and not bound)
 // when both features are compiled out.
 layout(std140) uniform PatternBlock { PatternParams uPattern; };
@@ -39,6 +41,8 @@ void main() {
 #endif
 #if AOAS_ENABLE_AMBIGUITY || AOAS_ENABLE_CLOUDS
   vec3 L = patternedSkyRadiance(uSky, uPattern, d, uUp);
+#elif AOAS_VIEW_TABLE == 2
+  vec3 L = previewRadiance(uSky, d, uUp, uSunTransmittance, uSunTransmittanceSlope);
 #else
   vec3 L = skyRadiance(uSky, d, uUp);
 #endif

@@ -21,8 +21,10 @@ target_compile_definitions(aoas_core_tests PRIVATE AOAS_SOURCE_DIR="${PROJECT_SO
 doctest_discover_tests(aoas_core_tests PROPERTIES LABELS unit)
 
 # End-to-end tests of the aoas command line.
+# AOAS_SANITIZED=1 (the sanitized build) leaves out the bench smoke runs: the same model code is
+# under the sanitizers in the unit suites, and the bench's quick run takes minutes there.
 add_test(NAME cli COMMAND ${CMAKE_COMMAND} -E env AOAS=$<TARGET_FILE:aoas> SRC=${PROJECT_SOURCE_DIR}
-         bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh)
+         AOAS_SANITIZED=$<BOOL:${AOAS_SANITIZE}> bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh)
 
 # The shared model is valid GLSL 4.50 (glslang-tools).
 add_test(NAME glsl_compiles COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/glsl_compile_test.sh ${PROJECT_SOURCE_DIR}/shaders)

@@ -115,7 +115,8 @@ expect_fail "render with a bad style" '/sun/elevationDeg' "$AOAS" render "$work/
 # every command that takes a style reads the format: a preset renders and samples
 "$AOAS" sample "$SRC/styles/earth-sunset.json" --dir 0,0.1,-1 >/dev/null && pass || fail "sample a preset"
 
-# --- bench (smoke: the table's header and every tier)
+# --- bench (smoke: the table's header and every tier); not in the sanitized build (tests/CMakeLists.txt)
+if [ "${AOAS_SANITIZED:-0}" != 1 ]; then
 bench=$("$AOAS" bench --quick 2>/dev/null)
 echo "$bench" | grep -q "| sky | tier |" && echo "$bench" | grep -q "oneil (default)" \
   && echo "$bench" | grep -q "integrated (default)" && echo "$bench" | grep -q "lut (default)" \
@@ -136,5 +137,6 @@ assert len(front) == 1 and len(front[0].get("points").split()) >= 2
 PY
 echo "$bench" | grep -q "^auto on [0-9]* styles: budget met " && pass || fail "bench --auto: $bench"
 rm -rf "$plotdir"
+fi
 
 finish

@@ -905,6 +905,71 @@ TEST_CASE("lut drawn from its view table matches the per-pixel lut sky (export a
   }
 }
 
+// The editor's preview (one filtered read of the preview table per pixel, the sun disk through
+// the host's transmittance) against the per-pixel lut sky, where the preview table does the most:
+// the sun's disk and its aerosol glow (the table carrying the Mie phase, g = 0.8, and not, g = 0.95)
+// and the ground in each mode. Measured: see the MESSAGE.
+TEST_CASE("the preview draws the sun, its glow and the ground as the per-pixel lut sky") {
+  CHECK(previewTableCarriesMiePhase(0.8, kPreviewViewTableWidth, kPreviewViewTableHeight));
+  CHECK_FALSE(previewTableCarriesMiePhase(0.9, kPreviewViewTableWidth, kPreviewViewTableHeight));
+  CHECK(previewTableCarriesMiePhase(0.0, kPreviewViewTableWidth, kPreviewViewTableHeight));
+  struct View {
+    const char* what;
+    double yawFromSun, pitchFromSun, fov;  // pitch relative to the sun's elevation, or absolute below
+    bool absolutePitch;
+  };
+  const View views[] = {{"the disk", 0.0, 0.0, 3.0, false},
+                        {"the glow", 0.0, 0.0, 40.0, false},
+                        {"the ground", 40.0, -25.0, 60.0, true}};
+  for (double elevation : {30.0, 4.0}) {
+    for (double g : {0.8, 0.95}) {
+      for (GroundMode ground : {GroundMode::Lit, GroundMode::Horizon, GroundMode::Color}) {
+        Style style = defaultStyle();
+        style.render.model = ModelTier::Lut;
+        style.sun.elevationDeg = elevation;
+        style.scattering.mieAnisotropy = g;
+        style.ground.mode = ground;
+        std::string error;
+        auto exact = GpuSkyRenderer::createHeadless(style, ModelTier::Lut, &error);
+        REQUIRE_MESSAGE(exact != nullptr, error);
+        exact->setViewTableSize(0, 0);
+        REQUIRE_MESSAGE(exact->setStyle(style, ModelTier::Lut, &error), error);
+        auto preview = GpuSkyRenderer::createHeadless(style, ModelTier::Lut, &error);
+        REQUIRE_MESSAGE(preview != nullptr, error);
+        preview->setViewTableSize(kPreviewViewTableWidth, kPreviewViewTableHeight, true);
+        REQUIRE_MESSAGE(preview->setStyle(style, ModelTier::Lut, &error), error);
+        for (const View& v : views) {
+          if (ground != GroundMode::Lit && std::string(v.what) != "the ground") continue;
+          Camera camera;
+          camera.yawDeg = style.sun.azimuthDeg + v.yawFromSun;
+          camera.pitchDeg = v.absolutePitch ? v.pitchFromSun : elevation + v.pitchFromSun;
+          camera.fovYDeg = v.fov;
+          const ViewBasis b = cameraBasis(camera, 96, 54);
+          const RgbImage a = exact->renderView(b, 96, 54), p = preview->renderView(b, 96, 54);
+          REQUIRE(a.pixels.size() == p.pixels.size());
+          std::vector<double> rel;
+          for (size_t i = 0; i < a.pixels.size(); ++i) {
+            REQUIRE(std::isfinite(p.pixels[i]));
+            rel.push_back(std::abs(double(p.pixels[i]) - a.pixels[i]) / std::max(double(a.pixels[i]), 1e-4));
+          }
+          std::sort(rel.begin(), rel.end());
+          const double median = rel[rel.size() / 2], p95 = rel[size_t(0.95 * double(rel.size() - 1))];
+          MESSAGE("preview vs per-pixel lut, sun " << elevation << ", g " << g << ", ground " << int(ground) << ", "
+                                                   << std::string(v.what) << ": median " << median << ", p95 " << p95
+                                                   << ", max " << rel.back());
+          CAPTURE(elevation);
+          CAPTURE(g);
+          const std::string what = v.what;
+          CAPTURE(what);
+          CHECK(median <= 0.005);
+          CHECK(p95 <= 0.015);
+          CHECK(rel.back() <= 0.05);
+        }
+      }
+    }
+  }
+}
+
 // A 20 x 20 cube face drawn on the GPU is what the CPU draws, 99.5 % of its values within the
 // tier's bound. lut: its view table's log/exp differ between llvmpipe and libm (<= 6e-4, see
 // above); in twilight the sky near the planet's shadow falls by decades per degree, so the float

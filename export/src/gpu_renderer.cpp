@@ -22,6 +22,9 @@ constexpr int kViewUnit = 6;
 constexpr int kViewPlanes = 4;
 constexpr const char* kViewSamplers[kViewPlanes] = {"uViewRayleigh", "uViewMie", "uViewTransmittance", "uViewMultiple"};
 constexpr int kMsUnit = 10;  // psi_ms; its anisotropic plane on kMsUnit + 1
+// Previews: the preview table's two planes (sky_model.glsl, previewTableTexel) on units 12, 13.
+constexpr int kPreviewUnit = 12;
+constexpr const char* kPreviewSamplers[2] = {"uPreviewLight", "uPreviewMie"};
 
 GLuint compileShader(GLenum type, const std::string& source, std::string* error) {
   GLuint shader = glCreateShader(type);
@@ -164,6 +167,9 @@ GpuSkyRenderer::~GpuSkyRenderer() {
   if (msFbo_) glDeleteFramebuffers(1, &msFbo_);
   if (msTexture_) glDeleteTextures(1, &msTexture_);
   if (msAnisotropicTexture_) glDeleteTextures(1, &msAnisotropicTexture_);
+  if (previewProgram_) glDeleteProgram(previewProgram_);
+  if (previewFbo_) glDeleteFramebuffers(1, &previewFbo_);
+  if (previewTextures_[0]) glDeleteTextures(2, previewTextures_);
 }
 
 std::string GpuSkyRenderer::description() const {
@@ -234,6 +240,9 @@ bool GpuSkyRenderer::setStyle(const Style& style, std::optional<ModelTier> tier,
   features.viewTable = viewTableWidth_ > 0 && viewTableHeight_ > 0 && features.tier == gpu::kModelLut &&
                        !features.ambiguity && !features.clouds;
   features.viewTableOnly = features.viewTable && viewTableOnly_;
+  features.preview = viewTableOnly_;
+  features.previewMieInTable = features.viewTableOnly && features.mie &&
+                               previewTableCarriesMiePhase(style.scattering.mieAnisotropy, viewTableWidth_, viewTableHeight_);
   const bool rebuild = passes_.empty() || !(features == features_);
   // What the tables were baked from, before this edit (an edit that touches none of their
   // inputs keeps them: sameTransmittanceInputs, sameViewTableInputs).
@@ -245,7 +254,8 @@ bool GpuSkyRenderer::setStyle(const Style& style, std::optional<ModelTier> tier,
   if (rebuild) {  // the bakes are compiled for the features too
     if (viewProgram_) glDeleteProgram(viewProgram_);
     if (msProgram_) glDeleteProgram(msProgram_);
-    viewProgram_ = msProgram_ = 0;
+    if (previewProgram_) glDeleteProgram(previewProgram_);
+    viewProgram_ = msProgram_ = previewProgram_ = 0;
   }
   if (rebuild) {
     for (const SkyPass& pass : passes_) glDeleteProgram(pass.program);
@@ -261,6 +271,9 @@ bool GpuSkyRenderer::setStyle(const Style& style, std::optional<ModelTier> tier,
   if (tables && !keepTransmittance && !bakeTransmittance(error)) return false;
   if (features_.multipleScattering && !keepMultiple && !bakeMultipleScattering(error)) return false;
   if (features_.viewTable && !keepView && !bakeViewTable(error)) return false;
+  // A preview's table holds the ground, the phase and the sun's illuminance too: re-made at
+  // every edit from the view table (one pass over its texels, ~1 ms on llvmpipe).
+  if (features_.viewTableOnly && !bakePreviewTable(error)) return false;
   ++paramsVersion_;  // each pass takes the new parameters when next used (after the bakes: they
                      // carry the view table's size)
   // A renderer that draws into its host's window builds its preview's pass now, so that a
@@ -350,6 +363,41 @@ bool GpuSkyRenderer::bakeViewTable(std::string* error) {
   return true;
 }
 
+// Previews: the preview table from the view table just baked (previewTableTexel), and the sun
+// disk's transmittance along the ray to the sun's centre and its rate with the zenith cosine
+// across the disk (previewRadiance), integrated here once per edit.
+bool GpuSkyRenderer::bakePreviewTable(std::string* error) {
+  if (!previewProgram_) {
+    previewProgram_ = linkProgram(glslVersion_, assemblePreviewTableShader(features_, glslVersion_), error);
+    if (!previewProgram_) return false;
+  }
+  if (!previewTextures_[0]) {
+    glGenTextures(2, previewTextures_);
+    glGenFramebuffers(1, &previewFbo_);
+  }
+  // (Re)allocated with the view table's size: bakeViewTable may just have changed it.
+  for (int i = 0; i < 2; ++i) allocateTableTexture(previewTextures_[i], kPreviewUnit + i, viewWidth_, viewHeight_, GL_LINEAR);
+  uploadSkyParams(previewProgram_);
+  bindOnUnits({{kTableUnit, tableTexture_}});
+  for (int i = 0; i < kViewPlanes; ++i) bindOnUnits({{kViewUnit + i, viewTextures_[i]}});
+  if (!drawIntoTextures(previewFbo_, previewTextures_, 2, vao_, viewWidth_, viewHeight_)) {
+    *error = "two RGBA32F render targets for the preview table are not supported";
+    return false;
+  }
+  const gpu::SkyParams& p = sky_->floatParams();
+  const float h = std::max(p.viewerAltitude, 0.0f);
+  const auto toSun = [&](float mu) {
+    mu = std::clamp(mu, -1.0f, 1.0f);
+    if (gpu::rayHitsGround(p.planetRadius, h, mu)) return glm::vec3(0.0f);
+    return glm::exp(-gpu::opticalDepthToTop(p, h, mu, 256));
+  };
+  const float elevation = std::asin(std::clamp(p.sunDirection.y, -1.0f, 1.0f));
+  const float muC = p.sunDirection.y, muHi = std::sin(std::min(elevation + p.sunAngularRadius, 1.5707963f));
+  previewSunTransmittance_ = toSun(muC);
+  previewSunTransmittanceSlope_ = muHi > muC ? (toSun(muHi) - previewSunTransmittance_) / (muHi - muC) : glm::vec3(0.0f);
+  return true;
+}
+
 // psi_ms, baked on the GPU by the model's multipleScatteringBakeTexel (which reads the
 // transmittance table), then bound for the sky pass and the view-table bake.
 bool GpuSkyRenderer::bakeMultipleScattering(std::string* error) {
@@ -383,6 +431,8 @@ void GpuSkyRenderer::bindTables() {
     bindOnUnits({{kMsUnit, msTexture_}, {kMsUnit + 1, msAnisotropicTexture_}});
   if (features_.viewTable && viewTextures_[0])
     for (int i = 0; i < kViewPlanes; ++i) bindOnUnits({{kViewUnit + i, viewTextures_[i]}});
+  if (features_.viewTableOnly && previewTextures_[0])
+    for (int i = 0; i < 2; ++i) bindOnUnits({{kPreviewUnit + i, previewTextures_[i]}});
 }
 
 namespace {
@@ -492,6 +542,9 @@ void GpuSkyRenderer::uploadSkyParams(unsigned program) {
   // The tables' samplers (absent, -1, where a pass does not read them).
   i1("uTransmittance", kTableUnit);
   for (int i = 0; i < kViewPlanes; ++i) i1(kViewSamplers[i], kViewUnit + i);
+  for (int i = 0; i < 2; ++i) i1(kPreviewSamplers[i], kPreviewUnit + i);
+  f3("uSunTransmittance", previewSunTransmittance_);
+  f3("uSunTransmittanceSlope", previewSunTransmittanceSlope_);
   i1("uMultipleScattering", kMsUnit);
   i1("uMultipleScatteringAnisotropic", kMsUnit + 1);
   i1("uSky.msTableWidth", features_.multipleScattering ? kMsTableWidth : 0);

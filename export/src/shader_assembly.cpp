@@ -31,6 +31,18 @@ ShaderFeatures shaderFeaturesFor(const Style& style, ModelTier tier) {
   return f;
 }
 
+bool previewTableCarriesMiePhase(double g, int width, int height) {
+  g = std::min(std::abs(g), 0.999);
+  if (g < 1e-6) return true;  // isotropic
+  const double pi = 3.14159265358979323846;
+  const int m = std::max(height / 2, 2);
+  // The steps: azimuth pi / (w - 1); zenith angle at the zenith row, the warp's widest,
+  // d theta / d c = 2 theta_h (1 - c) at c = 0 over m - 1 rows (theta_h <= pi: any viewer).
+  const double step = std::max(pi / double(std::max(width - 1, 1)), 2.0 * (pi / 2.0) / double(m - 1));
+  const double theta0 = (1.0 - g) / std::sqrt(g);
+  return 3.0 * step * step / (8.0 * theta0 * theta0) <= 0.02;
+}
+
 bool planetShadowPossible(const Style& style) {
   const double R = style.atmosphere.planetRadiusKm, top = style.atmosphere.atmosphereHeightKm;
   const double h = std::max(style.viewer.altitudeKm, 0.0);
@@ -69,6 +81,8 @@ std::string assembleSkyFragmentShader(const ShaderFeatures& features, const SkyP
   src += "#define AOAS_VIEW_TABLE " + std::to_string(int(read)) + "\n";
   src += "#define AOAS_PROJECTION " + std::to_string(variant.projection) + "\n";
   src += define("AOAS_OUTPUT_SRGB", variant.srgb);
+  src += define("AOAS_FAST_SRGB", variant.srgb && features.preview);
+  src += define("AOAS_PREVIEW_MIE_IN_TABLE", features.previewMieInTable);
   src += "#define AOAS_TONE_OPERATOR " + std::to_string(variant.srgb ? variant.toneOperator : -1) + "\n";
   for (std::string_view part : {aoas::shaders::kGlslPrelude, aoas::shaders::kSkyTypes, aoas::shaders::kSkyModel,
                                 aoas::shaders::kGpuTables, aoas::shaders::kTonemap, aoas::shaders::kProjection, aoas::shaders::kPatternTypes,
@@ -104,6 +118,16 @@ std::string assembleViewTableBakeShader(const ShaderFeatures& features, int glsl
                                 define("AOAS_PLANET_SHADOW", features.planetShadow) +
                                 define("AOAS_ENABLE_MIE", features.mie) + define("AOAS_ENABLE_OZONE", features.ozone),
                             aoas::shaders::kViewTableBake);
+}
+
+std::string assemblePreviewTableShader(const ShaderFeatures& features, int glslVersion) {
+  return assembleBakeShader(glslVersion,
+                            "#define AOAS_VIEW_TABLE 0\n" + define("AOAS_MULTIPLE_SCATTERING", features.multipleScattering) +
+                                define("AOAS_PLANET_SHADOW", features.planetShadow) +
+                                define("AOAS_ENABLE_MIE", features.mie) + define("AOAS_ENABLE_OZONE", features.ozone) +
+                                "#define AOAS_GROUND_MODE " + std::to_string(features.groundMode) + "\n" +
+                                define("AOAS_PREVIEW_MIE_IN_TABLE", features.previewMieInTable),
+                            aoas::shaders::kPreviewTable);
 }
 
 std::string assembleMultipleScatteringBakeShader(const ShaderFeatures& features, int glslVersion) {

@@ -23,10 +23,19 @@ struct ShaderFeatures {
                              // ray (planetShadowPossible), its tests compiled out
   bool viewTable = false;  // lut drawn from its view table (GpuSkyRenderer::setViewTableSize)
   bool viewTableOnly = false;  // ... filtered everywhere, never integrated (interactive previews)
+  bool preview = false;  // an interactive preview (8-bit canvas): sRGB by a fit (tonemap.glsl)
+  bool previewMieInTable = false;  // with viewTableOnly: the preview table carries the Mie phase too
   bool operator==(const ShaderFeatures&) const = default;
 };
 
 ShaderFeatures shaderFeaturesFor(const Style& style, ModelTier tier);
+
+// Whether a w x h preview table can carry the aerosols' phase (Cornette-Shanks, anisotropy g)
+// baked in at its texels (sky_model.glsl, previewTableTexel): its peak's log, filtered
+// linearly between texels, is off by at most 3 D^2 / (8 theta0^2), theta0 = (1 - |g|) / sqrt(|g|)
+// its angular width and D the table's largest texel step near any sun (the zenith row's). True
+// when that is <= 2 %: then a preview pixel skips a second read (g <= ~0.8 at 128 x 128).
+bool previewTableCarriesMiePhase(double g, int width, int height);
 
 // Whether any point of any view ray (or the ground under it) can be in the planet's shadow:
 // false when r mu_s exceeds the longest ray through the atmosphere, sqrt(r^2 - R^2) +
@@ -63,6 +72,8 @@ std::string assembleSkyFragmentShader(const ShaderFeatures& features, const SkyP
 std::string assembleTransmittanceBakeShader(int glslVersion = 450);
 // The lut tier's view-table bake: three outputs, one per plane (draw it over the table's W x H).
 std::string assembleViewTableBakeShader(const ShaderFeatures& features, int glslVersion = 450);
+// The preview table (previews of the lut tier): two outputs, over the view table's W x H.
+std::string assemblePreviewTableShader(const ShaderFeatures& features, int glslVersion = 450);
 // The multiple-scattering bake: one fragment per texel of psi_ms.
 std::string assembleMultipleScatteringBakeShader(const ShaderFeatures& features, int glslVersion = 450);
 // The matching vertex shader (a full-screen triangle from gl_VertexID).
