@@ -47,3 +47,29 @@ TEST_CASE("exposure 0 and 1e6, NaN, Inf and negative radiance never reach a pixe
     CHECK(gpu::tonemapToSrgb(glm::vec3(inf), 0.0f, op) == glm::vec3(0.0f));  // inf * 0
   }
 }
+
+// The previews' sRGB (AOAS_FAST_SRGB, tonemap.glsl): compiled here as the GPU preview compiles it,
+// in float, and held to a quarter of an 8-bit step of the standard's curve everywhere in [0, 1].
+namespace fast_srgb {
+using namespace glm;
+using sky::gpu::kToneAces, sky::gpu::kToneLinear, sky::gpu::kToneReinhard;
+using Real = float;
+using Real2 = glm::vec2;
+using Real3 = glm::vec3;
+#define AOAS_FAST_SRGB 1
+#undef AOAS_TONEMAP_GLSL
+#include "tonemap.glsl"
+#undef AOAS_FAST_SRGB
+}  // namespace fast_srgb
+
+TEST_CASE("the previews' sRGB fit is within a quarter of an 8-bit step of the curve") {
+  double worst = 0.0;
+  for (int i = 0; i <= 100000; ++i) {
+    const double c = double(i) / 100000.0;
+    worst = std::max(worst, std::abs(double(fast_srgb::srgbEncode(float(c))) - dbl::srgbEncode(c)));
+  }
+  MESSAGE("fast sRGB: largest difference " << worst * 255.0 << " of an 8-bit step");
+  CHECK(worst * 255.0 <= 0.25);
+  CHECK(fast_srgb::srgbEncode(0.0f) == 0.0f);
+  CHECK(fast_srgb::srgbEncode(2.0f) == doctest::Approx(1.0).epsilon(1e-3));
+}
