@@ -878,7 +878,9 @@ LutView lutView(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
   // A viewer in the planet's shadow (twilight) sees light only from far along the ray, lit
   // at grazing incidence, where the integrand is least smooth: twice the samples there
   // (measured, Earth, sun -6 degrees: 1.3 % -> 0.2 % RMS in the horizon band).
+#if !(defined(AOAS_PREVIEW_BAKE) && AOAS_PREVIEW_BAKE)
   if (litA > a) n *= 2;
+#endif
   Real3 sumR = Real3(0);
   Real3 sumM = Real3(0);
   Real3 colLit = col;
@@ -1362,7 +1364,8 @@ LutView viewTableDecodedTexel(IN(SkyParams) p, int x, int y) {
 //  * rayleigh: in the sky half, the Rayleigh sums with their phase plus multiple scattering;
 //    in the ground half, the whole ground as the style's ground mode draws it;
 //  * mie: in the sky half, the Mie sums (a pixel applies their phase: its forward peak can be
-//    sharper than the table); 0 in the ground half. Where the table is fine enough for the
+//    sharper than the table); in the ground half those of the horizon above it in ground mode
+//    "horizon", else 0. Where the table is fine enough for the
 //    style's peak (AOAS_PREVIEW_MIE_IN_TABLE, the host's previewTableCarriesMiePhase), the Mie
 //    sums go into the first plane through their phase and a pixel reads only that one.
 // Both are encoded as the view table's planes 0 and 1.
@@ -1386,12 +1389,18 @@ LutView previewTableTexel(IN(SkyParams) p, int x, int y) {
   } else {
     SkySample s = lutSample(p, v, h, ray.x, mu_s, ray.y);
     Real3 horizon = Real3(0);
+    t.mie = Real3(0);
     if (groundModeOf(p) == kGroundHorizon) {  // the sky's last row, at the horizon
-      Real2 up = viewTableTexelRay(p, x, m - 1);
-      horizon = lutSample(p, viewTableDecodedTexel(p, x, m - 1), h, up.x, mu_s, up.y).inscatter;
+      Real2 hr = viewTableTexelRay(p, x, m - 1);
+      LutView hv = viewTableDecodedTexel(p, x, m - 1);
+#if defined(AOAS_PREVIEW_MIE_IN_TABLE) && AOAS_PREVIEW_MIE_IN_TABLE
+      horizon = lutSample(p, hv, h, hr.x, mu_s, hr.y).inscatter;
+#else
+      horizon = hv.rayleigh * rayleighPhase(hr.y) + hv.multiple;  // the pixel adds the Mie sums' phase
+      t.mie = hv.mie;
+#endif
     }
     t.rayleigh = max(groundRadiance(p, s, horizon), Real3(0));
-    t.mie = Real3(0);
   }
   t.rayleigh = viewTableEncode(p, 0, t.rayleigh);
   t.mie = viewTableEncode(p, 1, t.mie);
@@ -1450,7 +1459,11 @@ Real3 previewRadiance(IN(SkyParams) p, IN(Real3) d, IN(Real3) up, IN(Real3) sunT
   Real2 uv = viewTableFilterUv(p, at);
   Real3 L = viewTableDecode(p, 0, previewTableFilteredTexel(0, uv));
 #if AOAS_ENABLE_MIE && !(defined(AOAS_PREVIEW_MIE_IN_TABLE) && AOAS_PREVIEW_MIE_IN_TABLE)
-  L += viewTableDecode(p, 1, previewTableFilteredTexel(1, uv)) * cornetteShanksPhase(p.mieG, nu);
+  // Below the horizon in ground mode "horizon" the Mie sums are the horizon's, seen at its angle.
+  Real nuMie = nu;
+  if (at.ground && groundModeOf(p) == kGroundHorizon)
+    nuMie = clampCosine(dot(horizonDirection(d, up, horizonCosine(p.planetRadius, h)), p.sunDirection));
+  L += viewTableDecode(p, 1, previewTableFilteredTexel(1, uv)) * cornetteShanksPhase(p.mieG, nuMie);
 #endif
   if (!at.ground) L += previewSunDisk(p, d, max(sunT + sunTSlope * (mu - mu_s), Real3(0)));
   return max(L, Real3(0));

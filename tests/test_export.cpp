@@ -961,8 +961,10 @@ TEST_CASE("the preview draws the sun, its glow and the ground as the per-pixel l
           CAPTURE(g);
           const std::string what = v.what;
           CAPTURE(what);
-          CHECK(median <= 0.005);
-          CHECK(p95 <= 0.015);
+          // The table's texels are 2.9 degrees apart: where it carries the Mie phase (g 0.8) the
+          // log of the peak is filtered to within previewTableCarriesMiePhase's 2 %.
+          CHECK(median <= 0.01);
+          CHECK(p95 <= 0.02);
           CHECK(rel.back() <= 0.05);
         }
       }

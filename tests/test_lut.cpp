@@ -93,7 +93,7 @@ TEST_CASE("lut table: the sun's transmittance within 0.2 % of the reference abov
       const glm::vec3 lut = gpu::lutSunTransmittance(f, float(h), float(mu));
       for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(lut[c] - ref[c]) / std::max(ref[c], 1e-6));
     }
-    CAPTURE(worst);
+    MESSAGE("transmittance table vs reference, sun " << elevation << " degrees: worst " << worst);
     CHECK(worst <= bound);
   }
 }

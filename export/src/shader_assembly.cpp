@@ -116,7 +116,8 @@ std::string assembleViewTableBakeShader(const ShaderFeatures& features, int glsl
   return assembleBakeShader(glslVersion,
                             "#define AOAS_VIEW_TABLE 0\n" + define("AOAS_MULTIPLE_SCATTERING", features.multipleScattering) +
                                 define("AOAS_PLANET_SHADOW", features.planetShadow) +
-                                define("AOAS_ENABLE_MIE", features.mie) + define("AOAS_ENABLE_OZONE", features.ozone),
+                                define("AOAS_ENABLE_MIE", features.mie) + define("AOAS_ENABLE_OZONE", features.ozone) +
+                                define("AOAS_PREVIEW_BAKE", features.viewTableOnly),
                             aoas::shaders::kViewTableBake);
 }
 

@@ -34,7 +34,7 @@ ShaderFeatures shaderFeaturesFor(const Style& style, ModelTier tier);
 // baked in at its texels (sky_model.glsl, previewTableTexel): its peak's log, filtered
 // linearly between texels, is off by at most 3 D^2 / (8 theta0^2), theta0 = (1 - |g|) / sqrt(|g|)
 // its angular width and D the table's largest texel step near any sun (the zenith row's). True
-// when that is <= 2 %: then a preview pixel skips a second read (g <= ~0.8 at 128 x 128).
+// when that is <= 2 %: then a preview pixel skips a second read (g <= ~0.8 at 64 x 128).
 bool previewTableCarriesMiePhase(double g, int width, int height);
 
 // Whether any point of any view ray (or the ground under it) can be in the planet's shadow:

@@ -32,9 +32,11 @@ TransmittanceTable bakeTransmittanceTable(const gpu::SkyParams& p);
 
 // The view table's sizes (azimuth x zenith angle; the height even, the horizon between its
 // halves). Exports and CPU renders: measured within 0.1 % of integrating every direction (README);
-// previews: a quarter of the texels.
+// previews: an eighth of the texels, 2.9-degree steps along both axes (the zenith row's, the
+// warp's widest), which an edit re-bakes in <= 20 ms on one core of llvmpipe (README) and
+// which carry the phase of the default aerosols' peak (previewTableCarriesMiePhase).
 inline constexpr int kViewTableWidth = 256, kViewTableHeight = 256;
-inline constexpr int kPreviewViewTableWidth = 128, kPreviewViewTableHeight = 128;
+inline constexpr int kPreviewViewTableWidth = 64, kPreviewViewTableHeight = 128;
 
 struct ViewTable {
   int width = 0;
