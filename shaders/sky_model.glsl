@@ -1446,7 +1446,8 @@ Real3 previewSunDisk(IN(SkyParams) p, IN(Real3) viewDir, IN(Real3) transmittance
 }
 
 // What a preview pixel shows along d (clear skies; up: the viewer's apex), from the preview
-// table: the sky's light, the Mie sums through their phase, the sun disk. The disk's
+// table: the sky's light, the Mie sums through their phase, the sun disk (left out by
+// AOAS_SUN_DISK 0: the host draws the disk's few pixels in a second pass). The disk's
 // transmittance is the host's along the ray to the sun's centre, sunT, varying across the disk
 // with the view's zenith cosine at the rate sunTSlope (d T / d mu; sunset reddens its lower
 // limb): a preview reads no transmittance per pixel.
@@ -1465,7 +1466,9 @@ Real3 previewRadiance(IN(SkyParams) p, IN(Real3) d, IN(Real3) up, IN(Real3) sunT
     nuMie = clampCosine(dot(horizonDirection(d, up, horizonCosine(p.planetRadius, h)), p.sunDirection));
   L += viewTableDecode(p, 1, previewTableFilteredTexel(1, uv)) * cornetteShanksPhase(p.mieG, nuMie);
 #endif
+#if !defined(AOAS_SUN_DISK) || AOAS_SUN_DISK
   if (!at.ground) L += previewSunDisk(p, d, max(sunT + sunTSlope * (mu - mu_s), Real3(0)));
+#endif
   return max(L, Real3(0));
 }
 #else

@@ -4,6 +4,7 @@
 #include <doctest/doctest.h>
 
 #include <OpenImageIO/imageio.h>
+#include <epoxy/gl.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -970,6 +971,61 @@ TEST_CASE("the preview draws the sun, its glow and the ground as the per-pixel l
       }
     }
   }
+}
+
+// The preview draws the sun disk in a second pass over the disk's pixels only: the frame is the
+// one a single pass draws, byte for byte, whether the sun is in the middle, at an edge or out of
+// view, small or large.
+TEST_CASE("the preview's sun-disk pass draws what one pass draws") {
+  Style style = defaultStyle();
+  style.render.model = ModelTier::Lut;
+  style.sun.elevationDeg = 12.0;
+  std::string error;
+  auto r = GpuSkyRenderer::createHeadless(style, ModelTier::Lut, &error);
+  REQUIRE_MESSAGE(r != nullptr, error);
+  r->setViewTableSize(kPreviewViewTableWidth, kPreviewViewTableHeight, true);
+  const int w = 160, h = 90;
+  GLuint texture = 0, fbo = 0;
+  glGenTextures(1, &texture);
+  glBindTexture(GL_TEXTURE_2D, texture);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+  glGenFramebuffers(1, &fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, texture, 0);
+  const auto frame = [&](const Camera& camera, bool split) {
+    r->setSunDiskPass(split);
+    std::vector<unsigned char> pixels(size_t(w) * h * 4, 0);
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+    glClearColor(0, 0, 0, 0);
+    glClear(GL_COLOR_BUFFER_BIT);
+    r->draw(GpuProjection::View, cameraBasis(camera, w, h), 0.0, 0, 0, w, h);
+    glFinish();
+    glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, pixels.data());
+    return pixels;
+  };
+  int differing = 0;
+  for (double radius : {0.265, 6.0}) {
+    style.sun.disk.angularRadiusDeg = radius;
+    REQUIRE_MESSAGE(r->setStyle(style, ModelTier::Lut, &error), error);
+    for (double yawFromSun : {0.0, 24.0, 90.0}) {
+      Camera camera;
+      camera.fovYDeg = 30.0;
+      camera.yawDeg = style.sun.azimuthDeg + yawFromSun;
+      camera.pitchDeg = style.sun.elevationDeg;
+      const auto one = frame(camera, false), two = frame(camera, true);
+      size_t lit = 0;  // pixels the disk brightens to white: the disk is in this view
+      for (size_t i = 0; i < one.size(); i += 4) lit += one[i] == 255 && one[i + 1] == 255 && one[i + 2] == 255;
+      CAPTURE(radius);
+      CAPTURE(yawFromSun);
+      CAPTURE(lit);
+      for (size_t i = 0; i < one.size(); ++i) differing += one[i] != two[i];
+      CHECK(differing == 0);
+      if (yawFromSun == 0.0) CHECK(lit > 0);
+    }
+  }
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  glDeleteFramebuffers(1, &fbo);
+  glDeleteTextures(1, &texture);
 }
 
 // A 20 x 20 cube face drawn on the GPU is what the CPU draws, 99.5 % of its values within the

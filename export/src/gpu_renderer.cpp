@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <initializer_list>
+#include <optional>
 #include <cstring>
 
 namespace sky {
@@ -590,24 +591,77 @@ RgbImage GpuSkyRenderer::renderDome(int size, const ProgressFn& progress) {
   return renderOffscreen(GpuProjection::Dome, {}, 0.0, size, size, progress);
 }
 
+namespace {
+// The pixels (GL, origin bottom-left, in a width x height view by basis) that the sun disk of
+// angular radius alpha around `sun` can touch (its soft edge ends at 1.05 alpha), with a margin:
+// {x0, y0, x1, y1}, x1 <= x0 when none; nullopt when the disk reaches behind the view's plane.
+std::optional<glm::ivec4> sunDiskPixels(const ViewBasis& b, const glm::dvec3& sun, double alpha, int width, int height) {
+  const glm::dvec3 F = b.forward, R = b.right, D = b.down;
+  const double ff = glm::dot(F, F), rr = glm::dot(R, R), dd = glm::dot(D, D);
+  const glm::dvec3 u = glm::normalize(glm::abs(sun.y) < 0.9 ? glm::cross(sun, glm::dvec3(0, 1, 0)) : glm::cross(sun, glm::dvec3(1, 0, 0)));
+  const glm::dvec3 w = glm::cross(sun, u);
+  const double r = std::min(1.1 * alpha + 1e-3, 3.14159265358979323846 / 2.0);
+  double x0 = 1e30, y0 = 1e30, x1 = -1e30, y1 = -1e30;
+  for (int k = 0; k <= 64; ++k) {  // the centre, then 64 points on the edge
+    const double phi = 2.0 * 3.14159265358979323846 * k / 64.0;
+    const glm::dvec3 v = k == 0 ? sun : sun * std::cos(r) + (u * std::cos(phi) + w * std::sin(phi)) * std::sin(r);
+    const double vf = glm::dot(v, F);
+    if (!(vf > 1e-3 * std::sqrt(ff))) return std::nullopt;
+    const double a = glm::dot(v, R) * ff / (vf * rr), c = glm::dot(v, D) * ff / (vf * dd);
+    const double px = 0.5 * (a + 1.0) * width, py = (1.0 - 0.5 * (c + 1.0)) * height;
+    x0 = std::min(x0, px), x1 = std::max(x1, px), y0 = std::min(y0, py), y1 = std::max(y1, py);
+  }
+  // A margin for the chords between the edge points and a pixel's own width.
+  const double m = 3.0 + 0.02 * std::max(x1 - x0, y1 - y0);
+  const auto clampTo = [](double v, int n) { return int(std::clamp(v, 0.0, double(n))); };
+  return glm::ivec4(clampTo(std::floor(x0 - m), width), clampTo(std::floor(y0 - m), height), clampTo(std::ceil(x1 + m), width),
+                    clampTo(std::ceil(y1 + m), height));
+}
+}  // namespace
+
 void GpuSkyRenderer::draw(GpuProjection projection, const ViewBasis& basis, double yawRadians, int x, int y,
                           int width, int height, bool linear) {
-  if (!useSkyPass({int(projection), !linear, linear ? -1 : toneOperatorId(tonemap_.op), ViewTableRead::FromFeatures,
-                   groundInView(projection, basis)})) {
-    std::fprintf(stderr, "aoas: %s\n", lastError_.c_str());
-    return;
+  // A preview of a square view draws its sky without the sun disk, then only the disk's pixels
+  // again with it (the same shader otherwise, so those pixels are what one pass would draw): on
+  // a software rasteriser the disk's code costs every pixel (~3.5 ms a 1280 x 720 frame).
+  const gpu::SkyParams& p = sky_->floatParams();
+  const bool previewView = features_.viewTableOnly && projection == GpuProjection::View && sunDiskPass_;
+  const bool noDisk = !(p.sunAngularRadius > 0.0f) || p.sunDiskRadiance == glm::vec3(0.0f);
+  std::optional<glm::ivec4> disk;
+  if (previewView && !noDisk) disk = sunDiskPixels(basis, glm::dvec3(p.sunDirection), p.sunAngularRadius, width, height);
+  const bool split = previewView && (noDisk || disk.has_value());
+  const auto pass = [&](bool sunDisk) {
+    if (!useSkyPass({int(projection), !linear, linear ? -1 : toneOperatorId(tonemap_.op), ViewTableRead::FromFeatures,
+                     groundInView(projection, basis), sunDisk})) {
+      std::fprintf(stderr, "aoas: %s\n", lastError_.c_str());
+      return;
+    }
+    setViewUniforms(basis, yawRadians);
+    glUniform1f(uniform("uExposure"), float(tonemap_.exposure));
+    glUniform1i(uniform("uToneOperator"), toneOperatorId(tonemap_.op));
+    glUniform2f(uniform("uImageSize"), float(width), float(height));
+    glUniform2f(uniform("uTileOffset"), float(-x), float(-y));
+    glUniform1i(uniform("uRowsDown"), 0);
+    glViewport(x, y, width, height);
+    bindTables();
+    glBindVertexArray(vao_);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glBindVertexArray(0);
+  };
+  pass(!split);
+  if (split && disk && (*disk)[2] > (*disk)[0] && (*disk)[3] > (*disk)[1]) {
+    const GLboolean scissorWas = glIsEnabled(GL_SCISSOR_TEST);
+    GLint box[4];
+    glGetIntegerv(GL_SCISSOR_BOX, box);
+    glm::ivec4 r(x + (*disk)[0], y + (*disk)[1], x + (*disk)[2], y + (*disk)[3]);
+    if (scissorWas) r = glm::ivec4(glm::max(glm::ivec2(r), glm::ivec2(box[0], box[1])),
+                                   glm::min(glm::ivec2(r[2], r[3]), glm::ivec2(box[0] + box[2], box[1] + box[3])));
+    glEnable(GL_SCISSOR_TEST);
+    glScissor(r[0], r[1], std::max(r[2] - r[0], 0), std::max(r[3] - r[1], 0));
+    pass(true);
+    glScissor(box[0], box[1], box[2], box[3]);
+    if (!scissorWas) glDisable(GL_SCISSOR_TEST);
   }
-  setViewUniforms(basis, yawRadians);
-  glUniform1f(uniform("uExposure"), float(tonemap_.exposure));
-  glUniform1i(uniform("uToneOperator"), toneOperatorId(tonemap_.op));
-  glUniform2f(uniform("uImageSize"), float(width), float(height));
-  glUniform2f(uniform("uTileOffset"), float(-x), float(-y));
-  glUniform1i(uniform("uRowsDown"), 0);
-  glViewport(x, y, width, height);
-  bindTables();
-  glBindVertexArray(vao_);
-  glDrawArrays(GL_TRIANGLES, 0, 3);
-  glBindVertexArray(0);
 }
 
 // Offscreen renders go through kTileSize tiles read straight into their place in the image.

@@ -83,6 +83,7 @@ std::string assembleSkyFragmentShader(const ShaderFeatures& features, const SkyP
   src += define("AOAS_OUTPUT_SRGB", variant.srgb);
   src += define("AOAS_FAST_SRGB", variant.srgb && features.preview);
   src += define("AOAS_PREVIEW_MIE_IN_TABLE", features.previewMieInTable);
+  src += define("AOAS_SUN_DISK", variant.sunDisk);
   src += "#define AOAS_TONE_OPERATOR " + std::to_string(variant.srgb ? variant.toneOperator : -1) + "\n";
   for (std::string_view part : {aoas::shaders::kGlslPrelude, aoas::shaders::kSkyTypes, aoas::shaders::kSkyModel,
                                 aoas::shaders::kGpuTables, aoas::shaders::kTonemap, aoas::shaders::kProjection, aoas::shaders::kPatternTypes,

@@ -55,6 +55,9 @@ class GpuSkyRenderer final : public SkyRenderer {
     viewTableOnly_ = previewOnly;
   }
   bool drawsFromViewTable() const { return features_.viewTable; }
+  // Previews draw the sun disk in a second pass over its pixels (draw()); false: in one pass
+  // (for tests: both must draw the same pixels).
+  void setSunDiskPass(bool on) { sunDiskPass_ = on; }
   // The lut tier's transmittance table as the GPU baked it (empty for other tiers).
   TransmittanceTable readTransmittanceTable();
   // Its view table as the GPU baked it, planes encoded as stored (empty when not drawn from one).
@@ -118,6 +121,7 @@ class GpuSkyRenderer final : public SkyRenderer {
   unsigned keep_ = 0;  // KeepCompiledIn
   int viewTableWidth_ = kViewTableWidth, viewTableHeight_ = kViewTableHeight;  // asked for
   bool viewTableOnly_ = false;
+  bool sunDiskPass_ = true;
   unsigned viewProgram_ = 0, viewFbo_ = 0, viewTextures_[4] = {0, 0, 0, 0};  // the lut tier's view table
   unsigned msProgram_ = 0, msFbo_ = 0, msTexture_ = 0, msAnisotropicTexture_ = 0;  // psi_ms, psi_2
   unsigned previewProgram_ = 0, previewFbo_ = 0, previewTextures_[2] = {0, 0};  // previews: the preview table

@@ -62,6 +62,8 @@ struct SkyPassVariant {
   int toneOperator = -1;  // with srgb: the operator compiled in (toneOperatorId); -1 switched by a uniform
   ViewTableRead viewTable = ViewTableRead::FromFeatures;
   bool groundInView = true;  // false: no pixel of the draw looks below the horizon (groundPossibleInView)
+  bool sunDisk = true;  // false: a preview's pass without the sun disk (GpuSkyRenderer::draw adds it
+                        // in a second pass over the disk's pixels only)
   bool operator==(const SkyPassVariant&) const = default;
 };
 
