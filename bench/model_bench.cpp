@@ -61,7 +61,7 @@ void BM_MultipleScatteringBake(benchmark::State& state) {
 }
 
 // The transmittance table's bake (one core) and the view table's (every core; taskset -c 0 for
-// one) at a size (the preview's 128, the exports' 256), for the sun at 30 degrees.
+// one) at a size (the preview's 64 x 128, the exports' 256 x 256), for the sun at 30 degrees.
 void BM_TransmittanceBake(benchmark::State& state) {
   sky::Style style;
   const sky::gpu::SkyParams p = sky::toFloat(sky::makeSkyParams(style, sky::ModelTier::Lut));
@@ -69,13 +69,12 @@ void BM_TransmittanceBake(benchmark::State& state) {
 }
 void BM_ViewTableBake(benchmark::State& state) {
   sky::Style style;
-  style.atmosphere.multipleScattering = double(state.range(1));
+  style.atmosphere.multipleScattering = double(state.range(2));
   sky::gpu::SkyParams p = sky::toFloat(sky::makeSkyParams(style, sky::ModelTier::Lut));
   const sky::TransmittanceTable t = sky::bakeTransmittanceTable(p);
   const sky::MultipleScatteringTable m = sky::bakeMultipleScatteringTable(p, t);
-  const sky::TransmittanceTableScope scope(&t, nullptr, state.range(1) > 0 ? &m : nullptr);
-  const int n = int(state.range(0));
-  for (auto _ : state) benchmark::DoNotOptimize(sky::bakeViewTable(p, t, n, n));
+  const sky::TransmittanceTableScope scope(&t, nullptr, state.range(2) > 0 ? &m : nullptr);
+  for (auto _ : state) benchmark::DoNotOptimize(sky::bakeViewTable(p, t, int(state.range(0)), int(state.range(1))));
 }
 
 // The cloud layer (coverage 0.5, 4 octaves) over the oneil sky, per direction on the upper
@@ -113,8 +112,8 @@ BENCHMARK(BM_OneilMultipleLowSun)->Args({0, 0});
 BENCHMARK(BM_LutTableMultipleLowSun)->Args({0, 0});
 BENCHMARK(BM_MultipleScatteringBake)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TransmittanceBake)->Unit(benchmark::kMillisecond);
-// Args: the table's side, multiple scattering (0 or 1).
-BENCHMARK(BM_ViewTableBake)->Args({128, 0})->Args({256, 0})->Args({128, 1})->Unit(benchmark::kMillisecond);
+// Args: the table's width and height, multiple scattering (0 or 1).
+BENCHMARK(BM_ViewTableBake)->Args({64, 128, 0})->Args({256, 256, 0})->Args({64, 128, 1})->Unit(benchmark::kMillisecond);
 
 // Args: view samples, light samples (0 = the tier's default).
 BENCHMARK(BM_Oneil)->Args({0, 0})->Args({2, 0})->Args({10, 0})->Args({32, 0});
