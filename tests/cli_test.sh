@@ -117,15 +117,20 @@ expect_fail "render with a bad style" '/sun/elevationDeg' "$AOAS" render "$work/
 
 # --- bench (smoke: the table's header and every tier); not in the sanitized build (tests/CMakeLists.txt)
 if [ "${AOAS_SANITIZED:-0}" != 1 ]; then
-bench=$("$AOAS" bench --quick 2>/dev/null)
-echo "$bench" | grep -q "| sky | tier |" && echo "$bench" | grep -q "oneil (default)" \
-  && echo "$bench" | grep -q "integrated (default)" && echo "$bench" | grep -q "lut (default)" \
-  && pass || fail "bench --quick table: $bench"
+# (the model's table from the --model-only run below; the GPU's preview table here: the whole
+# quick bench takes 90 s)
+bench=$("$AOAS" bench --quick --preview-only 2>/dev/null)
+echo "$bench" | grep -q "^| 1280x720 camera view, sun 30°, edit: any | oneil | " \
+  && echo "$bench" | grep -q "^| 1280x720 camera view, sun -4°, edit: Rayleigh scale height | lut | " \
+  && pass || fail "bench --quick --preview-only table: $bench"
 # --plot: a well-formed SVG with one point per table row and the Pareto front; --auto: the
 # hit rate line, on the presets alone (0 random styles).
 plotdir=$(mktemp -d)
 bench=$(cd "$SRC" && "$AOAS" bench --quick --model-only --plot "$plotdir/chart.svg" --auto 0 2>/dev/null)
 rows=$(echo "$bench" | grep -c '^| [a-z].* | \(oneil\|lut\|integrated\)\( (default)\)\? | [0-9]')
+echo "$bench" | grep -q "| sky | tier |" && echo "$bench" | grep -q "oneil (default)" \
+  && echo "$bench" | grep -q "integrated (default)" && echo "$bench" | grep -q "lut (default)" \
+  && pass || fail "bench --quick table: $bench"
 python3 - "$plotdir/chart.svg" "$rows" <<'PY' && pass || fail "bench --plot: the chart"
 import sys, xml.etree.ElementTree as ET
 root = ET.parse(sys.argv[1]).getroot()
