@@ -12,4 +12,8 @@ CC=clang CXX=clang++ cmake -S . -B "$dir" -G Ninja -DAOAS_SANITIZE=ON -DAOAS_FUZ
   -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g"
 cmake --build "$dir" --target aoas aoas_core_tests aoas_export_tests aoas_editor_tests \
   aoas_fuzz_style aoas_fuzz_editor_files aoas_fuzz_dict aoas_leak_probe
-ctest --test-dir "$dir" -j2 -L 'unit|cli|fuzz' --output-on-failure
+# Two GPU-against-CPU comparisons are left to the main build: they draw every patterned preset
+# and random styles on both backends, which takes 4 minutes under the sanitizers; the same
+# CPU code runs here in the pattern, cloud-layer and CPU property tests.
+ctest --test-dir "$dir" -j2 -L 'unit|cli|fuzz' --output-on-failure \
+  -E 'agree on the presets with ambiguity or clouds|accepts is finite and non-negative on the GPU
