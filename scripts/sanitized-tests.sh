@@ -16,4 +16,4 @@ cmake --build "$dir" --target aoas aoas_core_tests aoas_export_tests aoas_editor
 # and random styles on both backends, which takes 4 minutes under the sanitizers; the same
 # CPU code runs here in the pattern, cloud-layer and CPU property tests.
 ctest --test-dir "$dir" -j2 -L 'unit|cli|fuzz' --output-on-failure \
-  -E 'agree on the presets with ambiguity or clouds|accepts is finite and non-negative on the GPU
+  -E 'agree on the presets with ambiguity or clouds|accepts is finite and non-negative on the GPU'
