@@ -376,8 +376,12 @@ bool GpuSkyRenderer::bakePreviewTable(std::string* error) {
     glGenTextures(2, previewTextures_);
     glGenFramebuffers(1, &previewFbo_);
   }
-  // (Re)allocated with the view table's size: bakeViewTable may just have changed it.
-  for (int i = 0; i < 2; ++i) allocateTableTexture(previewTextures_[i], kPreviewUnit + i, viewWidth_, viewHeight_, GL_LINEAR);
+  // Allocated with the view table's size, again only when bakeViewTable has changed it.
+  if (previewWidth_ != viewWidth_ || previewHeight_ != viewHeight_) {
+    for (int i = 0; i < 2; ++i) allocateTableTexture(previewTextures_[i], kPreviewUnit + i, viewWidth_, viewHeight_, GL_LINEAR);
+    previewWidth_ = viewWidth_;
+    previewHeight_ = viewHeight_;
+  }
   uploadSkyParams(previewProgram_);
   bindOnUnits({{kTableUnit, tableTexture_}});
   for (int i = 0; i < kViewPlanes; ++i) bindOnUnits({{kViewUnit + i, viewTextures_[i]}});

@@ -125,6 +125,7 @@ class GpuSkyRenderer final : public SkyRenderer {
   unsigned viewProgram_ = 0, viewFbo_ = 0, viewTextures_[4] = {0, 0, 0, 0};  // the lut tier's view table
   unsigned msProgram_ = 0, msFbo_ = 0, msTexture_ = 0, msAnisotropicTexture_ = 0;  // psi_ms, psi_2
   unsigned previewProgram_ = 0, previewFbo_ = 0, previewTextures_[2] = {0, 0};  // previews: the preview table
+  int previewWidth_ = 0, previewHeight_ = 0;  // as allocated
   glm::vec3 previewSunTransmittance_{0.0f}, previewSunTransmittanceSlope_{0.0f};  // previews: the sun disk's
   int viewWidth_ = 0, viewHeight_ = 0;                                      // as allocated
   int viewBakedWidth_ = 0, viewBakedHeight_ = 0;                            // as asked when baked
