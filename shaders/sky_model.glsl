@@ -359,11 +359,101 @@ Real2 transmittanceTableRay(IN(SkyParams) p, Real2 uv) {
   return Real2(h, clampCosine(mu));
 }
 
+// The table's bake integrates the optical depth to the top by Gauss-Legendre quadrature, which
+// converges fast on smooth integrands: Rayleigh's and Mie's exponentials with
+// kTransmittanceBakeNodes nodes in u, t = u^2 tTop (the same warp as opticalDepthToTop), or,
+// for a ray that dips, that many on each side of its closest approach; the
+// ozone tent, whose kinks would cost any fixed rule its order, piece by piece between the
+// distances where the ray crosses its three levels, 2 nodes a piece (the tent is linear in the
+// altitude there). Measured (double, 256 x 64 table, against the reference): at the table's own
+// interpolation floor for every sun elevation and for dipping rays from 20-60 km, where 32 warped
+// midpoints, at about twice the cost, were 0.16 % off at 5 degrees (floor 0.10 %).
+
+// Node j in [0, 1] of the 8-point rule on [-1, 1], and its weight over [0, 1].
+Real gaussLegendre8Node(int j) {
+  Real x = (j % 4 == 0) ? Real(0.18343464249564980) : (j % 4 == 1) ? Real(0.52553240991632899)
+         : (j % 4 == 2) ? Real(0.79666647741362674) : Real(0.96028985649753623);
+  return Real(0.5) + Real(0.5) * ((j < 4) ? -x : x);
+}
+Real gaussLegendre8Weight(int j) {
+  return (j % 4 == 0) ? Real(0.18134189168918099) : (j % 4 == 1) ? Real(0.15685332293894364)
+       : (j % 4 == 2) ? Real(0.11119051722668724) : Real(0.05061426814518813);
+}
+
+// The distances along a ray from altitude h (b = r mu) where it is at altitude level, the two
+// roots of t^2 + 2 b t = X with X = (R + level)^2 - r^2, in the stable form; both -b (the
+// closest approach) where it never reaches that level.
+Real2 levelCrossings(Real R, Real h, Real b, Real level) {
+  Real X = (level - h) * (Real(2) * R + level + h);
+  Real disc = b * b + X;
+  if (disc <= Real(0)) return Real2(-b, -b);
+  Real s = sqrt(disc);
+  if (b >= Real(0)) return Real2(-(b + s), X / (b + s));
+  return Real2(-X / (s - b), s - b);
+}
+
+// The ozone density integrated over [a, c] along the ray, 2 Gauss-Legendre nodes (0 if empty).
+Real ozoneColumnPiece(IN(SkyParams) p, Real h, Real mu, Real a, Real c) {
+  if (c <= a) return Real(0);
+  Real halfLength = Real(0.5) * (c - a);
+  Real middle = a + halfLength;
+  Real off = halfLength * Real(0.57735026918962576);
+  Real R = p.planetRadius;
+  return halfLength * (ozoneDensity(p, altitudeAlongRay(R, h, mu, middle - off)) + ozoneDensity(p, altitudeAlongRay(R, h, mu, middle + off)));
+}
+
+// Rayleigh's and Mie's density integrated over the piece of the ray from distance t0 to
+// t0 + length (length < 0: backwards), the nodes at t0 + length u^2: crowded at t0, where the
+// densities peak (the ray's start, or its closest approach to the ground).
+Real2 exponentialColumns(IN(SkyParams) p, Real h, Real mu, Real t0, Real length) {
+  Real2 column = Real2(0);
+  if (length == Real(0)) return column;
+  for (int j = 0; j < kTransmittanceBakeNodes; ++j) {
+    Real u = gaussLegendre8Node(j);
+    Real w = Real(2) * u * gaussLegendre8Weight(j) * abs(length);
+    Real hj = altitudeAlongRay(p.planetRadius, h, mu, t0 + u * u * length);
+    column += Real2(rayleighDensity(p, hj), mieDensity(p, hj)) * w;
+  }
+  return column;
+}
+
+Real3 transmittanceBakeDepth(IN(SkyParams) p, Real h, Real mu) {
+  Real R = p.planetRadius;
+  Real tTop = distanceToTop(R, p.atmosphereHeight, h, mu);
+  // A ray that dips (mu < 0) is densest at its closest approach: integrated out from there.
+  Real tClosest = clamp(-(R + h) * mu, Real(0), tTop);
+  Real2 exponential = exponentialColumns(p, h, mu, tClosest, -tClosest) + exponentialColumns(p, h, mu, tClosest, tTop - tClosest);
+  Real columnR = exponential.x;
+  Real columnM = exponential.y;
+  Real columnO = Real(0);
+#if AOAS_ENABLE_OZONE
+  if (p.ozoneHalfWidth > Real(0) && p.ozoneAbsorption != Real3(0)) {
+    // The crossings of the tent's three levels come in the order -s3 < -s2 < -s1 < s1 < s2 < s3
+    // about the closest approach; clamped to the ray, they cut it into 7 pieces.
+    Real b = (R + h) * mu;
+    Real2 low = levelCrossings(R, h, b, p.ozoneCenter - p.ozoneHalfWidth);
+    Real2 mid = levelCrossings(R, h, b, p.ozoneCenter);
+    Real2 high = levelCrossings(R, h, b, p.ozoneCenter + p.ozoneHalfWidth);
+    Real c1 = clamp(high.x, Real(0), tTop);
+    Real c2 = clamp(mid.x, c1, tTop);
+    Real c3 = clamp(low.x, c2, tTop);
+    Real c4 = clamp(low.y, c3, tTop);
+    Real c5 = clamp(mid.y, c4, tTop);
+    Real c6 = clamp(high.y, c5, tTop);
+    columnO = ozoneColumnPiece(p, h, mu, Real(0), c1) + ozoneColumnPiece(p, h, mu, c1, c2) +
+              ozoneColumnPiece(p, h, mu, c2, c3) + ozoneColumnPiece(p, h, mu, c3, c4) +
+              ozoneColumnPiece(p, h, mu, c4, c5) + ozoneColumnPiece(p, h, mu, c5, c6) +
+              ozoneColumnPiece(p, h, mu, c6, tTop);
+  }
+#endif
+  return columnsToDepth(p, columnR, columnM, columnO);
+}
+
 // One texel of the bake: the transmittance along the ray its centre stands for.
 Real3 transmittanceTableTexel(IN(SkyParams) p, int x, int y) {
   Real2 uv = Real2((Real(x) + Real(0.5)) / Real(p.transmittanceWidth), (Real(y) + Real(0.5)) / Real(p.transmittanceHeight));
   Real2 ray = transmittanceTableRay(p, uv);
-  return exp(-opticalDepthToTop(p, ray.x, ray.y, kTransmittanceBakeSamples));
+  return exp(-transmittanceBakeDepth(p, ray.x, ray.y));
 }
 
 #if defined(AOAS_VIEW_TABLE) && AOAS_VIEW_TABLE >= 2
@@ -440,8 +530,9 @@ Real3 transmittanceRowLookup(IN(SkyParams) p, IN(TransmittanceRow) row, Real mu_
   Real d = max(sphereExitDistance(b, row.cTop), Real(0));
   Real xMu = clamp((d - row.dMin) * row.invSpan, Real(0), Real(1));
   int w = p.transmittanceWidth;
-  Real fx = clamp(tableCoordFromUnit(xMu, w) * Real(w) - Real(0.5), Real(0), Real(w - 1));
-  int x0 = min(int(floor(fx)), w - 1);
+  // tableCoordFromUnit(xMu, w) * w - 1/2, in [0, w - 1] for xMu in [0, 1].
+  Real fx = xMu * Real(w - 1);
+  int x0 = min(int(fx), w - 1);
   int x1 = min(x0 + 1, w - 1);
   Real ax = fx - Real(x0);
   Real3 bottom = mix(transmittanceTexel(x0, row.y0), transmittanceTexel(x1, row.y0), ax);
@@ -1200,8 +1291,9 @@ Real3 viewTableTexel(int plane, int x, int y);
 // zenith sum at noon: E beta H; 1 for the transmittance), far below what can be seen.
 const Real kViewTableSoftness = Real(1e-9);
 // The largest step in the logarithm of the Rayleigh plane between the texels a direction
-// is filtered from; beyond it the direction is integrated (viewTableLookup).
-const Real kViewTableMaxLogStep = Real(1.0);
+// is filtered from; beyond it the direction is integrated (viewTableLookup). At 1 (a factor
+// e) the Earth's band at -6 degrees was 2.1 % p99 off; at 0.8 (2.2x) 0.85 % (tests/test_lut.cpp).
+const Real kViewTableMaxLogStep = Real(0.8);
 Real3 viewTableSoftening(IN(SkyParams) p, int plane) {
   if (plane == 0) return kViewTableSoftness * p.sunIlluminance * p.rayleighScattering * p.rayleighScaleHeight;
   if (plane == 1) return kViewTableSoftness * p.sunIlluminance * p.mieScattering * p.mieScaleHeight;
@@ -1338,8 +1430,8 @@ LutView viewTableFiltered(IN(SkyParams) p, IN(TableCell) c, IN(ViewTableQuad) ra
   return v;
 }
 
-// Whether the sky changes by more than a factor e between the Rayleigh plane's texels of a
-// cell: the edge of the planet's shadow in twilight, where a single-scattered sky falls to 0
+// Whether the sky changes by more than a factor exp(kViewTableMaxLogStep) between the Rayleigh
+// plane's texels of a cell: the edge of the planet's shadow in twilight, where a single-scattered sky falls to 0
 // along a line no texel grid follows and filtering is not exact enough.
 bool viewTableSteep(IN(ViewTableQuad) q) {
   Real3 hi = max(max(q.t00, q.t10), max(q.t01, q.t11));
