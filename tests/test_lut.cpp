@@ -487,6 +487,8 @@ TEST_CASE("multiple scattering: lut and integrated within 3 % (+ 3 SE) of the pa
     for (const glm::dvec3& d : {azEl(0, 90), azEl(0, 20), azEl(90, 20), azEl(180, 5), azEl(90, 5)}) {
       const PathTracedRadiance pt = pathTraceRadiance(p, d, {0, 1, 0}, o);
       const glm::dvec3 a = lut.radiance(d), b = integrated.radiance(d);
+      MESSAGE("sun " << e << "°, direction " << d.x << "," << d.y << "," << d.z << ": lut/path tracer " << a.x / pt.mean.x
+                     << " " << a.y / pt.mean.y << " " << a.z / pt.mean.z << " (SE " << pt.standardError.z / pt.mean.z << ")");
       for (int k = 0; k < 3; ++k) {
         CAPTURE(k);
         const double allowed = 0.03 * pt.mean[k] + 3.0 * pt.standardError[k];
