@@ -74,8 +74,9 @@ TEST_CASE("lut table: texel centres and rays round-trip through Bruneton's param
   }
 }
 
-// Measured here (Earth, 256 x 64, 32 bake samples): 0.02 % at the zenith, <= 0.16 % for the sun
-// >= 5 degrees, 0.19 % at 2, 0.62 % with the sun on the horizon (the table's steepest corner).
+// Measured here (Earth, 256 x 64, the Gauss-Legendre bake): 0.01 % at the zenith, <= 0.10 % for
+// the sun >= 5 degrees, 0.16 % at 2, 0.86 % with the sun on the horizon (the table's steepest
+// corner: its interpolation floor; 32 warped midpoints were 0.16 %, 0.19 % and 0.62 %).
 TEST_CASE("lut table: the sun's transmittance within 0.2 % of the reference above 5 degrees, 0.3 % at 2, 1 % grazing") {
   const Style style = defaultStyle();
   const dbl::SkyParams p = makeSkyParams(style, ModelTier::Lut);
