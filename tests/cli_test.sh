@@ -138,7 +138,22 @@ ns = "{http://www.w3.org/2000/svg}"
 points = [e for e in root.iter() if e.get("class") == "point"]
 front = [e for e in root.iter() if e.get("class") == "pareto"]
 assert len(points) == int(sys.argv[2]) > 0, (len(points), sys.argv[2])
-assert len(front) == 1 and len(front[0].get("points").split()) >= 2
+def centre(e):
+    if e.tag == ns + "circle": return float(e.get("cx")), float(e.get("cy"))
+    return float(e.get("x")) + float(e.get("width")) / 2, float(e.get("y")) + float(e.get("height")) / 2
+centres = [centre(e) for e in points]
+assert len(front) == 1
+# The front: at least one vertex (one, when the cheapest point is also the most exact), each a
+# plotted point, from the cheapest one rightwards, each lower in error than the one before (the
+# error axis grows upwards, so its y grows), and no point below the front at its left.
+vertices = [tuple(float(v) for v in pair.split(",")) for pair in front[0].get("points").split()]
+assert len(vertices) >= 1, vertices
+assert all(any(abs(x - cx) <= 0.11 and abs(y - cy) <= 0.11 for cx, cy in centres) for x, y in vertices), vertices
+assert abs(vertices[0][0] - min(cx for cx, _ in centres)) <= 0.11, (vertices[0], centres)
+assert all(b[0] >= a[0] and b[1] >= a[1] for a, b in zip(vertices, vertices[1:])), vertices
+for cx, cy in centres:
+    left = [v for v in vertices if v[0] <= cx + 0.11]
+    assert cy <= left[-1][1] + 0.11, ((cx, cy), left[-1])
 PY
 echo "$bench" | grep -q "^auto on [0-9]* styles: budget met " && pass || fail "bench --auto: $bench"
 rm -rf "$plotdir"
