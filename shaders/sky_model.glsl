@@ -361,7 +361,7 @@ Real2 transmittanceTableRay(IN(SkyParams) p, Real2 uv) {
 
 // The table's bake integrates the optical depth to the top by Gauss-Legendre quadrature, which
 // converges fast on smooth integrands: Rayleigh's and Mie's exponentials with
-// kTransmittanceBakeNodes nodes in u, t = u^2 tTop (the same warp as opticalDepthToTop), or,
+// the 8 nodes of gaussLegendre8Node in u, t = u^2 tTop (the same warp as opticalDepthToTop), or,
 // for a ray that dips, that many on each side of its closest approach; the
 // ozone tent, whose kinks would cost any fixed rule its order, piece by piece between the
 // distances where the ray crosses its three levels, 2 nodes a piece (the tent is linear in the
@@ -408,7 +408,7 @@ Real ozoneColumnPiece(IN(SkyParams) p, Real h, Real mu, Real a, Real c) {
 Real2 exponentialColumns(IN(SkyParams) p, Real h, Real mu, Real t0, Real length) {
   Real2 column = Real2(0);
   if (length == Real(0)) return column;
-  for (int j = 0; j < kTransmittanceBakeNodes; ++j) {
+  for (int j = 0; j < 8; ++j) {  // gaussLegendre8Node's nodes
     Real u = gaussLegendre8Node(j);
     Real w = Real(2) * u * gaussLegendre8Weight(j) * abs(length);
     Real hj = altitudeAlongRay(p.planetRadius, h, mu, t0 + u * u * length);
@@ -1431,8 +1431,9 @@ LutView viewTableFiltered(IN(SkyParams) p, IN(TableCell) c, IN(ViewTableQuad) ra
 }
 
 // Whether the sky changes by more than a factor exp(kViewTableMaxLogStep) between the Rayleigh
-// plane's texels of a cell: the edge of the planet's shadow in twilight, where a single-scattered sky falls to 0
-// along a line no texel grid follows and filtering is not exact enough.
+// plane's texels of a cell: the edge of the planet's shadow in twilight, where a
+// single-scattered sky falls to 0 along a line no texel grid follows and filtering is not
+// exact enough.
 bool viewTableSteep(IN(ViewTableQuad) q) {
   Real3 hi = max(max(q.t00, q.t10), max(q.t01, q.t11));
   Real3 lo = min(min(q.t00, q.t10), min(q.t01, q.t11));

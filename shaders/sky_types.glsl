@@ -11,9 +11,6 @@ const int kModelOneil = 0;
 const int kModelIntegrated = 1;
 const int kModelLut = 2;        // single scattering, the sun's transmittance from a table
 
-// The lut tier's transmittance bake, per texel: Gauss-Legendre nodes for Rayleigh and Mie
-// (kTransmittanceBakeNodes / 2 symmetric pairs), and 2 for each of the ozone tent's pieces.
-const int kTransmittanceBakeNodes = 8;
 // The multiple-scattering bake (Hillaire 2020, 5.5): directions per texel (kMsZeniths x
 // kMsAzimuths, equal solid angles) and steps along each.
 const int kMsZeniths = 8;
