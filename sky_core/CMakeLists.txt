@@ -24,4 +24,4 @@ target_link_libraries(aoas_sky_core
   PUBLIC sky::shaders glm::glm nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE sky::warnings)
 # The model's C++ build must not turn float math into something the GPU would not do.
-set_source_files_properties(src/model_float.cpp src/pattern_float.cpp PROPERTIES COMPILE_OPTIONS "-fno-fast-math;-ffp-contract=off;-O3")
+set_source_files_properties(src/model_float.cpp src/pattern_float.cpp PROPERTIES COMPILE_OPTIONS "-fno-fast-math;-ffp-contract=off;-fno-math-errno;-O3")

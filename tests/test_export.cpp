@@ -745,6 +745,10 @@ TEST_CASE("the GPU's transmittance bake agrees with the CPU's within 1e-3 relati
     std::string error;
     auto gpu = GpuSkyRenderer::createHeadless(style, ModelTier::Lut, &error);
     REQUIRE_MESSAGE(gpu != nullptr, error);
+    // The GPU's own pass, even where a software rasteriser would upload the CPU's table.
+    gpu->setTableSource(GpuSkyRenderer::TableSource::Gpu);
+    REQUIRE_MESSAGE(gpu->setStyle(style, ModelTier::Lut, &error), error);
+    REQUIRE_FALSE(gpu->tablesFromCpu());
     const TransmittanceTable g = gpu->readTransmittanceTable();
     const SkyEvaluator cpu(style, ModelTier::Lut);
     const TransmittanceTable* c = cpu.transmittanceTable();
@@ -1219,11 +1223,28 @@ TEST_CASE("multiple scattering: the GPU's psi_ms bake agrees with the CPU's, and
       std::string error;
       auto g = GpuSkyRenderer::createHeadless(style, tier, &error);
       REQUIRE_MESSAGE(g != nullptr, error);
+      // By default a software rasteriser uploads the CPU's tables and a GPU bakes its own.
+      CHECK(g->tablesFromCpu() == g->softwareRasteriser());
       auto c = makeCpuRenderer(style, tier, 0);
       if (tier == ModelTier::Lut) {
         const SkyEvaluator cpu(style, tier);
         REQUIRE(cpu.multipleScatteringTable() != nullptr);
         const MultipleScatteringTable& m = *cpu.multipleScatteringTable();
+        // Uploaded: the CPU's table exactly, and the same draws as the GPU's own bake (below).
+        g->setTableSource(GpuSkyRenderer::TableSource::Cpu);
+        REQUIRE_MESSAGE(g->setStyle(style, tier, &error), error);
+        REQUIRE(g->tablesFromCpu());
+        const MultipleScatteringTable up = g->readMultipleScatteringTable();
+        REQUIRE(up.texels.size() == m.texels.size());
+        CHECK(std::memcmp(up.texels.data(), m.texels.data(), m.texels.size() * sizeof(glm::vec3)) == 0);
+        const TransmittanceTable upT = g->readTransmittanceTable();
+        REQUIRE(upT.texels.size() == cpu.transmittanceTable()->texels.size());
+        CHECK(std::memcmp(upT.texels.data(), cpu.transmittanceTable()->texels.data(), upT.texels.size() * sizeof(glm::vec3)) == 0);
+        for (int face : {1, 2, 3}) checkFaceMatchesCpu(*g, *c, face, tier, elevation);
+        // The GPU's own pass.
+        g->setTableSource(GpuSkyRenderer::TableSource::Gpu);
+        REQUIRE_MESSAGE(g->setStyle(style, tier, &error), error);
+        REQUIRE_FALSE(g->tablesFromCpu());
         const MultipleScatteringTable gm = g->readMultipleScatteringTable();
         REQUIRE(gm.texels.size() == m.texels.size());
         REQUIRE(m.width % 2 == 0);
@@ -1241,6 +1262,10 @@ TEST_CASE("multiple scattering: the GPU's psi_ms bake agrees with the CPU's, and
         }
         CHECK(worst <= 1e-3);
         MESSAGE("psi_ms and psi_2: GPU vs CPU bake, largest difference relative to psi_ms " << worst);
+      } else {
+        for (int face : {1, 2, 3}) checkFaceMatchesCpu(*g, *c, face, tier, elevation);  // as created
+        g->setTableSource(g->tablesFromCpu() ? GpuSkyRenderer::TableSource::Gpu : GpuSkyRenderer::TableSource::Cpu);
+        REQUIRE_MESSAGE(g->setStyle(style, tier, &error), error);
       }
       for (int face : {1, 2, 3}) checkFaceMatchesCpu(*g, *c, face, tier, elevation);
     }

@@ -190,6 +190,11 @@ bool GpuSkyRenderer::initialise(const Style& style, std::optional<ModelTier> tie
     return false;
   }
   glslVersion_ = (major > 4 || (major == 4 && minor >= 5)) ? 450 : 330;
+  const char* renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+  const std::string rendererName = renderer ? renderer : "";
+  softwareRasteriser_ = rendererName.find("llvmpipe") != std::string::npos ||
+                        rendererName.find("softpipe") != std::string::npos ||
+                        rendererName.find("SwiftShader") != std::string::npos;
   GLint maxTexture = 0, maxViewport[2] = {0, 0};
   glGetIntegerv(GL_MAX_TEXTURE_SIZE, &maxTexture);
   glGetIntegerv(GL_MAX_VIEWPORT_DIMS, maxViewport);
@@ -247,7 +252,8 @@ bool GpuSkyRenderer::setStyle(const Style& style, std::optional<ModelTier> tier,
   const bool rebuild = passes_.empty() || !(features == features_);
   // What the tables were baked from, before this edit (an edit that touches none of their
   // inputs keeps them: sameTransmittanceInputs, sameViewTableInputs).
-  const bool hadTables = sky_ && !rebuild && tableTexture_;
+  const bool hadTables = sky_ && !rebuild && tableTexture_ && !tableSourceChanged_;
+  tableSourceChanged_ = false;
   const gpu::SkyParams before = sky_ ? sky_->floatParams() : gpu::SkyParams{};
   sky_ = std::move(next);
   features_ = features;
@@ -264,13 +270,26 @@ bool GpuSkyRenderer::setStyle(const Style& style, std::optional<ModelTier> tier,
     active_ = 0;
   }
   const gpu::SkyParams& now = sky_->floatParams();
-  const bool keepTransmittance = hadTables && sameTransmittanceInputs(before, now);
+  // Upload the evaluator's tables (setTableSource): it has both for a style with multiple
+  // scattering, whichever the tier.
+  const bool fromCpu = features_.multipleScattering && sky_->transmittanceTable() && sky_->multipleScatteringTable() &&
+                       sky_->multipleScatteringTable()->width == 2 * kMsTableWidth &&
+                       sky_->multipleScatteringTable()->height == kMsTableHeight &&
+                       (tableSource_ == TableSource::Cpu || (tableSource_ == TableSource::Auto && softwareRasteriser_));
+  const bool sameSource = fromCpu == tablesFromCpu_;
+  tablesFromCpu_ = fromCpu;
+  const bool keepTransmittance = hadTables && sameSource && sameTransmittanceInputs(before, now);
   const bool keepView = keepTransmittance && viewTextures_[0] && viewBakedWidth_ == viewTableWidth_ &&
                         viewBakedHeight_ == viewTableHeight_ && sameViewTableInputs(before, now);
   const bool keepMultiple = keepTransmittance && msTexture_ && sameMultipleScatteringInputs(before, now);
   const bool tables = features_.tier == gpu::kModelLut || features_.multipleScattering;
-  if (tables && !keepTransmittance && !bakeTransmittance(error)) return false;
-  if (features_.multipleScattering && !keepMultiple && !bakeMultipleScattering(error)) return false;
+  if (fromCpu) {
+    if (!keepTransmittance) uploadTransmittance(*sky_->transmittanceTable());
+    if (!keepMultiple) uploadMultipleScattering(*sky_->multipleScatteringTable());
+  } else {
+    if (tables && !keepTransmittance && !bakeTransmittance(error)) return false;
+    if (features_.multipleScattering && !keepMultiple && !bakeMultipleScattering(error)) return false;
+  }
   if (features_.viewTable && !keepView && !bakeViewTable(error)) return false;
   // A preview's table holds the ground, the phase and the sun's illuminance too: re-made at
   // every edit from the view table (one pass over its texels, ~1 ms on llvmpipe).
@@ -322,11 +341,11 @@ bool GpuSkyRenderer::bakeTransmittance(std::string* error) {
   const gpu::SkyParams& p = sky_->floatParams();
   if (!tableTexture_ || tableWidth_ != p.transmittanceWidth || tableHeight_ != p.transmittanceHeight) {
     if (!tableTexture_) glGenTextures(1, &tableTexture_);
-    if (!tableFbo_) glGenFramebuffers(1, &tableFbo_);
     tableWidth_ = p.transmittanceWidth;
     tableHeight_ = p.transmittanceHeight;
     allocateTableTexture(tableTexture_, kTableUnit, tableWidth_, tableHeight_, GL_LINEAR);  // fetched, or filtered by previews
   }
+  if (!tableFbo_) glGenFramebuffers(1, &tableFbo_);  // not with the texture: an upload may have made it
   uploadSkyParams(bakeProgram_);
   const GLuint table[1] = {tableTexture_};
   if (!drawIntoTextures(tableFbo_, table, 1, vao_, tableWidth_, tableHeight_)) {
@@ -413,11 +432,11 @@ bool GpuSkyRenderer::bakeMultipleScattering(std::string* error) {
   if (!msTexture_) {
     glGenTextures(1, &msTexture_);
     glGenTextures(1, &msAnisotropicTexture_);
-    glGenFramebuffers(1, &msFbo_);
     // The sky passes filter them.
     allocateTableTexture(msTexture_, kMsUnit, kMsTableWidth, kMsTableHeight, GL_LINEAR);
     allocateTableTexture(msAnisotropicTexture_, kMsUnit + 1, kMsTableWidth, kMsTableHeight, GL_LINEAR);
   }
+  if (!msFbo_) glGenFramebuffers(1, &msFbo_);  // not with the textures: an upload may have made them
   uploadSkyParams(msProgram_);
   glUniform1i(uniformOf(msProgram_, "uTransmittance"), kTableUnit);
   bindOnUnits({{kTableUnit, tableTexture_}});
@@ -427,6 +446,54 @@ bool GpuSkyRenderer::bakeMultipleScattering(std::string* error) {
     return false;
   }
   return true;
+}
+
+namespace {
+// n RGB texels from `first`, as RGBA (alpha 1, as the bakes write it), into a w x h texture
+// row by row, with a row stride of `stride` texels in the source.
+void uploadRgbRows(GLuint texture, int unit, int w, int h, const glm::vec3* first, size_t stride) {
+  std::vector<float> rgba(size_t(w) * size_t(h) * 4);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const glm::vec3& t = first[size_t(y) * stride + size_t(x)];
+      float* o = &rgba[(size_t(y) * size_t(w) + size_t(x)) * 4];
+      o[0] = t.r;
+      o[1] = t.g;
+      o[2] = t.b;
+      o[3] = 1.0f;
+    }
+  glActiveTexture(GLenum(GL_TEXTURE0 + unit));
+  glBindTexture(GL_TEXTURE_2D, texture);
+  GLint previousAlignment = 4;
+  glGetIntegerv(GL_UNPACK_ALIGNMENT, &previousAlignment);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, w, h, GL_RGBA, GL_FLOAT, rgba.data());
+  glPixelStorei(GL_UNPACK_ALIGNMENT, previousAlignment);
+  glActiveTexture(GL_TEXTURE0);
+}
+}  // namespace
+
+void GpuSkyRenderer::uploadTransmittance(const TransmittanceTable& table) {
+  if (!tableTexture_ || tableWidth_ != table.width || tableHeight_ != table.height) {
+    if (!tableTexture_) glGenTextures(1, &tableTexture_);
+    tableWidth_ = table.width;
+    tableHeight_ = table.height;
+    allocateTableTexture(tableTexture_, kTableUnit, tableWidth_, tableHeight_, GL_LINEAR);
+  }
+  uploadRgbRows(tableTexture_, kTableUnit, table.width, table.height, table.texels.data(), size_t(table.width));
+}
+
+// The CPU's layout (lut.h): each row the isotropic plane, then the anisotropic one.
+void GpuSkyRenderer::uploadMultipleScattering(const MultipleScatteringTable& table) {
+  if (!msTexture_) {
+    glGenTextures(1, &msTexture_);
+    glGenTextures(1, &msAnisotropicTexture_);
+    allocateTableTexture(msTexture_, kMsUnit, kMsTableWidth, kMsTableHeight, GL_LINEAR);
+    allocateTableTexture(msAnisotropicTexture_, kMsUnit + 1, kMsTableWidth, kMsTableHeight, GL_LINEAR);
+  }
+  uploadRgbRows(msTexture_, kMsUnit, kMsTableWidth, kMsTableHeight, table.texels.data(), size_t(table.width));
+  uploadRgbRows(msAnisotropicTexture_, kMsUnit + 1, kMsTableWidth, kMsTableHeight, table.texels.data() + kMsTableWidth,
+                size_t(table.width));
 }
 
 void GpuSkyRenderer::bindTables() {

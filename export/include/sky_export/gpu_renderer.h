@@ -58,6 +58,21 @@ class GpuSkyRenderer final : public SkyRenderer {
   // Previews draw the sun disk in a second pass over its pixels (draw()); false: in one pass
   // (for tests: both must draw the same pixels).
   void setSunDiskPass(bool on) { sunDiskPass_ = on; }
+  // Where the tables come from. Auto: a style with multiple scattering on a software rasteriser
+  // (llvmpipe, softpipe, SwiftShader) uploads the transmittance and psi_ms tables its evaluator
+  // has already baked on the CPU (the ground ambient reads them), instead of baking them again:
+  // llvmpipe runs the 32 x 32 psi pass as one tile on one thread, preparing every texel's rays
+  // itself (~65 ms an edit, against none). Elsewhere, and for the transmittance table of a style
+  // without it, the GPU bakes them in its own passes (Gpu forces that everywhere, Cpu the upload
+  // wherever the evaluator has the tables). Takes effect at the next setStyle.
+  enum class TableSource { Auto, Gpu, Cpu };
+  void setTableSource(TableSource source) {
+    tableSourceChanged_ = tableSourceChanged_ || source != tableSource_;
+    tableSource_ = source;
+  }
+  // Whether the tables now bound were uploaded from the CPU (else baked on the GPU).
+  bool tablesFromCpu() const { return tablesFromCpu_; }
+  bool softwareRasteriser() const { return softwareRasteriser_; }
   // The lut tier's transmittance table as the GPU baked it (empty for other tiers).
   TransmittanceTable readTransmittanceTable();
   // Its view table as the GPU baked it, planes encoded as stored (empty when not drawn from one).
@@ -89,6 +104,9 @@ class GpuSkyRenderer final : public SkyRenderer {
   bool bakeViewTable(std::string* error);
   bool bakePreviewTable(std::string* error);
   bool bakeMultipleScattering(std::string* error);
+  // The evaluator's CPU tables, uploaded into the textures the bakes above would fill.
+  void uploadTransmittance(const TransmittanceTable& table);
+  void uploadMultipleScattering(const MultipleScatteringTable& table);
   void bindTables();
   // A baked RGB table read back (empty when not baked).
   TransmittanceTable readTable(bool baked, unsigned texture, int unit, int width, int height);
@@ -131,6 +149,10 @@ class GpuSkyRenderer final : public SkyRenderer {
   int viewBakedWidth_ = 0, viewBakedHeight_ = 0;                            // as asked when baked
   int glslVersion_ = 450;
   int maxSize_ = 0;
+  TableSource tableSource_ = TableSource::Auto;
+  bool tableSourceChanged_ = false;  // since the last setStyle: re-make the tables
+  bool tablesFromCpu_ = false;
+  bool softwareRasteriser_ = false;  // from GL_RENDERER
 };
 
 }  // namespace sky
