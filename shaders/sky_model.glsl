@@ -664,13 +664,13 @@ MsRay multipleScatteringRay(IN(SkyParams) p, Real h, Real mu) {
     Real rt = sqrt(max(r * r + Real(2) * r * mu * t + t * t, R * R));
     Real hq = max((t * t + Real(2) * r * mu * t + radiusSquaredExcess(R, h)) / (rt + R), Real(0));
     Real3 extinction = extinctionAt(p, hq);
-    Real3 weight = exp(-(column + extinction * (t - ta))) * scatteringAt(p, hq) * dt;
+    Real3 toStep = ray.valid ? exp(-(column + extinction * (t - ta))) * dt : Real3(0);
     ray.stepRow[k] = transmittanceRowAt(p, hq);
     ray.stepT[k] = t;
     ray.stepInvR[k] = Real(1) / rt;
-    ray.stepWeight[k] = ray.valid ? weight : Real3(0);
-    ray.stepWeightMie[k] = ray.valid ? exp(-(column + extinction * (t - ta))) * p.mieScattering * mieDensity(p, hq) * dt : Real3(0);
-    ray.seen += ray.stepWeight[k];
+    ray.stepWeightRayleigh[k] = toStep * p.rayleighScattering * rayleighDensity(p, hq);
+    ray.stepWeightMie[k] = toStep * p.mieScattering * mieDensity(p, hq);
+    ray.seen += ray.stepWeightRayleigh[k] + ray.stepWeightMie[k];
     column += extinction * dt;
   }
   ray.toGround = exp(-column);
@@ -692,13 +692,17 @@ void multipleScatteringAccumulate(IN(SkyParams) p, IN(MsRay) ray, Real h, Real m
   for (int j = 0; j < kMsAzimuths / 2; ++j) {
     Real phi = kPi * (Real(2) * Real(j) + Real(1)) / Real(kMsAzimuths);
     Real nu = clampCosine(mu * mu_s + sinV * sinS * cos(phi));
-    Real3 light = Real3(0);
-    Real pR = rayleighPhase(nu);
-    Real pM = cornetteShanksPhase(p.mieG, nu);
+    // Each scattering's share summed apart and weighted by its phase once (the phase is the
+    // same at every step of a ray).
+    Real3 lightR = Real3(0);
+    Real3 lightM = Real3(0);
+    Real rMuS = r * mu_s;
     for (int k = 0; k < kMsSteps; ++k) {
-      Real muS = clampCosine((r * mu_s + ray.stepT[k] * nu) * ray.stepInvR[k]);
-      light += ((ray.stepWeight[k] - ray.stepWeightMie[k]) * pR + ray.stepWeightMie[k] * pM) * transmittanceRowLookup(p, ray.stepRow[k], muS);
+      Real3 sun = transmittanceRowLookup(p, ray.stepRow[k], clampCosine((rMuS + ray.stepT[k] * nu) * ray.stepInvR[k]));
+      lightR += ray.stepWeightRayleigh[k] * sun;
+      lightM += ray.stepWeightMie[k] * sun;
     }
+    Real3 light = lightR * rayleighPhase(nu) + lightM * cornetteShanksPhase(p.mieG, nu);
     if (groundSeen) {
       Real mu_s_g = cosineAlongRay(R, h, mu, mu_s, nu, ray.tEnd);
       light += ray.toGround * lutSunTransmittance(p, Real(0), mu_s_g) * max(mu_s_g, Real(0)) * p.groundAlbedo / kPi;

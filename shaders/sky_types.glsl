@@ -101,8 +101,8 @@ struct MsRay {
   TransmittanceRow stepRow[kMsSteps];
   Real stepT[kMsSteps];
   Real stepInvR[kMsSteps];
-  Real3 stepWeight[kMsSteps];  // T sigma_s dt
-  Real3 stepWeightMie[kMsSteps];  // its Mie part, T sigma_M dt
+  Real3 stepWeightRayleigh[kMsSteps];  // T sigma_R dt
+  Real3 stepWeightMie[kMsSteps];       // T sigma_M dt
 };
 
 // The multiple-scattering bake's sums over a texel's directions (sky_model.glsl): the second
