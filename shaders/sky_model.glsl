@@ -1068,6 +1068,15 @@ Real oneilDepthUp(Real T, Real density, Real c) { return T * oneilScale(c) * den
 // smoothly and fast instead of jumping to infinity, and 5 samples show no shadow contour.
 // The perigee is bounded at 20 scale heights underground: exp(20) keeps float finite and
 // exp(-beta * depth) is already 0 well before it.
+// (1 - exp(-k d)) / k per channel, given exp(-k d): the integral over a depth d of exp(-k x) dx.
+// Where k d is small the quotient loses its digits (and k = 0 divides by 0): a series instead.
+Real3 oneMinusExpOver(IN(Real3) k, Real d, IN(Real3) expKd) {
+  Real3 x = k * d;
+  Real3 series = d * (Real3(1) - x * (Real3(0.5) - x / Real(6)));
+  Real3 quotient = (Real3(1) - expKd) / max(k, Real3(1e-30));
+  return mix(quotient, series, lessThan(x, Real3(1e-3)));
+}
+
 Real oneilDepthToSpace(Real T, Real h, Real density, Real c) {
   if (c >= Real(0)) return oneilDepthUp(T, density, c);
   Real hp = max(perigeeAltitude(Real(40) * T, h, c), Real(-5) * T);
@@ -1114,7 +1123,7 @@ SkySample oneilSky(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
   Real span = seg.tEnd - seg.tStart;
   Real invN = Real(1) / Real(n);
   Real3 sum = Real3(0);
-  Real3 sumMs = Real3(0);
+  Real2 middle = Real2(h, mu_s);  // the middle sample's altitude and sun cosine
   for (int i = 0; i < n; ++i) {
     Real u0 = Real(i) * invN;
     Real u1 = Real(i + 1) * invN;
@@ -1122,30 +1131,31 @@ SkySample oneilSky(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
     Real t = seg.tStart + um * um * span;
     Real dt = (u1 * u1 - u0 * u0) * span;
     RayPoint q = rayPointAt(R, h, mu, mu_s, nu, t);
+    if (i == n / 2) middle = Real2(q.h, q.mu_s);
     Real density = oneilDensity(T, q.h);
     Real depthView = oneilDepthBetween(T, mu0, depth0, depthPerigee2, density, q.mu);
     Real depthSun = oneilDepthToSpace(T, q.h, density, q.mu_s);
     sum += exp(-p.oneilExtinction * (depthView + depthSun)) * (density * dt);
-    if (multipleScatteringOn(p)) sumMs += exp(-p.oneilExtinction * depthView) * (density * dt);
   }
-  // Multiple scattering from the style's own table (physical altitude = this altitude above the
-  // equivalent planet's ground, the same km), re-scattered by O'Neil's coefficients. The fast
-  // tier reads psi (isotropic) once, at the ray's middle sample, and holds it along the ray: a
-  // read per sample costs more than this tier's five samples themselves.
-  if (multipleScatteringOn(p) && n > 0) {
-    RayPoint mid = rayPointAt(R, h, mu, mu_s, nu, seg.tStart + Real(0.25) * span);
-    sumMs *= multipleScatteringLookup(p, mid.h, mid.mu_s);
-  }
-  s.inscatter = p.sunIlluminance * ((p.oneilRayleigh * rayleighPhase(nu) +
-                                     p.oneilMieScattering * cornetteShanksPhase(p.mieG, nu)) * sum +
-                                    p.multipleScattering * (p.oneilRayleigh + p.oneilMieScattering) * sumMs);
-
-  // The view transmittance is only read for the ground and the sun disk; elsewhere it
-  // would cost five exponentials a pixel for nothing (SkySample documents the 0).
-  if (seg.hitsGround || sunDiskReaches(p, nu)) {
+  // The view transmittance is read for the ground, the sun disk and multiple scattering;
+  // elsewhere it would cost five exponentials a pixel for nothing (SkySample documents the 0).
+  bool multiple = multipleScatteringOn(p) && n > 0;
+  if (seg.hitsGround || sunDiskReaches(p, nu) || multiple) {
     RayPoint end = rayPointAt(R, h, mu, mu_s, nu, seg.tEnd);
-    s.transmittance =
-        exp(-p.oneilExtinction * oneilDepthBetween(T, mu0, depth0, depthPerigee2, oneilDensity(T, end.h), end.mu));
+    Real depthEnd = oneilDepthBetween(T, mu0, depth0, depthPerigee2, oneilDensity(T, end.h), end.mu);
+    s.transmittance = exp(-p.oneilExtinction * depthEnd);
+    // Multiple scattering from the style's own table (physical altitude = this altitude above
+    // the equivalent planet's ground, the same km), re-scattered by O'Neil's coefficients. The
+    // fast tier reads psi (isotropic) once, at the middle sample (a quarter along the ray for
+    // the default 5), and holds it: then the
+    // light it scatters along the ray is the view depth's own integral, the integral of
+    // density exp(-k D) = (1 - exp(-k D_end)) / k (D' = density), in closed form (a read per
+    // sample cost more than this tier's five samples; an exponential per sample +28 %).
+    if (multiple) {
+      Real3 along = oneMinusExpOver(p.oneilExtinction, depthEnd, s.transmittance);
+      s.inscatter = p.sunIlluminance * p.multipleScattering * (p.oneilRayleigh + p.oneilMieScattering) * along *
+                    multipleScatteringLookup(p, middle.x, middle.y);
+    }
     if (seg.hitsGround && groundModeOf(p) == kGroundLit) {  // only the lit ground reads it
       Real3 sunT = exp(-p.oneilExtinction * oneilDepthToSpace(T, Real(0), Real(1), end.mu_s));
       s.groundIrradiance = p.sunIlluminance * sunT * max(end.mu_s, Real(0)) + p.groundAmbient;
@@ -1153,6 +1163,8 @@ SkySample oneilSky(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
   } else {
     s.transmittance = Real3(0);
   }
+  s.inscatter += p.sunIlluminance * (p.oneilRayleigh * rayleighPhase(nu) + p.oneilMieScattering * cornetteShanksPhase(p.mieG, nu)) * sum;
+  if (!(seg.hitsGround || sunDiskReaches(p, nu))) s.transmittance = Real3(0);
   return s;
 }
 
