@@ -1057,17 +1057,12 @@ Real oneilScale(Real c) {
 
 // O'Neil's density exp(-h / H') with H' = T / 4.
 Real oneilDensity(Real T, Real h) { return exp(-h / (Real(0.25) * T)); }
+const Real kOneilTopDensity = Real(0.018315639);  // oneilDensity(T, T) = exp(-4)
 
 // Optical depth (density-weighted km) from a point of density `density` to the top along
 // an upward ray with zenith cosine c >= 0, in the equivalent planet with thickness T.
 Real oneilDepthUp(Real T, Real density, Real c) { return T * oneilScale(c) * density; }
 
-// Same, for any direction from altitude h: a downward ray is split at its perigee, where
-// it is horizontal. A sun ray that meets the planet has its perigee below the ground; the
-// exponential density is continued there (a soft planet shadow), so the depth grows
-// smoothly and fast instead of jumping to infinity, and 5 samples show no shadow contour.
-// The perigee is bounded at 20 scale heights underground: exp(20) keeps float finite and
-// exp(-beta * depth) is already 0 well before it.
 // (1 - exp(-k d)) / k per channel, given exp(-k d): the integral over a depth d of exp(-k x) dx.
 // Where k d is small the quotient loses its digits (and k = 0 divides by 0): a series instead.
 Real3 oneMinusExpOver(IN(Real3) k, Real d, IN(Real3) expKd) {
@@ -1077,6 +1072,12 @@ Real3 oneMinusExpOver(IN(Real3) k, Real d, IN(Real3) expKd) {
   return mix(quotient, series, lessThan(x, Real3(1e-3)));
 }
 
+// Same, for any direction from altitude h: a downward ray is split at its perigee, where
+// it is horizontal. A sun ray that meets the planet has its perigee below the ground; the
+// exponential density is continued there (a soft planet shadow), so the depth grows
+// smoothly and fast instead of jumping to infinity, and 5 samples show no shadow contour.
+// The perigee is bounded at 20 scale heights underground: exp(20) keeps float finite and
+// exp(-beta * depth) is already 0 well before it.
 Real oneilDepthToSpace(Real T, Real h, Real density, Real c) {
   if (c >= Real(0)) return oneilDepthUp(T, density, c);
   Real hp = max(perigeeAltitude(Real(40) * T, h, c), Real(-5) * T);
@@ -1141,8 +1142,14 @@ SkySample oneilSky(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
   // elsewhere it would cost five exponentials a pixel for nothing (SkySample documents the 0).
   bool multiple = multipleScatteringOn(p) && n > 0;
   if (seg.hitsGround || sunDiskReaches(p, nu) || multiple) {
-    RayPoint end = rayPointAt(R, h, mu, mu_s, nu, seg.tEnd);
-    Real depthEnd = oneilDepthBetween(T, mu0, depth0, depthPerigee2, oneilDensity(T, end.h), end.mu);
+    // The ray ends on the ground or at the top, whose radius and density are known: no square
+    // root, no exponential for them.
+    Real invREnd = Real(1) / (seg.hitsGround ? R : R + T);
+    RayPoint end;
+    end.h = seg.hitsGround ? Real(0) : T;
+    end.mu = clampCosine(((R + h) * mu + seg.tEnd) * invREnd);
+    end.mu_s = clampCosine(((R + h) * mu_s + seg.tEnd * nu) * invREnd);
+    Real depthEnd = oneilDepthBetween(T, mu0, depth0, depthPerigee2, seg.hitsGround ? Real(1) : kOneilTopDensity, end.mu);
     s.transmittance = exp(-p.oneilExtinction * depthEnd);
     // Multiple scattering from the style's own table (physical altitude = this altitude above
     // the equivalent planet's ground, the same km), re-scattered by O'Neil's coefficients. The
