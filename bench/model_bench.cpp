@@ -60,8 +60,8 @@ void BM_MultipleScatteringBake(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(sky::bakeMultipleScatteringTable(p, t));
 }
 
-// The transmittance table's bake (one core) and the view table's (every core; taskset -c 0 for
-// one) at a size (the preview's 64 x 128, the exports' 256 x 256), for the sun at 30 degrees.
+// The transmittance table's bake, and the view table's at a size (the preview's 64 x 128, the
+// exports' 256 x 256) for the sun at 30 degrees; both on every core (taskset -c 0 for one).
 void BM_TransmittanceBake(benchmark::State& state) {
   sky::Style style;
   const sky::gpu::SkyParams p = sky::toFloat(sky::makeSkyParams(style, sky::ModelTier::Lut));

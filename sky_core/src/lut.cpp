@@ -50,9 +50,13 @@ TransmittanceTable bakeTransmittanceTable(const gpu::SkyParams& p) {
   t.width = p.transmittanceWidth;
   t.height = p.transmittanceHeight;
   t.texels.resize(size_t(t.width) * size_t(t.height));
-  for (int y = 0; y < t.height; ++y)
-    for (int x = 0; x < t.width; ++x)
-      t.texels[size_t(y) * size_t(t.width) + size_t(x)] = finiteOrZero(gpu::transmittanceTableTexel(p, x, y));
+  // Rows on every core (an atmosphere edit of a multiple-scattering style waits for it).
+  auto rows = [&](int first, int step) {
+    for (int y = first; y < t.height; y += step)
+      for (int x = 0; x < t.width; ++x)
+        t.texels[size_t(y) * size_t(t.width) + size_t(x)] = finiteOrZero(gpu::transmittanceTableTexel(p, x, y));
+  };
+  onEveryCore(rows);
   return t;
 }
 
