@@ -1064,12 +1064,13 @@ const Real kOneilTopDensity = Real(0.018315639);  // oneilDensity(T, T) = exp(-4
 Real oneilDepthUp(Real T, Real density, Real c) { return T * oneilScale(c) * density; }
 
 // (1 - exp(-k d)) / k per channel, given exp(-k d): the integral over a depth d of exp(-k x) dx.
-// Where k d is small the quotient loses its digits (and k = 0 divides by 0): a series instead.
+// Where k d is small the quotient loses its digits (float: eps / (k d) relative; k = 0 divides
+// by 0): below k d = 0.1 the series to (k d)^4 instead, whose remainder is < 2e-8 there.
 Real3 oneMinusExpOver(IN(Real3) k, Real d, IN(Real3) expKd) {
   Real3 x = k * d;
-  Real3 series = d * (Real3(1) - x * (Real3(0.5) - x / Real(6)));
+  Real3 series = d * (Real3(1) - x * (Real3(1) / Real(2) - x * (Real3(1) / Real(6) - x * (Real3(1) / Real(24) - x / Real(120)))));
   Real3 quotient = (Real3(1) - expKd) / max(k, Real3(1e-30));
-  return mix(quotient, series, lessThan(x, Real3(1e-3)));
+  return mix(quotient, series, lessThan(x, Real3(0.1)));
 }
 
 // Same, for any direction from altitude h: a downward ray is split at its perigee, where
@@ -1154,10 +1155,10 @@ SkySample oneilSky(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
     // Multiple scattering from the style's own table (physical altitude = this altitude above
     // the equivalent planet's ground, the same km), re-scattered by O'Neil's coefficients. The
     // fast tier reads psi (isotropic) once, at the middle sample (a quarter along the ray for
-    // the default 5), and holds it: then the
-    // light it scatters along the ray is the view depth's own integral, the integral of
-    // density exp(-k D) = (1 - exp(-k D_end)) / k (D' = density), in closed form (a read per
-    // sample cost more than this tier's five samples; an exponential per sample +28 %).
+    // the default 5), and holds it: then what it scatters along the ray is the view depth's own
+    // integral, the integral of density exp(-k D) = (1 - exp(-k D_end)) / k (D' = density), in
+    // closed form (a read per sample cost more than this tier's five samples; an exponential
+    // per sample cost +28 % a direction).
     if (multiple) {
       Real3 along = oneMinusExpOver(p.oneilExtinction, depthEnd, s.transmittance);
       s.inscatter = p.sunIlluminance * p.multipleScattering * (p.oneilRayleigh + p.oneilMieScattering) * along *
@@ -1167,11 +1168,9 @@ SkySample oneilSky(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
       Real3 sunT = exp(-p.oneilExtinction * oneilDepthToSpace(T, Real(0), Real(1), end.mu_s));
       s.groundIrradiance = p.sunIlluminance * sunT * max(end.mu_s, Real(0)) + p.groundAmbient;
     }
-  } else {
-    s.transmittance = Real3(0);
   }
   s.inscatter += p.sunIlluminance * (p.oneilRayleigh * rayleighPhase(nu) + p.oneilMieScattering * cornetteShanksPhase(p.mieG, nu)) * sum;
-  if (!(seg.hitsGround || sunDiskReaches(p, nu))) s.transmittance = Real3(0);
+  if (!(seg.hitsGround || sunDiskReaches(p, nu))) s.transmittance = Real3(0);  // read for the ground and the disk only
   return s;
 }
 

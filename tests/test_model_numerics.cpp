@@ -128,3 +128,28 @@ TEST_CASE("integrated tier transmittance to the sun matches the reference (Brune
   const glm::dvec3 f85(gpu::integratedSunTransmittance(f, 0.0f, float(mu85)));
   CHECK(test::maxRelativeDifference(f85, referenceSunTransmittance(p, 0.0, mu85)) < 0.02);
 }
+
+// The oneil tier holds psi along a ray and integrates exp(-k D) in closed form,
+// (1 - exp(-k d)) / k: against the analytic value in double, from k d = 1e-9 (where the quotient
+// would lose its digits in float) to 40, and k = 0 (no extinction: the depth itself).
+TEST_CASE("the oneil tier's closed form (1 - exp(-k d)) / k is exact to float rounding, k = 0 included") {
+  double worst = 0;
+  for (double kd = 1e-9; kd < 40.0; kd *= 1.7) {
+    for (double d : {1e-3, 1.0, 250.0}) {
+      const double k = kd / d;
+      const glm::vec3 kf(float(k), float(0.5 * k), float(2.0 * k));
+      const glm::vec3 e = glm::exp(-kf * float(d));
+      const glm::vec3 got = gpu::oneMinusExpOver(kf, float(d), e);
+      for (int c = 0; c < 3; ++c) {
+        const double kc = double(kf[c]);
+        const double want = -std::expm1(-kc * d) / kc;
+        REQUIRE(std::isfinite(got[c]));
+        worst = std::max(worst, std::abs(got[c] - want) / want);
+      }
+    }
+  }
+  CHECK(worst < 1e-6);
+  MESSAGE("largest relative error " << worst);
+  const glm::vec3 zero = gpu::oneMinusExpOver(glm::vec3(0.0f), 3.5f, glm::vec3(1.0f));
+  for (int c = 0; c < 3; ++c) CHECK(zero[c] == 3.5f);
+}

@@ -62,6 +62,7 @@
   Real oneilDensity(Real T, Real h);                                                        \
   Real oneilDepthUp(Real T, Real density, Real c);                                          \
   Real oneilDepthToSpace(Real T, Real h, Real density, Real c);                             \
+  Real3 oneMinusExpOver(IN(Real3) k, Real d, IN(Real3) expKd);                              \
   SkySample oneilSky(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu);                 \
   Real3 domeApex(IN(Real3) viewerDome, IN(Real3) domeCentre, IN(Real3) domeUp);             \
   Real3 domeViewDirection(IN(Real3) viewerDome, IN(Real3) fragmentDome, IN(Real3) apex);    \
