@@ -633,11 +633,6 @@ bool multipleScatteringOn(IN(SkyParams) p) {
 #endif
 }
 
-// The scattering coefficient (1/km) at altitude h: what re-scatters the isotropic field.
-Real3 scatteringAt(IN(SkyParams) p, Real h) {
-  return p.rayleighScattering * rayleighDensity(p, h) + p.mieScattering * mieDensity(p, h);
-}
-
 // One of the bake's directions from altitude h (zenith cosine mu), with all that does not
 // depend on the sun, so that a row of texels (one altitude, every sun) shares it: per step the
 // altitude, the distance and 1 / r there, and T sigma_s dt; the ray's share of f_ms; the ground.

@@ -339,12 +339,7 @@ bool GpuSkyRenderer::bakeTransmittance(std::string* error) {
     if (!bakeProgram_) return false;
   }
   const gpu::SkyParams& p = sky_->floatParams();
-  if (!tableTexture_ || tableWidth_ != p.transmittanceWidth || tableHeight_ != p.transmittanceHeight) {
-    if (!tableTexture_) glGenTextures(1, &tableTexture_);
-    tableWidth_ = p.transmittanceWidth;
-    tableHeight_ = p.transmittanceHeight;
-    allocateTableTexture(tableTexture_, kTableUnit, tableWidth_, tableHeight_, GL_LINEAR);  // fetched, or filtered by previews
-  }
+  ensureTransmittanceTexture(p.transmittanceWidth, p.transmittanceHeight);
   if (!tableFbo_) glGenFramebuffers(1, &tableFbo_);  // not with the texture: an upload may have made it
   uploadSkyParams(bakeProgram_);
   const GLuint table[1] = {tableTexture_};
@@ -429,13 +424,7 @@ bool GpuSkyRenderer::bakeMultipleScattering(std::string* error) {
     msProgram_ = linkProgram(glslVersion_, assembleMultipleScatteringBakeShader(features_, glslVersion_), error);
     if (!msProgram_) return false;
   }
-  if (!msTexture_) {
-    glGenTextures(1, &msTexture_);
-    glGenTextures(1, &msAnisotropicTexture_);
-    // The sky passes filter them.
-    allocateTableTexture(msTexture_, kMsUnit, kMsTableWidth, kMsTableHeight, GL_LINEAR);
-    allocateTableTexture(msAnisotropicTexture_, kMsUnit + 1, kMsTableWidth, kMsTableHeight, GL_LINEAR);
-  }
+  ensureMultipleScatteringTextures();
   if (!msFbo_) glGenFramebuffers(1, &msFbo_);  // not with the textures: an upload may have made them
   uploadSkyParams(msProgram_);
   glUniform1i(uniformOf(msProgram_, "uTransmittance"), kTableUnit);
@@ -448,9 +437,26 @@ bool GpuSkyRenderer::bakeMultipleScattering(std::string* error) {
   return true;
 }
 
+// The textures the bakes and the uploads fill, made (or re-sized) on first need.
+void GpuSkyRenderer::ensureTransmittanceTexture(int width, int height) {
+  if (tableTexture_ && tableWidth_ == width && tableHeight_ == height) return;
+  if (!tableTexture_) glGenTextures(1, &tableTexture_);
+  tableWidth_ = width;
+  tableHeight_ = height;
+  allocateTableTexture(tableTexture_, kTableUnit, tableWidth_, tableHeight_, GL_LINEAR);  // fetched, or filtered by previews
+}
+void GpuSkyRenderer::ensureMultipleScatteringTextures() {
+  if (msTexture_) return;
+  glGenTextures(1, &msTexture_);
+  glGenTextures(1, &msAnisotropicTexture_);
+  // The sky passes filter them.
+  allocateTableTexture(msTexture_, kMsUnit, kMsTableWidth, kMsTableHeight, GL_LINEAR);
+  allocateTableTexture(msAnisotropicTexture_, kMsUnit + 1, kMsTableWidth, kMsTableHeight, GL_LINEAR);
+}
+
 namespace {
-// n RGB texels from `first`, as RGBA (alpha 1, as the bakes write it), into a w x h texture
-// row by row, with a row stride of `stride` texels in the source.
+// A w x h block of RGB texels from `first` (a row stride of `stride` texels), as RGBA (alpha 1,
+// as the bakes write it), into the texture.
 void uploadRgbRows(GLuint texture, int unit, int w, int h, const glm::vec3* first, size_t stride) {
   std::vector<float> rgba(size_t(w) * size_t(h) * 4);
   for (int y = 0; y < h; ++y)
@@ -474,23 +480,13 @@ void uploadRgbRows(GLuint texture, int unit, int w, int h, const glm::vec3* firs
 }  // namespace
 
 void GpuSkyRenderer::uploadTransmittance(const TransmittanceTable& table) {
-  if (!tableTexture_ || tableWidth_ != table.width || tableHeight_ != table.height) {
-    if (!tableTexture_) glGenTextures(1, &tableTexture_);
-    tableWidth_ = table.width;
-    tableHeight_ = table.height;
-    allocateTableTexture(tableTexture_, kTableUnit, tableWidth_, tableHeight_, GL_LINEAR);
-  }
+  ensureTransmittanceTexture(table.width, table.height);
   uploadRgbRows(tableTexture_, kTableUnit, table.width, table.height, table.texels.data(), size_t(table.width));
 }
 
 // The CPU's layout (lut.h): each row the isotropic plane, then the anisotropic one.
 void GpuSkyRenderer::uploadMultipleScattering(const MultipleScatteringTable& table) {
-  if (!msTexture_) {
-    glGenTextures(1, &msTexture_);
-    glGenTextures(1, &msAnisotropicTexture_);
-    allocateTableTexture(msTexture_, kMsUnit, kMsTableWidth, kMsTableHeight, GL_LINEAR);
-    allocateTableTexture(msAnisotropicTexture_, kMsUnit + 1, kMsTableWidth, kMsTableHeight, GL_LINEAR);
-  }
+  ensureMultipleScatteringTextures();
   uploadRgbRows(msTexture_, kMsUnit, kMsTableWidth, kMsTableHeight, table.texels.data(), size_t(table.width));
   uploadRgbRows(msAnisotropicTexture_, kMsUnit + 1, kMsTableWidth, kMsTableHeight, table.texels.data() + kMsTableWidth,
                 size_t(table.width));

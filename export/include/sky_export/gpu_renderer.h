@@ -104,6 +104,8 @@ class GpuSkyRenderer final : public SkyRenderer {
   bool bakeViewTable(std::string* error);
   bool bakePreviewTable(std::string* error);
   bool bakeMultipleScattering(std::string* error);
+  void ensureTransmittanceTexture(int width, int height);
+  void ensureMultipleScatteringTextures();
   // The evaluator's CPU tables, uploaded into the textures the bakes above would fill.
   void uploadTransmittance(const TransmittanceTable& table);
   void uploadMultipleScattering(const MultipleScatteringTable& table);
