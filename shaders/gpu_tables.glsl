@@ -6,6 +6,7 @@
 // unit filter the view table.
 uniform sampler2D uTransmittance;
 vec3 transmittanceTexel(int x, int y) { return texelFetch(uTransmittance, ivec2(x, y), 0).rgb; }
+vec3 transmittanceTexelMix(int x0, int x1, int y, float a) { return mix(transmittanceTexel(x0, y), transmittanceTexel(x1, y), a); }
 
 uniform sampler2D uViewRayleigh;
 uniform sampler2D uViewMie;

@@ -319,10 +319,13 @@ Real3 integratedSunTransmittance(IN(SkyParams) p, Real h, Real mu_s) {
 // on the first and last texel centres (no extrapolation at the ends). Every r^2 - R^2 is
 // formed as h (2R + h) (REFERENCE.md §6).
 //
-// The host provides the texels: Real3 transmittanceTexel(int x, int y), row y along r. The
+// The host provides the texels: Real3 transmittanceTexel(int x, int y), row y along r, and
+// transmittanceTexelMix(x0, x1, y, a) = mix(transmittanceTexel(x0, y), transmittanceTexel(x1, y), a)
+// (the filter's step along a row: on the CPU one bounds check and one load for the pair). The
 // GPU reads its bake with texelFetch, the CPU its own array; the bilinear filter is written
 // here once so both filter identically (hardware filtering weights are 8-bit on some GPUs).
 Real3 transmittanceTexel(int x, int y);
+Real3 transmittanceTexelMix(int x0, int x1, int y, Real a);
 
 Real tableCoordFromUnit(Real x, int n) { return Real(0.5) / Real(n) + x * (Real(1) - Real(1) / Real(n)); }
 Real tableUnitFromCoord(Real u, int n) { return (u - Real(0.5) / Real(n)) / (Real(1) - Real(1) / Real(n)); }
@@ -485,8 +488,8 @@ Real3 transmittanceTableLookup(IN(SkyParams) p, Real2 uv) {
   return transmittanceTableFiltered(uv);
 #endif
   TableCell c = linearTableCell(uv, p.transmittanceWidth, p.transmittanceHeight);
-  Real3 bottom = mix(transmittanceTexel(c.x0, c.y0), transmittanceTexel(c.x1, c.y0), c.ax);
-  Real3 upper = mix(transmittanceTexel(c.x0, c.y1), transmittanceTexel(c.x1, c.y1), c.ax);
+  Real3 bottom = transmittanceTexelMix(c.x0, c.x1, c.y0, c.ax);
+  Real3 upper = transmittanceTexelMix(c.x0, c.x1, c.y1, c.ax);
   return mix(bottom, upper, c.ay);
 }
 
@@ -535,8 +538,8 @@ Real3 transmittanceRowLookup(IN(SkyParams) p, IN(TransmittanceRow) row, Real mu_
   int x0 = min(int(fx), w - 1);
   int x1 = min(x0 + 1, w - 1);
   Real ax = fx - Real(x0);
-  Real3 bottom = mix(transmittanceTexel(x0, row.y0), transmittanceTexel(x1, row.y0), ax);
-  Real3 upper = mix(transmittanceTexel(x0, row.y1), transmittanceTexel(x1, row.y1), ax);
+  Real3 bottom = transmittanceTexelMix(x0, x1, row.y0, ax);
+  Real3 upper = transmittanceTexelMix(x0, x1, row.y1, ax);
   return mix(bottom, upper, row.ay);
 }
 
