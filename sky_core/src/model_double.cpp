@@ -11,8 +11,8 @@ using namespace glm;
 // The model's table hooks: the current thread's tables (sky_core/lut.h), widened.
 Real3 transmittanceTexel(int x, int y) { return Real3(detail::transmittanceTexelOfCurrent(x, y)); }
 Real3 transmittanceTexelMix(int x0, int x1, int y, Real a) {
-  const detail::TexelPair pair = detail::transmittanceTexelPairOfCurrent(x0, x1, y);
-  return mix(Real3(pair.first), Real3(pair.second), a);
+  const glm::vec3* row = detail::transmittanceRowOfCurrent(x0, x1, y);
+  return row ? mix(Real3(row[x0]), Real3(row[x1]), a) : Real3(0);
 }
 Real3 viewTableTexel(int plane, int x, int y) { return Real3(detail::viewTexelOfCurrent(plane, x, y)); }
 Real3 multipleScatteringTexel(int plane, int x, int y) { return Real3(detail::multipleTexelOfCurrent(plane, x, y)); }

@@ -99,20 +99,16 @@ inline glm::vec3 transmittanceTexelOfCurrent(int x, int y) {
   y = y < 0 ? 0 : (y >= t->height ? t->height - 1 : y);
   return t->texels[size_t(y) * size_t(t->width) + size_t(x)];
 }
-// Two texels of one row (the filter's pair), clamped as above: one table check and one row.
-struct TexelPair {
-  glm::vec3 first;
-  glm::vec3 second;
-};
-inline TexelPair transmittanceTexelPairOfCurrent(int x0, int x1, int y) {
+// The row of two texels the filter mixes (x0, x1 clamped as above): one table check, one row.
+// Null with no table (then the texels are 0).
+inline const glm::vec3* transmittanceRowOfCurrent(int& x0, int& x1, int y) {
   const TransmittanceTable* t = currentTransmittance;
-  if (!t || t->texels.empty()) return {glm::vec3(0.0f), glm::vec3(0.0f)};
+  if (!t || t->texels.empty()) return nullptr;
   const int w = t->width;
   x0 = x0 < 0 ? 0 : (x0 >= w ? w - 1 : x0);
   x1 = x1 < 0 ? 0 : (x1 >= w ? w - 1 : x1);
   y = y < 0 ? 0 : (y >= t->height ? t->height - 1 : y);
-  const glm::vec3* row = t->texels.data() + size_t(y) * size_t(w);
-  return {row[x0], row[x1]};
+  return t->texels.data() + size_t(y) * size_t(w);
 }
 inline glm::vec3 viewTexelOfCurrent(int plane, int x, int y) {
   const ViewTable* t = currentView;
