@@ -947,6 +947,23 @@ TEST_CASE("preview schedule: full when affordable, drafts while interacting, ref
   CHECK_FALSE(PreviewSchedule().work({1, PreviewView::Camera, {}, 0, 600}, false).renderScale);
 }
 
+TEST_CASE("preview schedule: an unmeasured first image is rendered once more to measure it") {
+  PreviewSchedule schedule(25.0);
+  const PreviewKey key{1, PreviewView::Camera, {}, 800, 600};
+  REQUIRE(schedule.work(key, false).renderScale == 1.0);
+  schedule.rendered(key, 1.0);
+  CHECK_FALSE(schedule.work(key, false).renderScale);  // shown in full: nothing to do
+  schedule.unmeasured();                               // but its pass compiled a shader
+  CHECK(schedule.work(key, false).renderScale == 1.0);
+  CHECK_FALSE(schedule.work(key, true).renderScale);   // a held widget still waits
+  schedule.rendered(key, 1.0);
+  CHECK_FALSE(schedule.work(key, false).renderScale);  // once: the timing comes when it comes
+  schedule.measured(10.0, 800.0 * 600.0);
+  schedule.unmeasured();  // a cost is known (a later shader, a new style's): no extra image
+  CHECK_FALSE(schedule.work(key, false).renderScale);
+  CHECK(*schedule.estimatedFullMs(key) == doctest::Approx(10.0));
+}
+
 // ---------------------------------------------------------------------------------------
 TEST_CASE("accuracy: every tier against the reference, and auto's choice, on a background thread") {
   const AccuracyReport direct = measureAccuracy(defaultStyle(), 7, 48);

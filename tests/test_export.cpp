@@ -977,6 +977,50 @@ TEST_CASE("the preview draws the sun, its glow and the ground as the per-pixel l
   }
 }
 
+// The editor leaves a timed pass untimed when it drew a sky pass for the first time (llvmpipe
+// compiles the program's code then: on a cold shader cache the first pass measured 312 ms where
+// the sky takes 12): the renderer counts those first draws, once per pass it builds.
+TEST_CASE("the renderer counts each sky pass's first draw, and only that") {
+  Style style = defaultStyle();
+  style.render.model = ModelTier::Lut;
+  std::string error;
+  auto r = GpuSkyRenderer::createHeadless(style, ModelTier::Lut, &error);
+  REQUIRE_MESSAGE(r != nullptr, error);
+  const int w = 32, h = 18;
+  GLuint texture = 0, fbo = 0;
+  glGenTextures(1, &texture);
+  glBindTexture(GL_TEXTURE_2D, texture);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+  glGenFramebuffers(1, &fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, texture, 0);
+  Camera camera;
+  camera.pitchDeg = 60.0;  // no ground in view
+  camera.yawDeg = 90.0;    // the sun out of view: one pass a draw
+  const auto draw = [&] {
+    r->draw(GpuProjection::View, cameraBasis(camera, w, h), 0.0, 0, 0, w, h);
+    glFinish();
+    return r->firstDraws();
+  };
+  const int before = r->firstDraws();
+  const int first = draw();
+  CHECK(first == before + 1);
+  CHECK(draw() == first);  // the same pass again
+  style.sun.azimuthDeg += 10.0;  // a uniform: the passes stay
+  REQUIRE_MESSAGE(r->setStyle(style, ModelTier::Lut, &error), error);
+  CHECK(draw() == first);
+  style.atmosphere.ozone.enabled = !style.atmosphere.ozone.enabled;  // compiled out or in: new passes
+  REQUIRE_MESSAGE(r->setStyle(style, ModelTier::Lut, &error), error);
+  const int rebuilt = draw();
+  CHECK(rebuilt == first + 1);
+  CHECK(draw() == rebuilt);
+  camera.pitchDeg = -30.0;  // the ground in view: another variant of the pass
+  CHECK(draw() == rebuilt + 1);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  glDeleteFramebuffers(1, &fbo);
+  glDeleteTextures(1, &texture);
+}
+
 // The preview draws the sun disk in a second pass over the disk's pixels only: the frame is the
 // one a single pass draws, byte for byte, whether the sun is in the middle, at an edge or out of
 // view, small or large.

@@ -62,6 +62,13 @@ void GpuTimer::end(double pixels) {
   finished_.push_back(timed);
 }
 
+void GpuTimer::discard() {
+  if (queryOpen_) {
+    glEndQuery(GL_TIME_ELAPSED);  // its result is never read; the query is reused next
+    queryOpen_ = false;
+  }
+}
+
 std::optional<TimedPass> GpuTimer::poll() {
   while (!pending_.empty()) {
     GLint available = 0;

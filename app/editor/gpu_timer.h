@@ -31,6 +31,9 @@ class GpuTimer {
   // Around one pass; passes do not nest.
   void begin();
   void end(double pixels);
+  // Ends the pass without a measurement (it did work that later passes will not: a shader's
+  // first draw, which a software rasteriser spends compiling it).
+  void discard();
   // The oldest finished measurement, if any.
   std::optional<TimedPass> poll();
 

@@ -23,7 +23,7 @@ PreviewWork PreviewSchedule::work(const PreviewKey& key, bool interacting) const
   if (key.width < 1 || key.height < 1) return {};
   const bool stale = !shown_ || !(*shown_ == key);
   if (interacting) return stale ? PreviewWork{draftScale(key), false} : PreviewWork{};
-  if (!stale && shownScale_ >= 1.0) return {};
+  if (!stale && shownScale_ >= 1.0 && !remeasure_) return {};
   // An unknown cost is measured by rendering once in full.
   const auto full = estimatedFullMs(key);
   if (!full || *full <= budgetMs_) return {1.0, false};
@@ -33,12 +33,16 @@ PreviewWork PreviewSchedule::work(const PreviewKey& key, bool interacting) const
 void PreviewSchedule::rendered(const PreviewKey& key, double scale) {
   shown_ = key;
   shownScale_ = scale;
+  remeasure_ = false;
 }
+
+void PreviewSchedule::unmeasured() { remeasure_ = msPerPixel_ < 0.0; }
 
 void PreviewSchedule::measured(double milliseconds, double pixels) {
   if (!(milliseconds > 0.0) || !(pixels >= 1.0)) return;
   const double sample = milliseconds / pixels;
-  // Smoothed so that one slow frame (a shader rebuild, the OS) does not halve the draft.
+  // Smoothed so that one slow frame (the OS, another process) does not halve the draft (a
+  // shader's first draw is not measured at all: SkyPreview drops it).
   msPerPixel_ = msPerPixel_ < 0.0 ? sample : 0.7 * msPerPixel_ + 0.3 * sample;
 }
 

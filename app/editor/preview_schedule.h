@@ -41,6 +41,9 @@ class PreviewSchedule {
   void rendered(const PreviewKey& key, double scale);
   // The banded full-resolution image of `key` is complete and shown.
   void refined(const PreviewKey& key) { rendered(key, 1.0); }
+  // The last whole image went unmeasured (its pass compiled a shader): with no cost measured
+  // yet, the shown image is rendered once more, in full, to measure it.
+  void unmeasured();
   // A measured pass: its time and the pixels it shaded. Kept as a smoothed cost per pixel.
   void measured(double milliseconds, double pixels);
 
@@ -57,6 +60,7 @@ class PreviewSchedule {
   std::optional<PreviewKey> shown_;
   double shownScale_ = 0.0;
   double msPerPixel_ = -1.0;
+  bool remeasure_ = false;  // unmeasured() with no cost known: render the shown image again
 };
 
 }  // namespace sky::editor

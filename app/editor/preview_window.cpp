@@ -213,6 +213,7 @@ void PreviewWindow::refreshImage(const ViewProjection& projection, const StyleDo
   if (work.renderScale) {
     preview.renderNow(projection, framebufferScale, *work.renderScale);
     schedule_.rendered(key, *work.renderScale);
+    if (preview.lastRenderUntimed()) schedule_.unmeasured();
     refining_.reset();
   }
   if (work.refine) {

@@ -137,9 +137,14 @@ void SkyPreview::renderNow(const ViewProjection& projection, double framebufferS
   Canvas& canvas = front();
   const CanvasBinding binding(canvas.fbo);
   prepare(canvas, projection, framebufferScale);
+  const int firstDraws = renderer_->firstDraws();
   timer_->begin();
   canvas.rendered = drawView(projection, framebufferScale, scale);
-  timer_->end(shadedPixels(projection, canvas.rendered, canvas.rendered.y));
+  lastRenderUntimed_ = renderer_->firstDraws() != firstDraws;
+  if (lastRenderUntimed_)
+    timer_->discard();
+  else
+    timer_->end(shadedPixels(projection, canvas.rendered, canvas.rendered.y));
 }
 
 void SkyPreview::startRefinement(const ViewProjection& projection, double framebufferScale) {
@@ -157,10 +162,14 @@ bool SkyPreview::refineRows(int rows) {
   // Each band draws the whole view; the scissor keeps the shading to the band's rows.
   glEnable(GL_SCISSOR_TEST);
   glScissor(0, refinement_->rowsDone, canvas.size.x, rows);
+  const int firstDraws = renderer_->firstDraws();
   timer_->begin();
   const glm::ivec2 image = drawView(refinement_->projection, refinement_->framebufferScale, 1.0);
   const int bandRows = std::min(rows, image.y - refinement_->rowsDone);
-  timer_->end(shadedPixels(refinement_->projection, image, bandRows));
+  if (renderer_->firstDraws() != firstDraws)
+    timer_->discard();  // the next band measures
+  else
+    timer_->end(shadedPixels(refinement_->projection, image, bandRows));
   refinement_->rowsDone += rows;
   if (refinement_->rowsDone < image.y) return false;
   canvas.rendered = image;

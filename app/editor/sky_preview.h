@@ -46,6 +46,9 @@ class SkyPreview {
   glm::ivec2 shownSize() const { return front().rendered; }
 
   std::optional<TimedPass> pollTiming() { return timer_->poll(); }
+  // Whether the last renderNow went untimed: it drew a shader for the first time
+  // (GpuSkyRenderer::firstDraws), so its time was mostly the compiler's.
+  bool lastRenderUntimed() const { return lastRenderUntimed_; }
   const std::string& timingSource() const { return timer_->source(); }
   std::string description() const { return renderer_->description(); }
 
@@ -76,6 +79,7 @@ class SkyPreview {
   std::array<Canvas, 2> canvases_{};
   int front_ = 0;
   std::optional<Refinement> refinement_;
+  bool lastRenderUntimed_ = false;
 };
 
 }  // namespace sky::editor

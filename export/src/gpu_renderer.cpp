@@ -703,6 +703,11 @@ void GpuSkyRenderer::draw(GpuProjection projection, const ViewBasis& basis, doub
       std::fprintf(stderr, "aoas: %s\n", lastError_.c_str());
       return;
     }
+    for (SkyPass& built : passes_)
+      if (built.program == active_ && !built.drawn) {
+        built.drawn = true;
+        ++firstDraws_;
+      }
     setViewUniforms(basis, yawRadians);
     glUniform1f(uniform("uExposure"), float(tonemap_.exposure));
     glUniform1i(uniform("uToneOperator"), toneOperatorId(tonemap_.op));

@@ -83,6 +83,11 @@ class GpuSkyRenderer final : public SkyRenderer {
   Backend backend() const override { return Backend::Gpu; }
   std::string description() const override;
   std::string lastError() const override { return lastError_; }
+  // How many sky passes draw() has drawn for the first time since they were built. A software
+  // rasteriser compiles a program's code at its first draw (seconds on a cold shader cache), so
+  // a timed draw during which this changed measured the compiler, not the sky (the editor drops
+  // such a timing).
+  int firstDraws() const { return firstDraws_; }
   int maxImageSize() const override { return maxSize_; }
   RgbImage renderView(const ViewBasis& basis, int width, int height, const ProgressFn& progress = {}) override;
   RgbImage renderEquirect(int width, int height, double yawRadians, const ProgressFn& progress = {}) override;
@@ -130,9 +135,11 @@ class GpuSkyRenderer final : public SkyRenderer {
     SkyPassVariant variant;
     unsigned program = 0;
     unsigned paramsVersion = 0;  // the paramsVersion_ its uniforms hold
+    bool drawn = false;          // by draw(), since it was built
   };
   std::vector<SkyPass> passes_;  // built for the current features_
   unsigned paramsVersion_ = 0;   // bumped by each setStyle
+  int firstDraws_ = 0;
   unsigned active_ = 0;          // the program uniform() addresses
   std::string lastError_;
   unsigned vao_ = 0, texture_ = 0, fbo_ = 0, stencil_ = 0, patternUbo_ = 0;
