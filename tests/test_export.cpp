@@ -987,13 +987,7 @@ TEST_CASE("the renderer counts each sky pass's first draw, and only that") {
   auto r = GpuSkyRenderer::createHeadless(style, ModelTier::Lut, &error);
   REQUIRE_MESSAGE(r != nullptr, error);
   const int w = 32, h = 18;
-  GLuint texture = 0, fbo = 0;
-  glGenTextures(1, &texture);
-  glBindTexture(GL_TEXTURE_2D, texture);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
-  glGenFramebuffers(1, &fbo);
-  glBindFramebuffer(GL_FRAMEBUFFER, fbo);
-  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, texture, 0);
+  const Rgba8Canvas canvas(w, h);
   Camera camera;
   camera.pitchDeg = 60.0;  // no ground in view
   camera.yawDeg = 90.0;    // the sun out of view: one pass a draw
@@ -1016,9 +1010,6 @@ TEST_CASE("the renderer counts each sky pass's first draw, and only that") {
   CHECK(draw() == rebuilt);
   camera.pitchDeg = -30.0;  // the ground in view: another variant of the pass
   CHECK(draw() == rebuilt + 1);
-  glBindFramebuffer(GL_FRAMEBUFFER, 0);
-  glDeleteFramebuffers(1, &fbo);
-  glDeleteTextures(1, &texture);
 }
 
 // The preview draws the sun disk in a second pass over the disk's pixels only: the frame is the
@@ -1033,17 +1024,11 @@ TEST_CASE("the preview's sun-disk pass draws what one pass draws") {
   REQUIRE_MESSAGE(r != nullptr, error);
   r->setViewTableSize(kPreviewViewTableWidth, kPreviewViewTableHeight, true);
   const int w = 160, h = 90;
-  GLuint texture = 0, fbo = 0;
-  glGenTextures(1, &texture);
-  glBindTexture(GL_TEXTURE_2D, texture);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
-  glGenFramebuffers(1, &fbo);
-  glBindFramebuffer(GL_FRAMEBUFFER, fbo);
-  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, texture, 0);
+  const Rgba8Canvas canvas(w, h);
   const auto frame = [&](const Camera& camera, bool split) {
     r->setSunDiskPass(split);
     std::vector<unsigned char> pixels(size_t(w) * h * 4, 0);
-    glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+    canvas.bind();
     glClearColor(0, 0, 0, 0);
     glClear(GL_COLOR_BUFFER_BIT);
     r->draw(GpuProjection::View, cameraBasis(camera, w, h), 0.0, 0, 0, w, h);
@@ -1071,9 +1056,6 @@ TEST_CASE("the preview's sun-disk pass draws what one pass draws") {
       if (yawFromSun == 0.0) CHECK(lit > 0);
     }
   }
-  glBindFramebuffer(GL_FRAMEBUFFER, 0);
-  glDeleteFramebuffers(1, &fbo);
-  glDeleteTextures(1, &texture);
 }
 
 // A 20 x 20 cube face drawn on the GPU is what the CPU draws, 99.5 % of its values within the

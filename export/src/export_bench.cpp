@@ -119,15 +119,9 @@ std::vector<PreviewBenchRow> runPreviewBench(const Style& style, const ExportBen
         const ViewBasis basis = cameraBasis(camera, w, h);
         // The editor's canvas: an RGBA8 texture the preview draws into and ImGui shows, no
         // readback (renderView's RGBA32F tiles read back to the CPU are the export's path).
-        GLuint texture = 0, fbo = 0;
-        glGenTextures(1, &texture);
-        glBindTexture(GL_TEXTURE_2D, texture);
-        glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
-        glGenFramebuffers(1, &fbo);
-        glBindFramebuffer(GL_FRAMEBUFFER, fbo);
-        glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, texture, 0);
+        const Rgba8Canvas canvas(w, h);
         const auto frame = [&] {
-          glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+          canvas.bind();
           r->draw(GpuProjection::View, basis, 0.0, 0, 0, w, h);
           glFinish();
         };
@@ -144,9 +138,6 @@ std::vector<PreviewBenchRow> runPreviewBench(const Style& style, const ExportBen
           editMs.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
           frameMs.push_back(std::chrono::duration<double, std::milli>(t2 - t1).count());
         }
-        glBindFramebuffer(GL_FRAMEBUFFER, 0);
-        glDeleteFramebuffers(1, &fbo);
-        glDeleteTextures(1, &texture);
         char what[128];
         std::snprintf(what, sizeof what, "%dx%d camera view, sun %g°, edit: %s", w, h, elevation,
                       tier == ModelTier::ONeil ? "any" : edit.what);

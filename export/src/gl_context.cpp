@@ -129,4 +129,21 @@ bool HeadlessGlContext::makeCurrent() {
                         static_cast<EGLContext>(context_)) == EGL_TRUE;
 }
 
+Rgba8Canvas::Rgba8Canvas(int width, int height) {
+  glGenTextures(1, &texture_);
+  glBindTexture(GL_TEXTURE_2D, texture_);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, width, height, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+  glGenFramebuffers(1, &fbo_);
+  bind();
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, texture_, 0);
+}
+
+Rgba8Canvas::~Rgba8Canvas() {
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  glDeleteFramebuffers(1, &fbo_);
+  glDeleteTextures(1, &texture_);
+}
+
+void Rgba8Canvas::bind() const { glBindFramebuffer(GL_FRAMEBUFFER, fbo_); }
+
 }  // namespace sky

@@ -28,4 +28,19 @@ class HeadlessGlContext {
   std::string description_;
 };
 
+// An RGBA8 texture behind a framebuffer, bound at construction: what the editor's preview draws
+// into (the bench and the tests draw into one the same way). Needs a current context.
+class Rgba8Canvas {
+ public:
+  Rgba8Canvas(int width, int height);
+  ~Rgba8Canvas();
+  Rgba8Canvas(const Rgba8Canvas&) = delete;
+  Rgba8Canvas& operator=(const Rgba8Canvas&) = delete;
+  void bind() const;
+  unsigned texture() const { return texture_; }
+
+ private:
+  unsigned texture_ = 0, fbo_ = 0;
+};
+
 }  // namespace sky
