@@ -1,12 +1,13 @@
-// The GPU side of the model's table hooks (sky_model.glsl declares transmittanceTexel and
+// The GPU side of the model's table hooks (sky_model.glsl declares transmittanceTexelMix and
 // viewTableTexel; the CPU defines them in sky_core/src/lut.cpp): the lut tier's tables,
 // baked on the GPU by transmittance_bake.frag.glsl and view_table_bake.frag.glsl from the
 // same model code. Texels are fetched, not filtered: sky_model.glsl filters them,
 // identically on both sides; only interactive previews (AOAS_VIEW_TABLE 2) let the texture
 // unit filter the view table.
 uniform sampler2D uTransmittance;
-vec3 transmittanceTexel(int x, int y) { return texelFetch(uTransmittance, ivec2(x, y), 0).rgb; }
-vec3 transmittanceTexelMix(int x0, int x1, int y, float a) { return mix(transmittanceTexel(x0, y), transmittanceTexel(x1, y), a); }
+vec3 transmittanceTexelMix(int x0, int x1, int y, float a) {
+  return mix(texelFetch(uTransmittance, ivec2(x0, y), 0).rgb, texelFetch(uTransmittance, ivec2(x1, y), 0).rgb, a);
+}
 
 uniform sampler2D uViewRayleigh;
 uniform sampler2D uViewMie;

@@ -319,12 +319,11 @@ Real3 integratedSunTransmittance(IN(SkyParams) p, Real h, Real mu_s) {
 // on the first and last texel centres (no extrapolation at the ends). Every r^2 - R^2 is
 // formed as h (2R + h) (REFERENCE.md §6).
 //
-// The host provides the texels: Real3 transmittanceTexel(int x, int y), row y along r, and
-// transmittanceTexelMix(x0, x1, y, a) = mix(transmittanceTexel(x0, y), transmittanceTexel(x1, y), a)
-// (the filter's step along a row: on the CPU one bounds check and one load for the pair). The
-// GPU reads its bake with texelFetch, the CPU its own array; the bilinear filter is written
-// here once so both filter identically (hardware filtering weights are 8-bit on some GPUs).
-Real3 transmittanceTexel(int x, int y);
+// The host provides the texels, a row's pair at a time: transmittanceTexelMix(x0, x1, y, a) =
+// mix(texel (x0, y), texel (x1, y), a), row y along r (the filter's step along a row: on the CPU
+// one bounds check and one load for the pair). The GPU reads its bake with texelFetch, the CPU
+// its own array; the bilinear filter is written here once so both filter identically (hardware
+// filtering weights are 8-bit on some GPUs).
 Real3 transmittanceTexelMix(int x0, int x1, int y, Real a);
 
 Real tableCoordFromUnit(Real x, int n) { return Real(0.5) / Real(n) + x * (Real(1) - Real(1) / Real(n)); }

@@ -127,6 +127,15 @@ glm::ivec2 SkyPreview::drawView(const ViewProjection& projection, double framebu
   return {0, 0};
 }
 
+bool SkyPreview::endTiming(int firstDrawsBefore, double pixels) {
+  if (renderer_->firstDraws() != firstDrawsBefore) {
+    timer_->discard();
+    return false;
+  }
+  timer_->end(pixels);
+  return true;
+}
+
 double SkyPreview::shadedPixels(const ViewProjection& projection, glm::ivec2 image, int rows) {
   const double area = double(image.x) * double(std::min(rows, image.y));
   return projection.view() == PreviewView::CubeCross ? 0.5 * area : area;
@@ -140,11 +149,7 @@ void SkyPreview::renderNow(const ViewProjection& projection, double framebufferS
   const int firstDraws = renderer_->firstDraws();
   timer_->begin();
   canvas.rendered = drawView(projection, framebufferScale, scale);
-  lastRenderUntimed_ = renderer_->firstDraws() != firstDraws;
-  if (lastRenderUntimed_)
-    timer_->discard();
-  else
-    timer_->end(shadedPixels(projection, canvas.rendered, canvas.rendered.y));
+  lastRenderUntimed_ = !endTiming(firstDraws, shadedPixels(projection, canvas.rendered, canvas.rendered.y));
 }
 
 void SkyPreview::startRefinement(const ViewProjection& projection, double framebufferScale) {
@@ -166,10 +171,7 @@ bool SkyPreview::refineRows(int rows) {
   timer_->begin();
   const glm::ivec2 image = drawView(refinement_->projection, refinement_->framebufferScale, 1.0);
   const int bandRows = std::min(rows, image.y - refinement_->rowsDone);
-  if (renderer_->firstDraws() != firstDraws)
-    timer_->discard();  // the next band measures
-  else
-    timer_->end(shadedPixels(refinement_->projection, image, bandRows));
+  endTiming(firstDraws, shadedPixels(refinement_->projection, image, bandRows));  // if not, the next band measures
   refinement_->rowsDone += rows;
   if (refinement_->rowsDone < image.y) return false;
   canvas.rendered = image;

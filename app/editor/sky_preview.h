@@ -73,6 +73,10 @@ class SkyPreview {
   glm::ivec2 drawView(const ViewProjection& projection, double framebufferScale, double scale);
   // The pixels a pass over `rows` rows of this image shades (the cross covers half its cells).
   static double shadedPixels(const ViewProjection& projection, glm::ivec2 image, int rows);
+  // Ends the timed pass begun when the renderer's firstDraws() was `firstDrawsBefore`: measured,
+  // or dropped when it drew a shader for the first time (its time was the compiler's). True
+  // when measured.
+  bool endTiming(int firstDrawsBefore, double pixels);
 
   std::unique_ptr<GpuSkyRenderer> renderer_;
   std::unique_ptr<GpuTimer> timer_;

@@ -9,7 +9,6 @@ using namespace glm;
 #include "projection.glsl"
 
 // The model's table hooks: the current thread's tables (sky_core/lut.h).
-Real3 transmittanceTexel(int x, int y) { return detail::transmittanceTexelOfCurrent(x, y); }
 Real3 transmittanceTexelMix(int x0, int x1, int y, Real a) {
   const glm::vec3* row = detail::transmittanceRowOfCurrent(x0, x1, y);
   return row ? mix(row[x0], row[x1], a) : Real3(0);

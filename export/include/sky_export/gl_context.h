@@ -37,7 +37,6 @@ class Rgba8Canvas {
   Rgba8Canvas(const Rgba8Canvas&) = delete;
   Rgba8Canvas& operator=(const Rgba8Canvas&) = delete;
   void bind() const;
-  unsigned texture() const { return texture_; }
 
  private:
   unsigned texture_ = 0, fbo_ = 0;

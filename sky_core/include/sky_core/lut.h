@@ -1,7 +1,7 @@
 // The lut tier's tables (shaders/sky_model.glsl): the transmittance table T(r, mu) and the
 // view table of phase-less single-scattering sums. Both are baked per style on the CPU from
 // the shared model's own texel functions, and handed to the model's texel hooks
-// (transmittanceTexel, viewTableTexel) on the thread that evaluates it.
+// (transmittanceTexelMix, viewTableTexel) on the thread that evaluates it.
 #pragma once
 
 #include <memory>
@@ -91,16 +91,8 @@ inline thread_local const TransmittanceTable* currentTransmittance = nullptr;
 inline thread_local const ViewTable* currentView = nullptr;
 inline thread_local const MultipleScatteringTable* currentMultiple = nullptr;
 
-// A texel clamped to the table; with no table (a bug: the lut tier outside an evaluator) 0.
-inline glm::vec3 transmittanceTexelOfCurrent(int x, int y) {
-  const TransmittanceTable* t = currentTransmittance;
-  if (!t || t->texels.empty()) return glm::vec3(0.0f);
-  x = x < 0 ? 0 : (x >= t->width ? t->width - 1 : x);
-  y = y < 0 ? 0 : (y >= t->height ? t->height - 1 : y);
-  return t->texels[size_t(y) * size_t(t->width) + size_t(x)];
-}
-// The row of two texels the filter mixes (x0, x1 clamped as above): one table check, one row.
-// Null with no table (then the texels are 0).
+// The row of two texels the filter mixes, x0, x1 and y clamped to the table: one table check,
+// one row. Null with no table (a bug: the lut tier outside an evaluator; the texels are then 0).
 inline const glm::vec3* transmittanceRowOfCurrent(int& x0, int& x1, int y) {
   const TransmittanceTable* t = currentTransmittance;
   if (!t || t->texels.empty()) return nullptr;

@@ -34,7 +34,6 @@
   Real3 columnsToDepth(IN(SkyParams) p, Real columnR, Real columnM, Real columnO);          \
   Real3 opticalDepthToTop(IN(SkyParams) p, Real h, Real mu, int n);                         \
   Real3 integratedSunTransmittance(IN(SkyParams) p, Real h, Real mu_s);                     \
-  Real3 transmittanceTexel(int x, int y);                                                   \
   Real tableCoordFromUnit(Real x, int n);                                                   \
   Real tableUnitFromCoord(Real u, int n);                                                   \
   Real2 transmittanceTableUv(IN(SkyParams) p, Real h, Real mu);                             \
