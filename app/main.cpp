@@ -134,6 +134,7 @@ struct SampleArgs {
   std::string orders;  // with --model reference: "all" or N, the path tracer
   int paths = 4096;
   std::uint64_t seed = 1;
+  double guide = sky::PathTracerOptions{}.guideFraction;
 };
 
 // The model is finite on every style the loader accepts (tests/test_property.cpp); a value
@@ -162,6 +163,9 @@ int runSample(const SampleArgs& a) {
       o.maxOrder = int(n);
     }
     const sky::dbl::SkyParams p = sky::SkyEvaluator(style, sky::ModelTier::Reference).params();
+    o.guideFraction = a.guide;
+    const sky::PathGuide guide = sky::buildPathGuide(p);
+    o.guide = &guide;
     std::ostringstream out;
     out << "[";
     for (size_t i = 0; i < dirs.size(); ++i) {
@@ -443,6 +447,11 @@ int main(int argc, char** argv) {
                         "scattering) and print each radiance with its standard error");
   sampleCmd->add_option("--paths", sample.paths, "Paths per direction for --orders")->check(CLI::Range(1, 100000000));
   sampleCmd->add_option("--seed", sample.seed, "Seed for --orders (the same seed, the same result)");
+  sampleCmd
+      ->add_option("--guide", sample.guide,
+                   "With --orders: the share of directions drawn from the path tracer's guide, where the sky's "
+                   "light comes from (0: the phase functions alone)")
+      ->check(CLI::Range(0.0, 1.0));
   sampleCmd->add_option("--dir", sample.dirs, "A direction x,y,z (normalised for you); repeat for more")
       ->required()
       ->allow_extra_args(false);

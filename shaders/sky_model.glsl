@@ -570,8 +570,26 @@ Real3 multipleScatteringTexel(int plane, int x, int y);
 // (f_ms -> 1) saturates at 1000 times the second order instead of diverging.
 const Real kMaxMsFraction = Real(0.999);
 
+// The table's sun axis: the unit coordinate of a sun zenith cosine, uniform in the square root
+// of its distance from kMsSunCentre on either side, so that its columns crowd the twilight (the
+// sun a few degrees below the horizon), where psi falls by orders of magnitude between uniform
+// columns and a bilinear read between them overshoots (sun -6 degrees, 32 uniform columns: the
+// sky 33 % RMS too bright; with these 10 %).
+const Real kMsSunCentre = Real(-0.1);
+Real multipleScatteringSunCoord(Real mu_s) {
+  Real d = clamp(mu_s, Real(-1), Real(1)) - kMsSunCentre;
+  Real range = d >= Real(0) ? Real(1) - kMsSunCentre : Real(1) + kMsSunCentre;
+  Real s = sqrt(min(abs(d) / range, Real(1)));
+  return Real(0.5) + Real(0.5) * (d >= Real(0) ? s : -s);
+}
+Real multipleScatteringSunFromCoord(Real x) {
+  Real s = Real(2) * clamp(x, Real(0), Real(1)) - Real(1);
+  Real range = s >= Real(0) ? Real(1) - kMsSunCentre : Real(1) + kMsSunCentre;
+  return clampCosine(kMsSunCentre + (s >= Real(0) ? s * s : -s * s) * range);
+}
+
 Real2 multipleScatteringUv(IN(SkyParams) p, Real h, Real mu_s) {
-  Real xMu = clamp(Real(0.5) + Real(0.5) * mu_s, Real(0), Real(1));
+  Real xMu = multipleScatteringSunCoord(mu_s);
   Real xH = clamp(h / max(p.atmosphereHeight, Real(1e-6)), Real(0), Real(1));
   return Real2(tableCoordFromUnit(xMu, p.msTableWidth), tableCoordFromUnit(xH, p.msTableHeight));
 }
@@ -675,8 +693,10 @@ MsRay multipleScatteringRay(IN(SkyParams) p, Real h, Real mu) {
 }
 
 // A ray's light for the sun at zenith cosine mu_s, summed over kMsAzimuths azimuths about the
-// zenith (in mirror pairs: the azimuths phi and 2 pi - phi see the same sun), added to the sums.
-void multipleScatteringAccumulate(IN(SkyParams) p, IN(MsRay) ray, Real h, Real mu, Real mu_s, INOUT(MsSums) sums) {
+// zenith (in mirror pairs: the azimuths phi and 2 pi - phi see the same sun), added to the sums
+// with its band's share of the sphere (multipleScatteringZenithShare).
+void multipleScatteringAccumulate(IN(SkyParams) p, IN(MsRay) ray, Real h, Real mu, Real mu_s, Real share,
+                                  INOUT(MsSums) sums) {
   // A ray from the ground itself (the bottom row) that goes down has no length but still sees
   // the ground at its feet: only its medium part is empty.
   bool groundSeen = ray.hitsGround;
@@ -704,18 +724,35 @@ void multipleScatteringAccumulate(IN(SkyParams) p, IN(MsRay) ray, Real h, Real m
       Real mu_s_g = cosineAlongRay(R, h, mu, mu_s, nu, ray.tEnd);
       light += ray.toGround * lutSunTransmittance(p, Real(0), mu_s_g) * max(mu_s_g, Real(0)) * p.groundAlbedo / kPi;
     }
-    sums.second += Real(2) * light;
-    sums.anisotropic += Real(2) * p2 * light;
+    Real3 both = (Real(2) * share / Real(kMsAzimuths)) * light;  // the mirror pair's
+    sums.second += both;
+    sums.anisotropic += p2 * both;
   }
   // f_ms's share: the medium's scattering and, where the ray meets the ground, the ground's
   // Lambertian reflection of the same isotropic field (a unit field reflects albedo x 1).
   Real3 back = ray.seen;
   if (groundSeen) back += ray.toGround * p.groundAlbedo;
-  sums.fraction += Real(kMsAzimuths) * back;
+  sums.fraction += share * back;
 }
 
-// The zenith cosine of the bake's i-th direction (equal solid angles).
-Real multipleScatteringZenith(int i) { return Real(1) - Real(2) * (Real(i) + Real(0.5)) / Real(kMsZeniths); }
+// The zenith cosine of the bake's i-th band of directions, and its share of the sphere: each
+// hemisphere in kMsZeniths / 2 bands uniform in sqrt(|mu|) (mu = +-u^2 at the midpoints), fine
+// about the horizon, where the light comes through the longest paths: in twilight nearly all of
+// it, and from just below the horizon too (the limb under an elevated point). Measured against
+// the path tracer (aoas bench --multiple-scattering-only), 8 bands of equal solid angle (7
+// degrees apart at the horizon) left the second order 13-50 % short in red at sun -6 degrees and
+// the day's sky 2-5 % dark; these give what 32 equal bands give.
+Real multipleScatteringZenith(int i) {
+  int perSide = kMsZeniths / 2;
+  bool up = i < perSide;
+  Real u = (Real(up ? i : i - perSide) + Real(0.5)) / Real(perSide);
+  return up ? u * u : -u * u;
+}
+Real multipleScatteringZenithShare(int i) {
+  int perSide = kMsZeniths / 2;
+  int j = i < perSide ? i : i - perSide;
+  return Real(0.5) * Real(2 * j + 1) / Real(perSide * perSide);  // (u1^2 - u0^2) / 2
+}
 
 MsSums emptyMsSums() {
   MsSums s;
@@ -731,12 +768,8 @@ MsSums multipleScatteringGather(IN(SkyParams) p, Real h, Real mu_s) {
   MsSums s = emptyMsSums();
   for (int i = 0; i < kMsZeniths; ++i) {
     Real mu = multipleScatteringZenith(i);
-    multipleScatteringAccumulate(p, multipleScatteringRay(p, h, mu), h, mu, mu_s, s);
+    multipleScatteringAccumulate(p, multipleScatteringRay(p, h, mu), h, mu, mu_s, multipleScatteringZenithShare(i), s);
   }
-  Real count = Real(kMsZeniths * kMsAzimuths);
-  s.second /= count;
-  s.anisotropic /= count;
-  s.fraction /= count;
   return s;
 }
 
@@ -748,7 +781,7 @@ Real3 multipleScatteringSeries(IN(MsSums) mean) {
 
 // The (mu_s, h) of a texel of the bake.
 Real2 multipleScatteringTexelRay(IN(SkyParams) p, int x, int y) {
-  return Real2(clampCosine(Real(-1) + Real(2) * Real(x) / Real(max(p.msTableWidth - 1, 1))),
+  return Real2(multipleScatteringSunFromCoord(Real(x) / Real(max(p.msTableWidth - 1, 1))),
                p.atmosphereHeight * Real(y) / Real(max(p.msTableHeight - 1, 1)));
 }
 

@@ -11,8 +11,8 @@ const int kModelOneil = 0;
 const int kModelIntegrated = 1;
 const int kModelLut = 2;        // single scattering, the sun's transmittance from a table
 
-// The multiple-scattering bake (Hillaire 2020, 5.5): directions per texel (kMsZeniths x
-// kMsAzimuths, equal solid angles) and steps along each.
+// The multiple-scattering bake (Hillaire 2020, 5.5): directions per texel (kMsZeniths bands of
+// zenith cosine, half of them above the horizon, x kMsAzimuths) and steps along each.
 const int kMsZeniths = 8;
 const int kMsAzimuths = 8;
 const int kMsSteps = 20;

@@ -429,8 +429,9 @@ TEST_CASE("path tracer: its first order is the single-scattering reference withi
       CAPTURE(k);
       CHECK(pt.standardError[k] > 0.0);
       CHECK(pt.standardError[k] < 0.05 * ref[k]);
-      // 4 standard errors: a false alarm about once in 16000 checks.
-      CHECK(std::abs(pt.mean[k] - ref[k]) <= 4.0 * pt.standardError[k]);
+      // 4 standard errors (a false alarm about once in 16000 checks), and 0.03 %: the reference's
+      // quadrature and the path tracer's along each segment (measured: within 0.03 %, SE 0.01-0.02 %).
+      CHECK(std::abs(pt.mean[k] - ref[k]) <= 4.0 * pt.standardError[k] + 3e-4 * ref[k]);
       ++compared;
     }
     MESSAGE("sun " << c.elevation << ": first order " << pt.mean.z << " +- " << pt.standardError.z << ", reference "
@@ -471,34 +472,78 @@ TEST_CASE("path tracer: deterministic for a seed, and every order adds light, an
 // The table tiers with multiple scattering against the path tracer (every order, the style's
 // albedo ground), on few directions with a modest path count (the bench runs the long
 // comparison at 0.5 % standard error): the zenith, 20 and 5 degrees up, towards, across and
-// away from the sun, by day and at -2 degrees. Measured at 0.5 % SE (aoas bench
-// --multiple-scattering-only): see the README.
-TEST_CASE("multiple scattering: lut and integrated within 3 % (+ 3 SE) of the path tracer, every order, day and dusk") {
-  for (double e : {30.0, 4.0, -2.0}) {
-    CAPTURE(e);
-    Style s = sunAt(defaultStyle(), e);
+// away from the sun, by day, at low sun and at -2 degrees. The issue's bounds on the RMS (3 % by
+// day, 5 % at low sun and in twilight), with twice the path tracer's own RMS standard error; no
+// direction more than 12 % off (measured at 0.5 % SE, aoas bench --multiple-scattering-only: the
+// README).
+TEST_CASE("multiple scattering: lut and integrated within the issue's RMS of the path tracer, every order, day and dusk") {
+  struct Sky {
+    double elevation, limit;
+  };
+  for (const Sky& sky : {Sky{30.0, 0.03}, Sky{4.0, 0.05}, Sky{-2.0, 0.05}}) {
+    CAPTURE(sky.elevation);
+    Style s = sunAt(defaultStyle(), sky.elevation);
     s.sun.disk.visible = false;
     s.atmosphere.multipleScattering = 1.0;
     const SkyEvaluator lut(s, ModelTier::Lut), integrated(s, ModelTier::Integrated);
     const dbl::SkyParams p = SkyEvaluator(s, ModelTier::Reference).params();
+    const PathGuide guide = buildPathGuide(p);
     PathTracerOptions o;
     o.paths = 4096;
-    double sumSq = 0.0;
+    o.guide = &guide;
+    double sumLut = 0.0, sumIntegrated = 0.0, sumSe = 0.0;
     int n = 0;
     for (const glm::dvec3& d : {azEl(0, 90), azEl(0, 20), azEl(90, 20), azEl(180, 5), azEl(90, 5)}) {
       const PathTracedRadiance pt = pathTraceRadiance(p, d, {0, 1, 0}, o);
       const glm::dvec3 a = lut.radiance(d), b = integrated.radiance(d);
-      MESSAGE("sun " << e << "°, direction " << d.x << "," << d.y << "," << d.z << ": lut/path tracer " << a.x / pt.mean.x
-                     << " " << a.y / pt.mean.y << " " << a.z / pt.mean.z << " (SE " << pt.standardError.z / pt.mean.z << ")");
+      MESSAGE("sun " << sky.elevation << "°, direction " << d.x << "," << d.y << "," << d.z << ": lut/path tracer "
+                     << a.x / pt.mean.x << " " << a.y / pt.mean.y << " " << a.z / pt.mean.z << " (SE "
+                     << pt.standardError.z / pt.mean.z << ")");
       for (int k = 0; k < 3; ++k) {
         CAPTURE(k);
-        const double allowed = 0.03 * pt.mean[k] + 3.0 * pt.standardError[k];
-        CHECK(std::abs(a[k] - pt.mean[k]) <= allowed);
-        CHECK(std::abs(b[k] - pt.mean[k]) <= allowed);
-        sumSq += ((a[k] - pt.mean[k]) / pt.mean[k]) * ((a[k] - pt.mean[k]) / pt.mean[k]);
+        REQUIRE(pt.mean[k] > 0.0);
+        const double ea = (a[k] - pt.mean[k]) / pt.mean[k], eb = (b[k] - pt.mean[k]) / pt.mean[k];
+        const double se = pt.standardError[k] / pt.mean[k];
+        CHECK(std::abs(ea) <= 0.12 + 4.0 * se);
+        CHECK(std::abs(eb) <= 0.12 + 4.0 * se);
+        sumLut += ea * ea;
+        sumIntegrated += eb * eb;
+        sumSe += se * se;
         ++n;
       }
     }
-    MESSAGE("sun " << e << "°: lut vs the path tracer, RMS " << 100 * std::sqrt(sumSq / n) << " % over 5 directions");
+    const double rmsLut = std::sqrt(sumLut / n), rmsIntegrated = std::sqrt(sumIntegrated / n), rmsSe = std::sqrt(sumSe / n);
+    MESSAGE("sun " << sky.elevation << "°: RMS over 5 directions, lut " << 100 * rmsLut << " %, integrated "
+                   << 100 * rmsIntegrated << " % (path tracer SE " << 100 * rmsSe << " %)");
+    CHECK(rmsLut <= sky.limit + 2.0 * rmsSe);
+    CHECK(rmsIntegrated <= sky.limit + 2.0 * rmsSe);
   }
+}
+
+// The guide moves the variance, not the mean: phase sampling alone and the mixture agree within
+// their standard errors, and in twilight (the vertices in the planet's shadow, the light from the
+// sunward horizon) the mixture's is smaller for the same paths.
+TEST_CASE("path tracer: guided directions give the phase functions' mean with less variance in twilight") {
+  Style s = sunAt(defaultStyle(), -4.0);
+  s.sun.disk.visible = false;
+  const dbl::SkyParams p = makeSkyParams(s, ModelTier::Integrated);
+  const PathGuide guide = buildPathGuide(p);
+  PathTracerOptions o;
+  o.paths = 4096;
+  o.guide = &guide;
+  const glm::dvec3 d = azEl(150, 10);
+  const PathTracedRadiance guided = pathTraceRadiance(p, d, {0, 1, 0}, o);
+  o.guideFraction = 0.0;
+  const PathTracedRadiance phase = pathTraceRadiance(p, d, {0, 1, 0}, o);
+  double seGuided = 0.0, sePhase = 0.0;
+  for (int k = 0; k < 3; ++k) {
+    CAPTURE(k);
+    const double both = std::hypot(guided.standardError[k], phase.standardError[k]);
+    CHECK(std::abs(guided.mean[k] - phase.mean[k]) <= 4.0 * both);
+    seGuided += guided.standardError[k] / guided.mean[k];
+    sePhase += phase.standardError[k] / phase.mean[k];
+  }
+  MESSAGE("sun -4°, 10° up away from the sun, 4096 paths: relative SE guided " << seGuided / 3 << ", phase alone "
+                                                                              << sePhase / 3);
+  CHECK(seGuided < 0.8 * sePhase);
 }

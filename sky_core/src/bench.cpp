@@ -364,10 +364,12 @@ std::vector<MultipleScatteringBenchRow> runMultipleScatteringBench(const BenchOp
     lut.enableViewTable();
     lutSingle.enableViewTable();
     const dbl::SkyParams p = SkyEvaluator(style, ModelTier::Reference).params();
+    const PathGuide guide = buildPathGuide(p);  // once for the sky's ten directions
     PathTracerOptions o;
+    o.guide = &guide;
     o.paths = options.quick ? 256 : 16384;
     o.targetRelativeError = options.quick ? 0.0 : 0.005;
-    o.maxPaths = options.quick ? 256 : 1 << 19;
+    o.maxPaths = options.quick ? 256 : 1 << 21;
     MultipleScatteringBenchRow r;
     r.sky = name;
     r.minPaths = std::numeric_limits<int>::max();
@@ -416,7 +418,7 @@ std::vector<MultipleScatteringBenchRow> runMultipleScatteringBench(const BenchOp
 std::string formatMultipleScatteringBench(const std::vector<MultipleScatteringBenchRow>& rows) {
   std::ostringstream out;
   out << "Multiple scattering (multipleScattering 1) against the path tracer: 10 directions per sky (zenith, "
-         "20°, 5°, 2°), paths per direction until every channel's SE is 0.5 % or 2^19 paths\n\n"
+         "20°, 5°, 2°), paths per direction until every channel's SE is 0.5 % or 2^21 paths\n\n"
          "| sky | paths per direction | path tracer's worst SE | lut RMS | lut worst | integrated RMS | "
          "total/single at the zenith (R/G/B) | at 2° | path tracer time |\n"
          "|---|---:|---:|---:|---:|---:|---|---|---:|\n";

@@ -116,7 +116,6 @@ MultipleScatteringTable bakeMultipleScatteringTable(gpu::SkyParams& p, const Tra
   auto rows = [&](int first, int step) {
     const TransmittanceTableScope scope(&transmittance);
     std::vector<gpu::MsRay> rays(static_cast<size_t>(gpu::kMsZeniths));
-    const float count = float(gpu::kMsZeniths * gpu::kMsAzimuths);
     for (int y = first; y < t.height; y += step) {
       const float h = gpu::multipleScatteringTexelRay(bake, 0, y).y;
       for (int i = 0; i < gpu::kMsZeniths; ++i)
@@ -125,10 +124,8 @@ MultipleScatteringTable bakeMultipleScatteringTable(gpu::SkyParams& p, const Tra
         const float mu_s = gpu::multipleScatteringTexelRay(bake, x, y).x;
         gpu::MsSums sums = gpu::emptyMsSums();
         for (int i = 0; i < gpu::kMsZeniths; ++i)
-          gpu::multipleScatteringAccumulate(bake, rays[size_t(i)], h, gpu::multipleScatteringZenith(i), mu_s, sums);
-        sums.second /= count;
-        sums.anisotropic /= count;
-        sums.fraction /= count;
+          gpu::multipleScatteringAccumulate(bake, rays[size_t(i)], h, gpu::multipleScatteringZenith(i), mu_s,
+                                            gpu::multipleScatteringZenithShare(i), sums);
         const glm::vec3 series = gpu::multipleScatteringSeries(sums);
         const size_t row = size_t(y) * size_t(t.width);
         t.texels[row + size_t(x)] = finiteOrZero(sums.second * series);

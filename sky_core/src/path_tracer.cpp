@@ -104,10 +104,172 @@ Medium mediumAt(const dbl::SkyParams& p, double h) {
           p.rayleighScattering * rR + p.mieExtinction * rM + p.ozoneAbsorption * rO};
 }
 
+
+// ---------------------------------------------------------------------------------------------
+// The guide (path_tracer.h).
+
+// The guide's warp of a cosine: bins uniform in sign(c) sqrt(|c|), fine about 0 (the horizon).
+double warpCosine(double c) { return std::copysign(std::sqrt(std::abs(c)), c); }
+double unwarpCosine(double x) { return x * std::abs(x); }
+int cosineBin(double c, int n) { return std::clamp(int((warpCosine(std::clamp(c, -1.0, 1.0)) + 1.0) * 0.5 * n), 0, n - 1); }
+double cosineEdge(int k, int n) { return unwarpCosine(-1.0 + 2.0 * double(k) / double(n)); }
+double cosineCentre(int k, int n) { return unwarpCosine(-1.0 + (2.0 * double(k) + 1.0) / double(n)); }
+int altitudeBin(double h, double top) {
+  return std::clamp(int(std::sqrt(std::clamp(h / top, 0.0, 1.0)) * PathGuide::kAltitudes), 0, PathGuide::kAltitudes - 1);
+}
+constexpr int kGuideDirections = PathGuide::kZeniths * PathGuide::kAzimuths;
+
+// A vertex's frame for the guide: up, the sun's azimuth, the third axis; and its table slice.
+struct GuideFrame {
+  glm::dvec3 up, sunward, across;
+  const float* cdf = nullptr;  // kGuideDirections cumulative sums, or null (no light)
+};
+
+GuideFrame guideFrame(const PathGuide& g, const glm::dvec3& x, const glm::dvec3& sun, double R) {
+  GuideFrame f;
+  const double r = glm::length(x);
+  f.up = x / r;
+  const double mu_s = std::clamp(glm::dot(f.up, sun), -1.0, 1.0);
+  const glm::dvec3 flat = sun - mu_s * f.up;
+  if (glm::dot(flat, flat) > 1e-20) {
+    f.sunward = glm::normalize(flat);
+    f.across = glm::cross(f.up, f.sunward);
+  } else {
+    frameAbout(f.up, f.sunward, f.across);
+  }
+  const size_t slice = size_t(altitudeBin(r - R, g.top) * PathGuide::kSuns + cosineBin(mu_s, PathGuide::kSuns));
+  const float* cdf = g.cdf.data() + slice * size_t(kGuideDirections);
+  if (cdf[kGuideDirections - 1] > 0.0f) f.cdf = cdf;
+  return f;
+}
+
+// The guide's density (per steradian) of direction w at a vertex whose slice has light.
+double guideDensity(const GuideFrame& f, const glm::dvec3& w) {
+  const double mu = std::clamp(glm::dot(w, f.up), -1.0, 1.0);
+  const double phi = std::atan2(std::abs(glm::dot(w, f.across)), glm::dot(w, f.sunward));  // 0 .. pi
+  const int i = cosineBin(mu, PathGuide::kZeniths);
+  const int j = std::clamp(int(phi / kPiD * PathGuide::kAzimuths), 0, PathGuide::kAzimuths - 1);
+  const int k = i * PathGuide::kAzimuths + j;
+  const double mass = double(f.cdf[k]) - (k > 0 ? double(f.cdf[k - 1]) : 0.0);
+  const double dMu = cosineEdge(i + 1, PathGuide::kZeniths) - cosineEdge(i, PathGuide::kZeniths);
+  const double dPhi = kPiD / PathGuide::kAzimuths;
+  return mass / double(f.cdf[kGuideDirections - 1]) / (2.0 * dMu * dPhi);
+}
+
+glm::dvec3 sampleGuide(const GuideFrame& f, double u0, double u1, double u2, double u3) {
+  const float* end = f.cdf + kGuideDirections;
+  const int k = int(std::min<std::ptrdiff_t>(std::upper_bound(f.cdf, end, float(u0 * f.cdf[kGuideDirections - 1])) - f.cdf,
+                                             kGuideDirections - 1));
+  const int i = k / PathGuide::kAzimuths, j = k % PathGuide::kAzimuths;
+  const double m0 = cosineEdge(i, PathGuide::kZeniths), m1 = cosineEdge(i + 1, PathGuide::kZeniths);
+  const double mu = std::clamp(m0 + (m1 - m0) * u1, -1.0, 1.0);
+  const double phi = (double(j) + u2) * kPiD / PathGuide::kAzimuths * (u3 < 0.5 ? 1.0 : -1.0);
+  const double sinV = std::sqrt(std::max(0.0, 1.0 - mu * mu));
+  return glm::normalize(f.up * mu + (f.sunward * std::cos(phi) + f.across * std::sin(phi)) * sinV);
+}
+
+// The guide's sun transmittance, bilinear on its grid.
+glm::dvec3 guideSun(const PathGuide& g, double h, double mu_s) {
+  constexpr int kH = PathGuide::kSunAltitudes, kS = PathGuide::kSunCosines;
+  const double fy = std::clamp(h / g.top, 0.0, 1.0) * (kH - 1);
+  const double fx = (warpCosine(std::clamp(mu_s, -1.0, 1.0)) + 1.0) * 0.5 * (kS - 1);
+  const int y0 = std::min(int(fy), kH - 2), x0 = std::min(int(fx), kS - 2);
+  const double ay = fy - y0, ax = fx - x0;
+  auto at = [&](int y, int x) { return g.sun[size_t(y * kS + x)]; };
+  return glm::mix(glm::mix(at(y0, x0), at(y0, x0 + 1), ax), glm::mix(at(y0 + 1, x0), at(y0 + 1, x0 + 1), ax), ay);
+}
+
+}  // namespace
+
+PathGuide buildPathGuide(const dbl::SkyParams& p) {
+  PathGuide g;
+  const double R = p.planetRadius, top = std::max(p.atmosphereHeight, 1e-6);
+  g.top = top;
+  constexpr int kH = PathGuide::kSunAltitudes, kS = PathGuide::kSunCosines;
+  g.sun.resize(size_t(kH * kS));
+  for (int y = 0; y < kH; ++y)
+    for (int x = 0; x < kS; ++x)
+      g.sun[size_t(y * kS + x)] = referenceSunTransmittance(p, top * y / (kH - 1), unwarpCosine(-1.0 + 2.0 * x / (kS - 1)));
+  auto sunAt = [&](double h, double mu_s) { return guideSun(g, h, mu_s); };
+  const size_t slices = size_t(PathGuide::kAltitudes * PathGuide::kSuns);
+  g.cdf.assign(slices * size_t(kGuideDirections), 0.0f);
+  auto slice = [&](size_t index) {
+    const int ih = int(index) / PathGuide::kSuns, is = int(index) % PathGuide::kSuns;
+    const double u = (ih + 0.5) / PathGuide::kAltitudes, h = top * u * u;
+    const double mu_s = cosineCentre(is, PathGuide::kSuns);
+    const glm::dvec3 x(0.0, R + h, 0.0), sun(std::sqrt(std::max(0.0, 1.0 - mu_s * mu_s)), mu_s, 0.0);
+    std::vector<glm::dvec3> light(static_cast<size_t>(kGuideDirections));
+    std::vector<double> solid(static_cast<size_t>(kGuideDirections));
+    glm::dvec3 mean(0.0);
+    double total = 0.0;
+    for (int i = 0; i < PathGuide::kZeniths; ++i) {
+      const double mu = cosineCentre(i, PathGuide::kZeniths);
+      const double dMu = cosineEdge(i + 1, PathGuide::kZeniths) - cosineEdge(i, PathGuide::kZeniths);
+      const double sinV = std::sqrt(std::max(0.0, 1.0 - mu * mu));
+      for (int j = 0; j < PathGuide::kAzimuths; ++j) {
+        const double phi = (j + 0.5) * kPiD / PathGuide::kAzimuths;
+        const glm::dvec3 w(sinV * std::cos(phi), mu, sinV * std::sin(phi));
+        double t0 = 0, tTop = 0, g0 = 0, g1 = 0;
+        sphereRoots(x, w, R + top, t0, tTop);
+        const bool ground = sphereRoots(x, w, R, g0, g1) && g1 > 0.0 && g0 > 0.0;
+        const double span = ground ? g0 : std::max(tTop, 0.0);
+        const double nu = glm::dot(w, sun);
+        const glm::dvec3 phase(dbl::rayleighPhase(nu), dbl::cornetteShanksPhase(p.mieG, nu), 0.0);
+        glm::dvec3 L(0.0), depth(0.0);
+        constexpr int kSteps = 24;
+        for (int k = 0; k < kSteps; ++k) {
+          const double a = double(k) / kSteps, b = double(k + 1) / kSteps, c = (k + 0.5) / kSteps;
+          const double t = span * c * c, dt = span * (b * b - a * a);
+          const glm::dvec3 y = x + w * t;
+          const double r = glm::length(y);
+          const Medium m = mediumAt(p, std::max(r - R, 0.0));
+          const glm::dvec3 T = glm::exp(-(depth + m.extinction * (0.5 * dt)));
+          L += T * (m.rayleigh * phase.x + m.mie * phase.y) * sunAt(r - R, glm::dot(y / r, sun)) * dt;
+          depth += m.extinction * dt;
+        }
+        if (ground) {
+          const glm::dvec3 n = glm::normalize(x + w * span);
+          const double cosSun = glm::dot(n, sun);
+          if (cosSun > 0.0) L += glm::exp(-depth) * p.groundAlbedo / kPiD * cosSun * sunAt(0.0, cosSun);
+        }
+        const int bin = i * PathGuide::kAzimuths + j;
+        light[size_t(bin)] = L;
+        solid[size_t(bin)] = dMu * (kPiD / PathGuide::kAzimuths);
+        mean += L * solid[size_t(bin)];
+        total += solid[size_t(bin)];
+      }
+    }
+    mean /= total;
+    float* cdf = g.cdf.data() + index * size_t(kGuideDirections);
+    double sum = 0.0;
+    for (int b = 0; b < kGuideDirections; ++b) {
+      double v = 0.0;
+      for (int c = 0; c < 3; ++c)
+        if (mean[c] > 0.0 && std::isfinite(light[size_t(b)][c])) v += light[size_t(b)][c] / mean[c];
+      sum += v * solid[size_t(b)];
+      cdf[b] = float(sum);
+    }
+    if (!(sum > 0.0) || !std::isfinite(sum)) std::fill(cdf, cdf + kGuideDirections, 0.0f);
+  };
+  std::atomic<size_t> next{0};
+  auto work = [&] {
+    for (size_t i; (i = next.fetch_add(1)) < slices;) slice(i);
+  };
+  const int threads = int(std::clamp(std::thread::hardware_concurrency(), 1u, 16u));
+  std::vector<std::thread> pool;
+  for (int k = 1; k < threads; ++k) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+  return g;
+}
+
+namespace {
+
 struct Tracer {
   const dbl::SkyParams& p;
   const PathTracerOptions& o;
   double R, top, majorant;
+  const PathGuide* guide;
 
   // The sun's light at x (altitude h), through the atmosphere, 0 in the planet's shadow.
   glm::dvec3 sunAt(const glm::dvec3& x) const {
@@ -115,6 +277,95 @@ struct Tracer {
     const double h = std::max(r - R, 0.0);
     const double mu_s = std::clamp(glm::dot(x / r, p.sunDirection), -1.0, 1.0);
     return p.sunIlluminance * referenceSunTransmittance(p, h, mu_s, o.sun);
+  }
+
+  // The extinction's integral over [a, b] along x + t w, by 3-point Gauss-Legendre.
+  glm::dvec3 depthOver(const glm::dvec3& x, const glm::dvec3& w, double a, double b) const {
+    static constexpr double kNode = 0.7745966692414834, kWeightEnd = 5.0 / 18.0, kWeightMid = 8.0 / 18.0;
+    const double mid = 0.5 * (a + b), half = 0.5 * (b - a);
+    auto ext = [&](double t) { return mediumAt(p, std::max(glm::length(x + w * t) - R, 0.0)).extinction; };
+    return (b - a) * (kWeightEnd * (ext(mid - half * kNode) + ext(mid + half * kNode)) + kWeightMid * ext(mid));
+  }
+
+  // The next events along one segment, x + t w for t in [0, tEnd] (and on the ground at its end,
+  // if it ends there): the expectation of the sun's light scattered once more towards x, per unit
+  // path weight. The segment is marched in kSteps steps (squares of uniform steps: fine near x)
+  // with the optical depth by Gauss-Legendre; kEvents points are drawn in it, stratified, from
+  // a mixture of the steps' approximate light (the guide's sun) and, defensively, of sigma_s T
+  // alone; at each the sun's transmittance is the reference's and the depth to it exact to the
+  // quadrature. Replaces next events at tentative collisions: a path no longer has to survive
+  // to the sunlit air to see it (in twilight the light comes through optical depths of 5 and
+  // more).
+  glm::dvec3 segmentLight(const glm::dvec3& x, const glm::dvec3& w, double tEnd, bool toGround, Random& rng) const {
+    constexpr int kSteps = 32, kEvents = 4;
+    glm::dvec3 out(0.0);
+    if (!(tEnd > 0.0)) return out;
+    const double nu = std::clamp(glm::dot(w, p.sunDirection), -1.0, 1.0);
+    const double phaseR = dbl::rayleighPhase(nu), phaseM = dbl::cornetteShanksPhase(p.mieG, nu);
+    double edge[kSteps + 1];
+    glm::dvec3 depth[kSteps + 1];
+    glm::dvec3 lit[kSteps], seen[kSteps];
+    glm::dvec3 litSum(0.0), seenSum(0.0);
+    depth[0] = glm::dvec3(0.0);
+    for (int k = 0; k <= kSteps; ++k) {
+      const double u = double(k) / kSteps;
+      edge[k] = tEnd * u * u;
+    }
+    for (int k = 0; k < kSteps; ++k) {
+      depth[k + 1] = depth[k] + depthOver(x, w, edge[k], edge[k + 1]);
+      const double tm = 0.5 * (edge[k] + edge[k + 1]), dt = edge[k + 1] - edge[k];
+      const glm::dvec3 y = x + w * tm;
+      const double r = glm::length(y);
+      const Medium m = mediumAt(p, std::max(r - R, 0.0));
+      const glm::dvec3 T = glm::exp(-0.5 * (depth[k] + depth[k + 1]));
+      seen[k] = T * (m.rayleigh + m.mie) * dt;
+      lit[k] = T * (m.rayleigh * phaseR + m.mie * phaseM) * guideSun(*guide, r - R, glm::dot(y / r, p.sunDirection)) * dt;
+      litSum += lit[k];
+      seenSum += seen[k];
+    }
+    // Each channel's shape normalised and the three added (each gets a third of its own best).
+    auto shape = [](const glm::dvec3& v, const glm::dvec3& sum) {
+      double s = 0.0;
+      for (int c = 0; c < 3; ++c)
+        if (sum[c] > 0.0) s += v[c] / sum[c];
+      return s / 3.0;
+    };
+    double pdf[kSteps];
+    double litTotal = 0.0, seenTotal = 0.0;
+    for (int k = 0; k < kSteps; ++k) {
+      litTotal += shape(lit[k], litSum);
+      seenTotal += shape(seen[k], seenSum);
+    }
+    const double litShare = litTotal > 0.0 ? 0.75 : 0.0;
+    double total = 0.0;
+    for (int k = 0; k < kSteps; ++k) {
+      pdf[k] = (litShare > 0.0 ? litShare * shape(lit[k], litSum) / litTotal : 0.0) +
+               (seenTotal > 0.0 ? (1.0 - litShare) * shape(seen[k], seenSum) / seenTotal : 0.0);
+      total += pdf[k];
+    }
+    if (total > 0.0) {
+      for (int e = 0; e < kEvents; ++e) {
+        double xi = (double(e) + rng.uniform()) / kEvents * total;
+        int k = 0;
+        while (k < kSteps - 1 && xi >= pdf[k]) xi -= pdf[k++];
+        if (!(pdf[k] > 0.0)) continue;
+        const double dt = edge[k + 1] - edge[k];
+        const double t = edge[k] + dt * std::clamp(xi / pdf[k], 0.0, 1.0);
+        const glm::dvec3 y = x + w * t;
+        const Medium m = mediumAt(p, std::max(glm::length(y) - R, 0.0));
+        const glm::dvec3 sun = sunAt(y);
+        if (!(sun.x > 0.0 || sun.y > 0.0 || sun.z > 0.0)) continue;
+        const glm::dvec3 T = glm::exp(-(depth[k] + depthOver(x, w, edge[k], t)));
+        out += T * (m.rayleigh * phaseR + m.mie * phaseM) * sun * (dt * total / pdf[k] / kEvents);
+      }
+    }
+    if (toGround && !o.blackGround) {
+      const glm::dvec3 g = x + w * tEnd;
+      const glm::dvec3 n = glm::normalize(g);
+      const double cosSun = glm::dot(n, p.sunDirection);
+      if (cosSun > 0.0) out += glm::exp(-depth[kSteps]) * p.groundAlbedo / kPiD * cosSun * sunAt(n * R);
+    }
+    return out;
   }
 
   glm::dvec3 trace(glm::dvec3 x, glm::dvec3 w, Random& rng) const {
@@ -133,6 +384,8 @@ struct Tracer {
       if (sphereRoots(x, w, R, g0, g1) && g1 > 0.0) tGround = std::max(g0, 0.0);
       const bool toGround = tGround >= 0.0 && tGround < tTop;
       const double tEnd = toGround ? tGround : std::max(tTop, 0.0);
+      // The next scattering's light from the sun along this segment, in expectation.
+      if (o.maxOrder <= 0 || order < o.maxOrder) L += beta * segmentLight(x, w, tEnd, toGround, rng);
       // Delta tracking with spectral weights (Kutz et al. 2017, the average-based probabilities).
       double t = 0.0;
       bool scattered = false;
@@ -144,16 +397,6 @@ struct Tracer {
         m = mediumAt(p, std::max(glm::length(y) - R, 0.0));
         const glm::dvec3 scatter = m.rayleigh + m.mie, absorb = glm::max(m.extinction - scatter, 0.0),
                          null = glm::max(glm::dvec3(majorant) - m.extinction, 0.0);
-        // Next event towards the sun at every tentative collision, weighted by sigma_s / majorant:
-        // the expectation of doing it at real scatterings only (weight 1 / P_scatter there), with
-        // far less variance in thin air, where most tentative collisions are null ones.
-        if (o.maxOrder <= 0 || order < o.maxOrder) {
-          const double nuSun = std::clamp(glm::dot(w, p.sunDirection), -1.0, 1.0);
-          const glm::dvec3 sun = sunAt(y);
-          if (sun.x > 0.0 || sun.y > 0.0 || sun.z > 0.0)
-            L += beta * (m.rayleigh * dbl::rayleighPhase(nuSun) + m.mie * dbl::cornetteShanksPhase(p.mieG, nuSun)) *
-                 sun / majorant;
-        }
         const double cs = average(scatter * beta), ca = average(absorb * beta), cn = average(null * beta),
                      sum = cs + ca + cn;
         if (!(sum > 0.0)) return L;
@@ -173,8 +416,7 @@ struct Tracer {
         const glm::dvec3 n = glm::normalize(x);
         x = n * R;  // on the ground exactly
         ++order;
-        const double cosSun = glm::dot(n, p.sunDirection);
-        if (cosSun > 0.0) L += beta * p.groundAlbedo / kPiD * cosSun * sunAt(x);
+        // (its next event was taken with the segment's)
         if (o.maxOrder > 0 && order >= o.maxOrder) return L;
         // A Lambertian bounce: cosine-weighted, the albedo its weight.
         const double u = rng.uniform(), phi = 2.0 * kPiD * rng.uniform();
@@ -182,16 +424,27 @@ struct Tracer {
         beta *= p.groundAlbedo;
         x += n * 1e-9;
       } else {
-        ++order;  // (its next event was taken at the tentative collision)
+        ++order;  // (its next event was taken with the segment's)
         if (o.maxOrder > 0 && order >= o.maxOrder) return L;
         // The next direction from a mixture: uniform (Rayleigh-like) or Henyey-Greenstein at g
         // (Mie-like), weighted by the phase functions over the mixture's density.
+        // Or, with probability guideFraction, from the guide; the weight is over the mixture's
+        // density (one-sample multiple importance sampling).
         const double q = average(m.rayleigh) / std::max(average(m.rayleigh + m.mie), 1e-300);
-        const double cosTheta = rng.uniform() < q ? 1.0 - 2.0 * rng.uniform() : sampleHenyeyGreenstein(p.mieG, rng.uniform());
-        const double phi = 2.0 * kPiD * rng.uniform();
-        const glm::dvec3 next = aroundAxis(w, cosTheta, phi);
+        GuideFrame frame;
+        if (o.guideFraction > 0.0) frame = guideFrame(*guide, x, p.sunDirection, R);
+        const double a = frame.cdf ? std::clamp(o.guideFraction, 0.0, 1.0) : 0.0;
+        glm::dvec3 next;
+        if (a > 0.0 && rng.uniform() < a) {
+          next = sampleGuide(frame, rng.uniform(), rng.uniform(), rng.uniform(), rng.uniform());
+        } else {
+          const double cosTheta =
+              rng.uniform() < q ? 1.0 - 2.0 * rng.uniform() : sampleHenyeyGreenstein(p.mieG, rng.uniform());
+          next = aroundAxis(w, cosTheta, 2.0 * kPiD * rng.uniform());
+        }
         const double c = std::clamp(glm::dot(w, next), -1.0, 1.0);
-        const double pdf = q / (4.0 * kPiD) + (1.0 - q) * henyeyGreenstein(p.mieG, c);
+        const double pdfPhase = q / (4.0 * kPiD) + (1.0 - q) * henyeyGreenstein(p.mieG, c);
+        const double pdf = (1.0 - a) * pdfPhase + (a > 0.0 ? a * guideDensity(frame, next) : 0.0);
         beta *= (m.rayleigh * dbl::rayleighPhase(c) + m.mie * dbl::cornetteShanksPhase(p.mieG, c)) / pdf;
         w = next;
       }
@@ -215,7 +468,14 @@ PathTracedRadiance pathTraceRadiance(const dbl::SkyParams& p, const glm::dvec3& 
   // The largest extinction anywhere: every density is at most 1 (exponentials above the
   // ground, the ozone tent at its peak).
   const double majorant = std::max(largest(p.rayleighScattering + p.mieExtinction + p.ozoneAbsorption), 1e-12);
-  const Tracer tracer{p, options, R, top, majorant};
+  // The guide: the caller's, or one for this call.
+  PathGuide own;
+  const PathGuide* guide = options.guide;
+  if (!guide) {
+    own = buildPathGuide(p);
+    guide = &own;
+  }
+  const Tracer tracer{p, options, R, top, majorant, guide};
   const glm::dvec3 start = glm::normalize(up) * (R + std::max(p.viewerAltitude, 0.0));
   const glm::dvec3 w = glm::normalize(d);
   const std::uint64_t base = options.seed ^ hashDirection(d);

@@ -61,7 +61,7 @@ class GpuSkyRenderer final : public SkyRenderer {
   // Where the tables come from. Auto: a style with multiple scattering on a software rasteriser
   // (llvmpipe, softpipe, SwiftShader) uploads the transmittance and psi_ms tables its evaluator
   // has already baked on the CPU (the ground ambient reads them), instead of baking them again:
-  // llvmpipe runs the 32 x 32 psi pass as one tile on one thread, preparing every texel's rays
+  // llvmpipe runs the 40 x 24 psi pass as one tile on one thread, preparing every texel's rays
   // itself (~65 ms an edit, against none). Elsewhere, and for the transmittance table of a style
   // without it, the GPU bakes them in its own passes (Gpu forces that everywhere, Cpu the upload
   // wherever the evaluator has the tables). Takes effect at the next setStyle.

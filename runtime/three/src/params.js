@@ -13,8 +13,9 @@ const kGround = { lit: 0, horizon: 1, color: 2 };
 const kTone = { exposure: 0, reinhard: 1, aces: 2, linear: 3 };
 const kMinSamples = 1;
 const kMaxSamples = 1024;
-export const kMsTableWidth = 32;
-export const kMsTableHeight = 32;
+// The multiple-scattering table's size: sky_core/include/sky_core/lut.h's kMsTableWidth/Height.
+export const kMsTableWidth = 40;
+export const kMsTableHeight = 24;
 const kMaxCloudBlobs = 128;
 const kMaxCloudSplines = 64;
 const kMaxCloudVertices = 512;

@@ -49,10 +49,14 @@ struct ViewTable {
 ViewTable bakeViewTable(gpu::SkyParams& p, const TransmittanceTable& transmittance, int width = kViewTableWidth,
                         int height = kViewTableHeight);
 
-// The multiple-scattering table psi_ms (sky_model.glsl, "Multiple scattering"): 32 x 32 as
-// Hillaire's, along the sun's zenith cosine (-1 .. 1) and altitude (0 .. top), in two planes
-// side by side in each row (width 2 x 32): psi_ms, then its anisotropic part psi_2.
-inline constexpr int kMsTableWidth = 32, kMsTableHeight = 32;
+// The multiple-scattering table psi_ms (sky_model.glsl, "Multiple scattering"): 40 sun zenith
+// cosines (-1 .. 1, crowded towards the twilight) x 24 altitudes (0 .. top), in two planes side
+// by side in each row (width 2 x 40): psi_ms, then its anisotropic part psi_2. Hillaire's is
+// 32 x 32; measured against the path tracer, the sun's axis is the one that needs texels (sun
+// -2 degrees: 5.3 % RMS with 32 x 32, 3.8 % with 40 x 24, 4.6 % with 128 x 64 less of them on
+// altitude; 32 x 128 changes nothing), and 40 x 24 is 6 % fewer texels than 32 x 32.
+// runtime/three/src/params.js repeats the size for the web runtime's bake.
+inline constexpr int kMsTableWidth = 40, kMsTableHeight = 24;
 using MultipleScatteringTable = TransmittanceTable;
 
 // Every texel through gpu::multipleScatteringBakeTexel on every core; reads `transmittance`.

@@ -75,8 +75,10 @@
   MsSums multipleScatteringGather(IN(SkyParams) p, Real h, Real mu_s);                      \
   MsSums emptyMsSums();                                                                     \
   MsRay multipleScatteringRay(IN(SkyParams) p, Real h, Real mu);                            \
-  void multipleScatteringAccumulate(IN(SkyParams) p, IN(MsRay) ray, Real h, Real mu, Real mu_s, INOUT(MsSums) sums); \
+  void multipleScatteringAccumulate(IN(SkyParams) p, IN(MsRay) ray, Real h, Real mu, Real mu_s, Real share,      \
+                                    INOUT(MsSums) sums);                                    \
   Real multipleScatteringZenith(int i);                                                     \
+  Real multipleScatteringZenithShare(int i);                                                \
   Real3 multipleScatteringSeries(IN(MsSums) mean);                                          \
   Real2 multipleScatteringTexelRay(IN(SkyParams) p, int x, int y);                          \
   Real3 multipleScatteringLookup(IN(SkyParams) p, Real h, Real mu_s);                       \

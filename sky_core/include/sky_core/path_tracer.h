@@ -1,14 +1,26 @@
 // The multiple-scattering reference (issue 11): a Monte Carlo path tracer through the same
 // atmosphere as the double reference (sky_core/reference.h), in double precision. Free paths
 // by delta tracking under a majorant (spectral tracking, Kutz et al. 2017: one path carries
-// all three channels, with weights), next-event estimation towards the sun at every vertex
-// (the sun's transmittance by the reference's Gauss-Legendre quadrature, 0 in the planet's
-// shadow), scattering by Rayleigh's and Cornette-Shanks' phase functions, a Lambertian ground
-// of the style's albedo (or a black one), every order, Russian roulette from the fourth.
+// all three channels, with weights); next-event estimation towards the sun along every segment
+// of a path (the camera ray's, and each one after a scattering or a ground bounce): the
+// expectation of scattering the sun's light once more anywhere on it, by points drawn where the
+// light is (the sun's transmittance by the reference's Gauss-Legendre quadrature, 0 in the
+// planet's shadow; the depth to each point by quadrature), so that a path need not survive to
+// the sunlit air to see it; scattering by Rayleigh's and Cornette-Shanks' phase functions, a
+// Lambertian ground of the style's albedo (or a black one), every order, Russian roulette from
+// the fourth.
 // The sun disk itself is not part of it (as the reference's sky).
+//
+// Directions after a scattering are drawn from a one-sample mixture of the phase functions and
+// a guide (PathGuide): a table, per altitude and sun zenith cosine, of where the sky's
+// single-scattered light comes from. In twilight the vertices lie in the planet's shadow and
+// nearly all of their light arrives from a few degrees about the sunward horizon, which phase
+// sampling hits rarely; the mixture's density weights every path, so the estimate stays
+// unbiased whatever the guide (it only moves the variance).
 #pragma once
 
 #include <cstdint>
+#include <vector>
 
 #include <glm/glm.hpp>
 
@@ -16,6 +28,26 @@
 #include "sky_core/reference.h"
 
 namespace sky {
+
+// Where a vertex's single-scattered light comes from (per unit sun, the three channels each
+// normalised to their mean and added), in bins of the local zenith cosine (warped towards the
+// horizon) and of the azimuth from the sun's (0 .. pi; the field is mirror-symmetric), for
+// bins of altitude and of the sun's zenith cosine there. Built from the reference's sun
+// transmittance on a grid and a short march per bin: it only shapes the sampling (of
+// directions, and of the next events along each segment).
+struct PathGuide {
+  static constexpr int kAltitudes = 12, kSuns = 64, kZeniths = 32, kAzimuths = 16;
+  static constexpr int kSunAltitudes = 64, kSunCosines = 256;
+  double top = 0.0;  // the atmosphere's height (km)
+  // The sun's transmittance (the reference's) at kSunAltitudes altitudes (uniform) x
+  // kSunCosines zenith cosines (warped as the bins): the approximate light that shapes both the
+  // direction bins and where along a segment its next events are drawn.
+  std::vector<glm::dvec3> sun;
+  // Per (altitude, sun): the cumulative sums over the kZeniths x kAzimuths direction bins
+  // (zenith-major), the last one the total (0: no light, phase sampling alone).
+  std::vector<float> cdf;
+};
+PathGuide buildPathGuide(const dbl::SkyParams& p);
 
 struct PathTracerOptions {
   int paths = 1024;         // per direction (the first round, with targetRelativeError)
@@ -27,6 +59,11 @@ struct PathTracerOptions {
   int maxOrder = 0;         // scattering events counted along a path (the ground's included); 0: all
   bool blackGround = false;  // the ground absorbs everything (else: Lambertian, p.groundAlbedo)
   ReferenceOptions sun;      // the quadrature of each sun ray
+  // The share of directions drawn from the guide (0: the phase functions alone), and the guide
+  // (null: pathTraceRadiance builds one per call, 0.5 s; callers tracing many directions of one
+  // sky build it once).
+  double guideFraction = 0.5;
+  const PathGuide* guide = nullptr;
 };
 
 struct PathTracedRadiance {
