@@ -104,6 +104,19 @@ Medium mediumAt(const dbl::SkyParams& p, double h) {
           p.rayleighScattering * rR + p.mieExtinction * rM + p.ozoneAbsorption * rO};
 }
 
+// Runs task(i) for i in 0 .. count - 1 on every core (each i once, in no particular order).
+template <class Task>
+void onEveryCore(std::int64_t count, Task&& task) {
+  std::atomic<std::int64_t> next{0};
+  auto work = [&] {
+    for (std::int64_t i; (i = next.fetch_add(1)) < count;) task(i);
+  };
+  const int threads = int(std::clamp(std::thread::hardware_concurrency(), 1u, 16u));
+  std::vector<std::thread> pool;
+  for (int k = 1; k < threads && k < count; ++k) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+}
 
 // ---------------------------------------------------------------------------------------------
 // The guide (path_tracer.h).
@@ -190,10 +203,10 @@ PathGuide buildPathGuide(const dbl::SkyParams& p) {
   for (int y = 0; y < kH; ++y)
     for (int x = 0; x < kS; ++x)
       g.sun[size_t(y * kS + x)] = referenceSunTransmittance(p, top * y / (kH - 1), unwarpCosine(-1.0 + 2.0 * x / (kS - 1)));
-  auto sunAt = [&](double h, double mu_s) { return guideSun(g, h, mu_s); };
   const size_t slices = size_t(PathGuide::kAltitudes * PathGuide::kSuns);
   g.cdf.assign(slices * size_t(kGuideDirections), 0.0f);
-  auto slice = [&](size_t index) {
+  onEveryCore(std::int64_t(slices), [&](std::int64_t slice) {
+    const size_t index = size_t(slice);
     const int ih = int(index) / PathGuide::kSuns, is = int(index) % PathGuide::kSuns;
     const double u = (ih + 0.5) / PathGuide::kAltitudes, h = top * u * u;
     const double mu_s = cosineCentre(is, PathGuide::kSuns);
@@ -214,7 +227,7 @@ PathGuide buildPathGuide(const dbl::SkyParams& p) {
         const bool ground = sphereRoots(x, w, R, g0, g1) && g1 > 0.0 && g0 > 0.0;
         const double span = ground ? g0 : std::max(tTop, 0.0);
         const double nu = glm::dot(w, sun);
-        const glm::dvec3 phase(dbl::rayleighPhase(nu), dbl::cornetteShanksPhase(p.mieG, nu), 0.0);
+        const double phaseR = dbl::rayleighPhase(nu), phaseM = dbl::cornetteShanksPhase(p.mieG, nu);
         glm::dvec3 L(0.0), depth(0.0);
         constexpr int kSteps = 24;
         for (int k = 0; k < kSteps; ++k) {
@@ -224,13 +237,13 @@ PathGuide buildPathGuide(const dbl::SkyParams& p) {
           const double r = glm::length(y);
           const Medium m = mediumAt(p, std::max(r - R, 0.0));
           const glm::dvec3 T = glm::exp(-(depth + m.extinction * (0.5 * dt)));
-          L += T * (m.rayleigh * phase.x + m.mie * phase.y) * sunAt(r - R, glm::dot(y / r, sun)) * dt;
+          L += T * (m.rayleigh * phaseR + m.mie * phaseM) * guideSun(g, r - R, glm::dot(y / r, sun)) * dt;
           depth += m.extinction * dt;
         }
         if (ground) {
           const glm::dvec3 n = glm::normalize(x + w * span);
           const double cosSun = glm::dot(n, sun);
-          if (cosSun > 0.0) L += glm::exp(-depth) * p.groundAlbedo / kPiD * cosSun * sunAt(0.0, cosSun);
+          if (cosSun > 0.0) L += glm::exp(-depth) * p.groundAlbedo / kPiD * cosSun * guideSun(g, 0.0, cosSun);
         }
         const int bin = i * PathGuide::kAzimuths + j;
         light[size_t(bin)] = L;
@@ -250,16 +263,7 @@ PathGuide buildPathGuide(const dbl::SkyParams& p) {
       cdf[b] = float(sum);
     }
     if (!(sum > 0.0) || !std::isfinite(sum)) std::fill(cdf, cdf + kGuideDirections, 0.0f);
-  };
-  std::atomic<size_t> next{0};
-  auto work = [&] {
-    for (size_t i; (i = next.fetch_add(1)) < slices;) slice(i);
-  };
-  const int threads = int(std::clamp(std::thread::hardware_concurrency(), 1u, 16u));
-  std::vector<std::thread> pool;
-  for (int k = 1; k < threads; ++k) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
+  });
   return g;
 }
 
@@ -426,10 +430,9 @@ struct Tracer {
       } else {
         ++order;  // (its next event was taken with the segment's)
         if (o.maxOrder > 0 && order >= o.maxOrder) return L;
-        // The next direction from a mixture: uniform (Rayleigh-like) or Henyey-Greenstein at g
-        // (Mie-like), weighted by the phase functions over the mixture's density.
-        // Or, with probability guideFraction, from the guide; the weight is over the mixture's
-        // density (one-sample multiple importance sampling).
+        // The next direction from a mixture: with probability guideFraction the guide, else
+        // uniform (Rayleigh-like) or Henyey-Greenstein at g (Mie-like); weighted by the phase
+        // functions over the whole mixture's density (one-sample multiple importance sampling).
         const double q = average(m.rayleigh) / std::max(average(m.rayleigh + m.mie), 1e-300);
         GuideFrame frame;
         if (o.guideFraction > 0.0) frame = guideFrame(*guide, x, p.sunDirection, R);
@@ -500,7 +503,6 @@ PathTracedRadiance pathTraceRadiance(const dbl::SkyParams& p, const glm::dvec3& 
   };
   const std::int64_t first = std::max(options.paths, 1);
   const std::int64_t cap = std::max<std::int64_t>(first, options.maxPaths);
-  const int threads = int(std::clamp(std::thread::hardware_concurrency(), 1u, 16u));
   glm::dvec3 sum(0.0), sumSq(0.0);
   std::int64_t n = 0;
   std::int64_t want = first;
@@ -508,15 +510,10 @@ PathTracedRadiance pathTraceRadiance(const dbl::SkyParams& p, const glm::dvec3& 
     // Trace paths n .. want - 1 (whole batches, the last one partial).
     const std::int64_t b0 = n / kBatch, b1 = (want + kBatch - 1) / kBatch;
     std::vector<Sums> batches(size_t(b1 - b0));
-    std::atomic<std::int64_t> next{b0};
-    auto work = [&] {
-      for (std::int64_t b; (b = next.fetch_add(1)) < b1;)
-        batches[size_t(b - b0)] = runBatch(b, int(std::min<std::int64_t>(kBatch, want - b * kBatch)));
-    };
-    std::vector<std::thread> pool;
-    for (int k = 1; k < threads && k < b1 - b0; ++k) pool.emplace_back(work);
-    work();
-    for (auto& t : pool) t.join();
+    onEveryCore(b1 - b0, [&](std::int64_t i) {
+      const std::int64_t b = b0 + i;
+      batches[size_t(i)] = runBatch(b, int(std::min<std::int64_t>(kBatch, want - b * kBatch)));
+    });
     for (const Sums& s : batches) {
       sum += s.sum;
       sumSq += s.sumSq;
