@@ -14,6 +14,7 @@ set(AOAS_SHADER_FILES
   kTransmittanceBake=${CMAKE_CURRENT_SOURCE_DIR}/transmittance_bake.frag.glsl
   kViewTableBake=${CMAKE_CURRENT_SOURCE_DIR}/view_table_bake.frag.glsl
   kMultipleScatteringBake=${CMAKE_CURRENT_SOURCE_DIR}/multiple_scattering_bake.frag.glsl
+  kMultipleScatteringOrderBake=${CMAKE_CURRENT_SOURCE_DIR}/multiple_scattering_order_bake.frag.glsl
   kPreviewTable=${CMAKE_CURRENT_SOURCE_DIR}/preview_table.frag.glsl
 )
 set(embedded ${CMAKE_CURRENT_BINARY_DIR}/generated/aoas_embedded_shaders.h)

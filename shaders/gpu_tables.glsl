@@ -20,15 +20,26 @@ vec3 viewTableTexel(int plane, int x, int y) {
   return texelFetch(uViewTransmittance, ivec2(x, y), 0).rgb;
 }
 
+// The multiple-scattering table's planes (sky_model.glsl, multipleScatteringSource): psi_ms,
+// then the second order's moments over it; and, for the bake's second pass only, the first
+// pass's second order (multipleScatteringOrderTexel).
 uniform sampler2D uMultipleScattering;
 uniform sampler2D uMultipleScatteringAnisotropic;
+uniform sampler2D uMultipleScatteringSpread;
+uniform sampler2D uMultipleScatteringSunward;
+uniform sampler2D uMultipleScatteringOrder;
 vec3 multipleScatteringTexel(int plane, int x, int y) {
   if (plane == 1) return texelFetch(uMultipleScatteringAnisotropic, ivec2(x, y), 0).rgb;
+  if (plane == 2) return texelFetch(uMultipleScatteringSpread, ivec2(x, y), 0).rgb;
+  if (plane == 3) return texelFetch(uMultipleScatteringSunward, ivec2(x, y), 0).rgb;
   return texelFetch(uMultipleScattering, ivec2(x, y), 0).rgb;
 }
+vec3 multipleScatteringOrderTexel(int x, int y) { return texelFetch(uMultipleScatteringOrder, ivec2(x, y), 0).rgb; }
 #if defined(AOAS_FILTER_MS_TABLE) && AOAS_FILTER_MS_TABLE
 vec3 multipleScatteringFiltered(int plane, vec2 uv) {
   if (plane == 1) return texture(uMultipleScatteringAnisotropic, uv).rgb;
+  if (plane == 2) return texture(uMultipleScatteringSpread, uv).rgb;
+  if (plane == 3) return texture(uMultipleScatteringSunward, uv).rgb;
   return texture(uMultipleScattering, uv).rgb;
 }
 #endif

@@ -543,31 +543,38 @@ Real3 transmittanceRowLookup(IN(SkyParams) p, IN(TransmittanceRow) row, Real mu_
 }
 
 // ---------------------------------------------------------------------------------------
-// Multiple scattering (Hillaire 2020, "A Scalable and Production Ready Sky and Atmosphere
-// Rendering Technique", 5.5). Light scattered two or more times is nearly isotropic and
-// varies slowly, so it is tabulated per style as psi_ms(mu_s, h): the radiance that all
-// orders >= 2 add at altitude h with the sun at zenith cosine mu_s, per unit sun illuminance.
-// Each texel gathers, over 64 directions of equal solid angle, the second order (the sky's
-// single-scattered light arriving from each direction, plus the ground's Lambertian bounce of
-// the sun with its albedo) and the fraction f_ms of light that a point's surroundings, the
-// ground included, scatter back to it; the orders above form a geometric series,
-// psi = L2 / (1 - f_ms). Where Hillaire gives the sunlight's scattering on the way an isotropic
-// phase, the bake uses Rayleigh's and Cornette-Shanks' own (the aerosols' forward lobe lights
-// the haze towards a low sun; measured against the path tracer, sun 10°: ms part 2-5 % nearer).
-// Besides psi the bake keeps the field's second Legendre moment about the vertical, psi_2, and
-// the last scattering towards the viewer reads it through the phase functions
-// (multipleScatteringSource): the field is brighter along the horizon than overhead, so a
-// horizontal view sees more of it and the zenith less (sun 60°, zenith: ms part 23 % -> 7 %
-// too bright). Every tier adds k E multipleScatteringSource(...) at each view sample x
-// (k: p.multipleScattering). Sun zenith cosines below the horizon are stored: they carry twilight.
+// Multiple scattering (after Hillaire 2020, "A Scalable and Production Ready Sky and Atmosphere
+// Rendering Technique", 5.5). Light scattered two or more times varies slowly, so it is
+// tabulated per style as psi_ms(mu_s, h): the mean radiance that all orders >= 2 bring to
+// altitude h with the sun at zenith cosine mu_s, per unit sun illuminance, with the field's
+// shape beside it. The bake has two passes over the same directions (kMsZeniths bands of
+// zenith cosine x kMsAzimuths, sky_types.glsl):
+// 1. Per texel, the second order L2 (the sky's single-scattered light arriving from each
+//    direction, through Rayleigh's and Cornette-Shanks' own phase functions, plus the ground's
+//    Lambertian bounce of the sun with its albedo), its moments on the harmonics that the
+//    phase functions read (MsSums), and f_ms, the fraction of an isotropic field that a point's
+//    surroundings, the ground included, scatter back to it.
+// 2. Per texel, the third order gathered from the first pass's L2 at the points along each
+//    direction, and psi = L2 + L3 / (1 - f_ms) (multipleScatteringTotal).
+// Hillaire's one pass, psi = L2 / (1 - f_ms), takes a point's surroundings to be as bright as
+// the point, and reads the field as isotropic. Against the path tracer (aoas bench
+// --multiple-scattering-only), that left deep twilight (sun -6 degrees) 11 % RMS off: the
+// orders >= 3 20-50 % short in blue, where the sunlit air above the Earth's shadow lights the
+// shadowed air below it, and the second order +20-40 % too bright across the sun's azimuth
+// and -20 % towards it, where the field is anything but isotropic. The table's planes: psi,
+// then the second order's moments over it, which the last scattering towards the viewer
+// reads through the phase functions (multipleScatteringSource). Every tier adds
+// k E multipleScatteringSource(...) along the view ray (k: p.multipleScattering). Sun zenith
+// cosines below the horizon are stored: they carry twilight.
 //
-// The host provides the texels (multipleScatteringTexel, plane 0 psi_ms, plane 1 its
-// anisotropic part psi_2; row y along altitude), baked from multipleScatteringBakeSums, which
-// reads the transmittance table.
+// The host provides the texels (multipleScatteringTexel: plane 0 psi, planes 1-3 the moments
+// of P2(mu), sin^2 cos(2 phi) and sin cos(phi) over L2; row y along altitude), baked from
+// multipleScatteringBakeSums and multipleScatteringOrderBakeTexel, which read the
+// transmittance table.
 Real3 multipleScatteringTexel(int plane, int x, int y);
 
 // The largest f_ms the series is summed for: an absurdly dense, purely scattering atmosphere
-// (f_ms -> 1) saturates at 1000 times the second order instead of diverging.
+// (f_ms -> 1) saturates at 1000 times the third order instead of diverging.
 const Real kMaxMsFraction = Real(0.999);
 
 // The table's sun axis: the unit coordinate of a sun zenith cosine, uniform in the square root
@@ -588,9 +595,19 @@ Real multipleScatteringSunFromCoord(Real x) {
   return clampCosine(kMsSunCentre + (s >= Real(0) ? s * s : -s * s) * range);
 }
 
+// The table's altitude axis: uniform in sqrt(h / top), its rows crowded towards the ground,
+// where the air is densest.
+Real multipleScatteringAltitudeCoord(IN(SkyParams) p, Real h) {
+  return sqrt(clamp(h / max(p.atmosphereHeight, Real(1e-6)), Real(0), Real(1)));
+}
+Real multipleScatteringAltitudeFromCoord(IN(SkyParams) p, Real x) {
+  Real u = clamp(x, Real(0), Real(1));
+  return p.atmosphereHeight * u * u;
+}
+
 Real2 multipleScatteringUv(IN(SkyParams) p, Real h, Real mu_s) {
   Real xMu = multipleScatteringSunCoord(mu_s);
-  Real xH = clamp(h / max(p.atmosphereHeight, Real(1e-6)), Real(0), Real(1));
+  Real xH = multipleScatteringAltitudeCoord(p, h);
   return Real2(tableCoordFromUnit(xMu, p.msTableWidth), tableCoordFromUnit(xH, p.msTableHeight));
 }
 
@@ -621,26 +638,61 @@ Real3 multipleScatteringLookup(IN(SkyParams) p, Real h, Real mu_s) {
 
 // The light that all orders >= 2 scatter towards the viewer per km at a view sample (per unit sun
 // illuminance): altitude h, sun zenith cosine mu_s, the view ray's local zenith cosine mu_v there,
-// and the Rayleigh and Mie scattering coefficients (1/km) there. Rayleigh's phase,
-// (1 + P2(cos) / 2) / 4 pi, sees the field's second Legendre moment exactly for a field that is
-// symmetric about the vertical: sigma_R (psi + P2(mu_v) psi_2 / 2), never below 3/4 sigma_R psi
-// (|psi_2| <= psi). Mie's phase, expanded the same way, (1 + 5 g^2 P2(cos) + ...) / 4 pi for its
-// Henyey-Greenstein-like lobe, is cut after the same term and kept >= 0 (the cut series of a
-// forward lobe can undershoot).
-Real3 multipleScatteringSource(IN(SkyParams) p, Real h, Real mu_s, Real mu_v, IN(Real3) sigmaR, IN(Real3) sigmaM) {
-  if (p.msTableWidth <= 0 || p.msTableHeight <= 0) return Real3(0);
+// its cosine with the sun nu, and the Rayleigh and Mie scattering coefficients (1/km) there.
+// The phase functions read the field through its moments (the addition theorem): Rayleigh's,
+// (1 + P2(cos) / 2) / 4 pi, sees the degree-2 ones exactly, P2(mu_v) a2 and the view's spread
+// towards the sun's azimuth, (3/4) sin^2(theta_v) cos(2 phi_v) s2; Mie's, expanded as
+// Henyey-Greenstein's (1 + 3 g P1 + 5 g^2 P2 + ...) / 4 pi, also the dipole towards the sun's
+// azimuth, sin(theta_v) cos(phi_v) d1, and is cut there (kept >= 0: the cut series of a forward
+// lobe can undershoot). The moments are the second order's, over the second order; the orders
+// above are taken to share its shape.
+MsPhase multipleScatteringPhase(IN(SkyParams) p, IN(Real3) a2, IN(Real3) s2, IN(Real3) d1, Real mu_s, Real mu_v,
+                                Real nu) {
+  // sin(theta_v) cos(phi_v), the view's component towards the sun's azimuth: (nu - mu_v mu_s) /
+  // sin(theta_s); with the sun at the zenith the moments that read it are 0.
+  Real sinV2 = max(Real(1) - mu_v * mu_v, Real(0));
+  Real sinS = safeSqrt(Real(1) - mu_s * mu_s);
+  Real bound = sqrt(sinV2);
+  Real toward = sinS > Real(1e-4) ? clamp((nu - mu_v * mu_s) / sinS, -bound, bound) : Real(0);
+  Real p2 = Real(1.5) * mu_v * mu_v - Real(0.5);
+  Real3 q2 = p2 * a2 + Real(0.75) * (Real(2) * toward * toward - sinV2) * s2;
+  Real g = clampAnisotropy(p.mieG);
+  MsPhase phase;
+  phase.rayleigh = max(Real3(1) + Real(0.5) * q2, Real3(0));
+  phase.mie = max(Real3(1) + Real(3) * g * toward * d1 + Real(5) * g * g * q2, Real3(0));
+  return phase;
+}
+
+// psi_ms times the phase functions' factors (multipleScatteringPhase) at a view sample: what
+// Rayleigh's and Mie's scattering coefficients there multiply.
+MsPhase multipleScatteringField(IN(SkyParams) p, Real h, Real mu_s, Real mu_v, Real nu) {
+  MsPhase f;
+  f.rayleigh = Real3(0);
+  f.mie = Real3(0);
+  if (p.msTableWidth <= 0 || p.msTableHeight <= 0) return f;
   Real2 uv = multipleScatteringUv(p, h, mu_s);
 #if defined(AOAS_FILTER_MS_TABLE) && AOAS_FILTER_MS_TABLE
   Real3 psi = multipleScatteringFiltered(0, uv);
-  Real3 psi2 = multipleScatteringFiltered(1, uv);
+  Real3 a2 = multipleScatteringFiltered(1, uv);
+  Real3 s2 = multipleScatteringFiltered(2, uv);
+  Real3 d1 = multipleScatteringFiltered(3, uv);
 #else
   TableCell c = linearTableCell(uv, p.msTableWidth, p.msTableHeight);
   Real3 psi = multipleScatteringPlane(0, c);
-  Real3 psi2 = multipleScatteringPlane(1, c);
+  Real3 a2 = multipleScatteringPlane(1, c);
+  Real3 s2 = multipleScatteringPlane(2, c);
+  Real3 d1 = multipleScatteringPlane(3, c);
 #endif
-  Real p2 = Real(1.5) * mu_v * mu_v - Real(0.5);
-  Real g = clampAnisotropy(p.mieG);
-  return sigmaR * (psi + Real(0.5) * p2 * psi2) + sigmaM * max(psi + Real(5) * g * g * p2 * psi2, Real3(0));
+  f = multipleScatteringPhase(p, a2, s2, d1, mu_s, mu_v, nu);
+  f.rayleigh *= psi;
+  f.mie *= psi;
+  return f;
+}
+
+Real3 multipleScatteringSource(IN(SkyParams) p, Real h, Real mu_s, Real mu_v, Real nu, IN(Real3) sigmaR,
+                               IN(Real3) sigmaM) {
+  MsPhase f = multipleScatteringField(p, h, mu_s, mu_v, nu);
+  return sigmaR * f.rayleigh + sigmaM * f.mie;
 }
 
 // Whether the tiers add multiple scattering: the style asks for it and the host baked the table.
@@ -658,6 +710,17 @@ bool multipleScatteringOn(IN(SkyParams) p) {
 // altitude, the distance and 1 / r there, and T sigma_s dt; the ray's share of f_ms; the ground.
 // (MsRay: sky_types.glsl.)
 
+// The integral of exp(-e s) ds over [0, dt], per channel ((1 - exp(-e dt)) / e; dt (1 - e dt / 2)
+// where e dt is small enough that float would lose it).
+Real3 multipleScatteringStepLength(IN(Real3) e, Real dt) {
+  Real3 a = e * dt;
+  Real3 r;
+  r.x = a.x > Real(1e-3) ? (Real(1) - exp(-a.x)) / e.x : dt * (Real(1) - Real(0.5) * a.x);
+  r.y = a.y > Real(1e-3) ? (Real(1) - exp(-a.y)) / e.y : dt * (Real(1) - Real(0.5) * a.y);
+  r.z = a.z > Real(1e-3) ? (Real(1) - exp(-a.z)) / e.z : dt * (Real(1) - Real(0.5) * a.z);
+  return r;
+}
+
 MsRay multipleScatteringRay(IN(SkyParams) p, Real h, Real mu) {
   MsRay ray;
   Real R = p.planetRadius;
@@ -673,23 +736,40 @@ MsRay multipleScatteringRay(IN(SkyParams) p, Real h, Real mu) {
     Real u0 = Real(k) / Real(kMsSteps);
     Real u1 = Real(k + 1) / Real(kMsSteps);
     Real um = (Real(k) + Real(0.5)) / Real(kMsSteps);
-    Real ta = seg.tStart + u0 * u0 * span;
     Real t = seg.tStart + um * um * span;
     Real dt = (u1 * u1 - u0 * u0) * span;
     Real rt = sqrt(max(r * r + Real(2) * r * mu * t + t * t, R * R));
     Real hq = max((t * t + Real(2) * r * mu * t + radiusSquaredExcess(R, h)) / (rt + R), Real(0));
     Real3 extinction = extinctionAt(p, hq);
-    Real3 toStep = ray.valid ? exp(-(column + extinction * (t - ta))) * dt : Real3(0);
+    // T to the step's start times the integral of exp(-extinction s) over the step: exact for
+    // the step's own extinction, so that a dense medium scatters back what enters it (f_ms -> 1)
+    // instead of the midpoint rule's exp(-extinction dt / 2) dt.
+    Real3 toStep = ray.valid ? exp(-column) * multipleScatteringStepLength(extinction, dt) : Real3(0);
     ray.stepRow[k] = transmittanceRowAt(p, hq);
     ray.stepT[k] = t;
     ray.stepInvR[k] = Real(1) / rt;
     ray.stepWeightRayleigh[k] = toStep * p.rayleighScattering * rayleighDensity(p, hq);
     ray.stepWeightMie[k] = toStep * p.mieScattering * mieDensity(p, hq);
+    int n = max(p.msTableHeight, 1);
+    Real fy = clamp(tableCoordFromUnit(multipleScatteringAltitudeCoord(p, hq), n) * Real(n) - Real(0.5),
+                    Real(0), Real(n - 1));
+    ray.stepOrderY0[k] = min(int(fy), n - 1);
+    ray.stepOrderY1[k] = min(ray.stepOrderY0[k] + 1, n - 1);
+    ray.stepOrderAy[k] = fy - Real(ray.stepOrderY0[k]);
     ray.seen += ray.stepWeightRayleigh[k] + ray.stepWeightMie[k];
     column += extinction * dt;
   }
   ray.toGround = exp(-column);
   return ray;
+}
+
+// A ray's share of f_ms (over its share of the sphere): the medium's scattering and, where the ray
+// meets the ground, the ground's Lambertian reflection of the same isotropic field (a unit field
+// reflects albedo x 1).
+Real3 multipleScatteringBack(IN(SkyParams) p, IN(MsRay) ray) {
+  Real3 back = ray.valid ? ray.seen : Real3(0);
+  if (ray.hitsGround) back += ray.toGround * p.groundAlbedo;
+  return back;
 }
 
 // A ray's light for the sun at zenith cosine mu_s, summed over kMsAzimuths azimuths about the
@@ -725,14 +805,13 @@ void multipleScatteringAccumulate(IN(SkyParams) p, IN(MsRay) ray, Real h, Real m
       light += ray.toGround * lutSunTransmittance(p, Real(0), mu_s_g) * max(mu_s_g, Real(0)) * p.groundAlbedo / kPi;
     }
     Real3 both = (Real(2) * share / Real(kMsAzimuths)) * light;  // the mirror pair's
+    Real toward = sinV * cos(phi);
     sums.second += both;
     sums.anisotropic += p2 * both;
+    sums.spread += (Real(2) * toward * toward - sinV * sinV) * both;
+    sums.sunward += toward * both;
   }
-  // f_ms's share: the medium's scattering and, where the ray meets the ground, the ground's
-  // Lambertian reflection of the same isotropic field (a unit field reflects albedo x 1).
-  Real3 back = ray.seen;
-  if (groundSeen) back += ray.toGround * p.groundAlbedo;
-  sums.fraction += share * back;
+  sums.fraction += share * multipleScatteringBack(p, ray);
 }
 
 // The zenith cosine of the bake's i-th band of directions, and its share of the sphere: each
@@ -758,6 +837,8 @@ MsSums emptyMsSums() {
   MsSums s;
   s.second = Real3(0);
   s.anisotropic = Real3(0);
+  s.spread = Real3(0);
+  s.sunward = Real3(0);
   s.fraction = Real3(0);
   return s;
 }
@@ -773,24 +854,105 @@ MsSums multipleScatteringGather(IN(SkyParams) p, Real h, Real mu_s) {
   return s;
 }
 
-// psi_ms from the means: the series over all orders, 1 / (1 - f_ms). The anisotropic part is
-// summed the same way: the orders above the second are taken to share its shape.
-Real3 multipleScatteringSeries(IN(MsSums) mean) {
-  return Real3(1) / (Real3(1) - min(mean.fraction, Real3(kMaxMsFraction)));
+// A moment over the second order, per channel (0 where there is no second order), within
+// [-1, 1] (every harmonic the planes hold is).
+Real3 multipleScatteringRatio(IN(Real3) moment, IN(Real3) second) {
+  Real3 r;
+  r.x = second.x > Real(0) ? moment.x / second.x : Real(0);
+  r.y = second.y > Real(0) ? moment.y / second.y : Real(0);
+  r.z = second.z > Real(0) ? moment.z / second.z : Real(0);
+  return clamp(r, Real3(-1), Real3(1));
+}
+
+// The orders above the second. A point's third order is gathered from its surroundings' second
+// (the bake's second pass reads the first pass's table of it through the host's
+// multipleScatteringOrderTexel, isotropically, over the same directions); the orders above it
+// form the series L3 / (1 - f_ms). The series alone from the second order, Hillaire's
+// L2 / (1 - f_ms), assumes that a point's surroundings are as bright as the point itself; in
+// twilight the sunlit air above the shadow is much brighter than the shadow where the point
+// is, and the series left the orders >= 3 30-50 % short in blue (sun -6 degrees).
+Real3 multipleScatteringOrderTexel(int x, int y);
+
+// The previous order's psi at sun zenith cosine mu_s between the table's rows y0 and y1 (weight
+// ay), bilinear (multipleScatteringOrderTexel).
+Real3 multipleScatteringOrderLookup(IN(SkyParams) p, int y0, int y1, Real ay, Real mu_s) {
+  int w = p.msTableWidth;
+  Real fx = clamp(tableCoordFromUnit(multipleScatteringSunCoord(mu_s), w) * Real(w) - Real(0.5), Real(0), Real(w - 1));
+  int x0 = min(int(fx), w - 1);
+  int x1 = min(x0 + 1, w - 1);
+  Real ax = fx - Real(x0);
+  Real3 bottom = mix(multipleScatteringOrderTexel(x0, y0), multipleScatteringOrderTexel(x1, y0), ax);
+  Real3 upper = mix(multipleScatteringOrderTexel(x0, y1), multipleScatteringOrderTexel(x1, y1), ax);
+  return mix(bottom, upper, ay);
+}
+
+// A ray's share of the next order for the sun at zenith cosine mu_s: the previous order's field
+// scattered back along the ray as if it were isotropic (its shape through the phase functions,
+// as the view samples read it, cost 4x as much and moved the sky by -0.3 to +0.8 points of RMS
+// error, sun 10 to -6 degrees), and the ground's Lambertian reflection of it.
+Real3 multipleScatteringOrderAccumulate(IN(SkyParams) p, IN(MsRay) ray, Real h, Real mu, Real mu_s, Real share) {
+  Real3 sum = Real3(0);
+  bool groundSeen = ray.hitsGround;
+  if (!ray.valid && !groundSeen) return sum;
+  Real R = p.planetRadius;
+  Real r = R + h;
+  Real sinS = safeSqrt(Real(1) - mu_s * mu_s);
+  Real sinV = safeSqrt(Real(1) - mu * mu);
+  Real rMuS = r * mu_s;
+  for (int j = 0; j < kMsOrderAzimuths / 2; ++j) {
+    Real phi = kPi * (Real(2) * Real(j) + Real(1)) / Real(kMsOrderAzimuths);
+    Real nu = clampCosine(mu * mu_s + sinV * sinS * cos(phi));
+    Real3 light = Real3(0);
+    if (ray.valid) {
+      for (int k = 0; k < kMsSteps; ++k) {
+        Real3 psi = multipleScatteringOrderLookup(p, ray.stepOrderY0[k], ray.stepOrderY1[k], ray.stepOrderAy[k],
+                                                  clampCosine((rMuS + ray.stepT[k] * nu) * ray.stepInvR[k]));
+        light += (ray.stepWeightRayleigh[k] + ray.stepWeightMie[k]) * psi;
+      }
+    }
+    if (groundSeen) {
+      Real mu_s_g = cosineAlongRay(R, h, mu, mu_s, nu, ray.tEnd);
+      light += ray.toGround * p.groundAlbedo * multipleScatteringOrderLookup(p, 0, 0, Real(0), mu_s_g);
+    }
+    sum += (Real(2) * share / Real(kMsOrderAzimuths)) * light;
+  }
+  return sum;
+}
+
+// psi_ms from the second order, the third and f_ms: L2 + L3 / (1 - f_ms). The largest f_ms
+// summed is kMaxMsFraction.
+Real3 multipleScatteringTotal(IN(Real3) second, IN(Real3) third, IN(Real3) fraction) {
+  return second + third / (Real3(1) - min(fraction, Real3(kMaxMsFraction)));
 }
 
 // The (mu_s, h) of a texel of the bake.
 Real2 multipleScatteringTexelRay(IN(SkyParams) p, int x, int y) {
   return Real2(multipleScatteringSunFromCoord(Real(x) / Real(max(p.msTableWidth - 1, 1))),
-               p.atmosphereHeight * Real(y) / Real(max(p.msTableHeight - 1, 1)));
+               multipleScatteringAltitudeFromCoord(p, Real(y) / Real(max(p.msTableHeight - 1, 1))));
 }
 
-// One texel of the bake: the means for the (mu_s, h) its centre stands for (the GPU's; the CPU
-// prepares each row's rays once, sky_core/src/lut.cpp, with the same functions). Plane 0 is
-// second x series, plane 1 anisotropic x series.
+// One texel of the bake's first pass: the means for the (mu_s, h) its centre stands for (the
+// GPU's; the CPU prepares each row's rays once, sky_core/src/lut.cpp, with the same functions).
+// Its planes: the second order, then the moments over it (multipleScatteringRatio).
 MsSums multipleScatteringBakeSums(IN(SkyParams) p, int x, int y) {
   Real2 ray = multipleScatteringTexelRay(p, x, y);
   return multipleScatteringGather(p, ray.y, ray.x);
+}
+
+// One texel of the bake's second pass: psi_ms, from the first pass's second order (read through
+// multipleScatteringOrderTexel, the texel's own included) and the third order gathered from it.
+Real3 multipleScatteringOrderBakeTexel(IN(SkyParams) p, int x, int y) {
+  Real2 t = multipleScatteringTexelRay(p, x, y);
+  Real3 third = Real3(0);
+  Real3 fraction = Real3(0);
+  for (int i = 0; i < kMsZeniths; ++i) {
+    Real mu = multipleScatteringZenith(i);
+    Real share = multipleScatteringZenithShare(i);
+    MsRay ray = multipleScatteringRay(p, t.y, mu);
+    third += multipleScatteringOrderAccumulate(p, ray, t.y, mu, t.x, share);
+    fraction += share * multipleScatteringBack(p, ray);
+  }
+  return multipleScatteringTotal(multipleScatteringOrderTexel(x, y), third, fraction);
 }
 
 // What a tier returns for a ray that sees nothing: no light, full transmittance, no ground.
@@ -821,6 +983,10 @@ SkySample integratedSky(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
   Real3 sumR = Real3(0);
   Real3 sumM = Real3(0);
   Real3 sumMs = Real3(0);
+  // Multiple scattering's weights (T sigma dt) of the samples since the table was last read.
+  Real3 msR = Real3(0);
+  Real3 msM = Real3(0);
+  bool multiple = multipleScatteringOn(p);
   for (int i = 0; i < n; ++i) {
     Real u0 = Real(i) * invN;
     Real u1 = Real(i + 1) * invN;
@@ -843,8 +1009,19 @@ SkySample integratedSky(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
     Real3 tr = viewT * integratedSunTransmittance(p, hi, q.mu_s);
     sumR += tr * (rhoR * dt);
     sumM += tr * (rhoM * dt);
-    if (multipleScatteringOn(p))
-      sumMs += viewT * multipleScatteringSource(p, hi, q.mu_s, q.mu, p.rayleighScattering * rhoR, p.mieScattering * rhoM) * dt;
+    // Multiple scattering: the density and T at every sample, the table (psi and its shape,
+    // which vary slowly along the ray) read at every second sample for the pair (half the
+    // reads: the term cost +28 % a direction reading it at each).
+    if (multiple) {
+      msR += viewT * (p.rayleighScattering * (rhoR * dt));
+      msM += viewT * (p.mieScattering * (rhoM * dt));
+      if ((i & 1) == 1 || i == n - 1) {
+        MsPhase f = multipleScatteringField(p, hi, q.mu_s, q.mu, nu);
+        sumMs += msR * f.rayleigh + msM * f.mie;
+        msR = Real3(0);
+        msM = Real3(0);
+      }
+    }
   }
   s.inscatter = p.sunIlluminance * (p.rayleighScattering * sumR * rayleighPhase(nu) +
                                     p.mieScattering * sumM * cornetteShanksPhase(p.mieG, nu) +
@@ -964,7 +1141,7 @@ Real3 lutMultipleSum(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu, Real 
     RayPoint q = rayPointAt(R, h, mu, mu_s, nu, w.t);
     Real3 extinction = extinctionAt(p, q.h);
     sum += exp(-(column + extinction * (w.t - w.ta))) *
-           multipleScatteringSource(p, q.h, q.mu_s, q.mu, p.rayleighScattering * rayleighDensity(p, q.h),
+           multipleScatteringSource(p, q.h, q.mu_s, q.mu, nu, p.rayleighScattering * rayleighDensity(p, q.h),
                                     p.mieScattering * mieDensity(p, q.h)) *
            w.dt;
     column += extinction * w.dt;

@@ -11,11 +11,18 @@ const int kModelOneil = 0;
 const int kModelIntegrated = 1;
 const int kModelLut = 2;        // single scattering, the sun's transmittance from a table
 
-// The multiple-scattering bake (Hillaire 2020, 5.5): directions per texel (kMsZeniths bands of
-// zenith cosine, half of them above the horizon, x kMsAzimuths) and steps along each.
-const int kMsZeniths = 8;
-const int kMsAzimuths = 8;
-const int kMsSteps = 20;
+// The multiple-scattering bake (after Hillaire 2020, 5.5): directions per texel (kMsZeniths
+// bands of zenith cosine, half of them above the horizon, x kMsAzimuths) and steps along each.
+// Measured against the path tracer (sun 10 to -6 degrees): 8 bands left the second order up
+// to 16 % off where the sky is lit from the horizon (12: 4.6 % RMS at -6 degrees against 6.4);
+// 6 azimuths do as well as 8 by day and better in twilight (3.7 % against 4.7 at -6 degrees);
+// 10, 12 and 20 steps agree within 0.1 points.
+const int kMsZeniths = 12;
+const int kMsAzimuths = 6;
+const int kMsSteps = 10;
+// The bake's second pass (the third order, gathered from the second; sky_model.glsl): its
+// azimuths about the zenith, on the same rays (8 changed nothing but its cost).
+const int kMsOrderAzimuths = 4;
 
 
 // Ground modes (SkyParams.groundMode).
@@ -103,16 +110,34 @@ struct MsRay {
   Real stepInvR[kMsSteps];
   Real3 stepWeightRayleigh[kMsSteps];  // T sigma_R dt
   Real3 stepWeightMie[kMsSteps];       // T sigma_M dt
+  int stepOrderY0[kMsSteps];           // the multiple-scattering table's rows at the step's
+  int stepOrderY1[kMsSteps];           // altitude, and the filter's weight between them
+  Real stepOrderAy[kMsSteps];
 };
 
 // The multiple-scattering bake's sums over a texel's directions (sky_model.glsl): the second
-// order, its projection on the second Legendre polynomial of the direction's zenith cosine
-// (the field's anisotropy that Rayleigh's phase sees), and f_ms's share.
+// order; its moments on the spherical harmonics that the phase functions read, in the texel's
+// frame (z up, x towards the sun's azimuth; the field is mirror-symmetric about the sun's
+// vertical plane, so only cosine terms): P2(mu) (anisotropic), sin^2 cos(2 phi) (spread) and
+// sin cos(phi) (sunward); and f_ms's share.
 struct MsSums {
   Real3 second;
   Real3 anisotropic;
+  Real3 spread;
+  Real3 sunward;
   Real3 fraction;
 };
+
+// What the phase functions make of the multiple-scattering field's shape towards a view
+// (sky_model.glsl, multipleScatteringPhase): Rayleigh's factor and Mie's, times psi_ms.
+struct MsPhase {
+  Real3 rayleigh;
+  Real3 mie;
+};
+
+// The table's planes (sky_model.glsl, multipleScatteringSource): psi_ms, then the second order's
+// moments that the phase functions read, each over the second order itself.
+const int kMsPlanes = 4;
 
 // The four texels a value is filtered from in a table, and its weights between them
 // (sky_model.glsl: linearTableCell for the transmittance and multiple-scattering tables,

@@ -33,3 +33,14 @@ echo "shared model compiles as GLSL 4.50"
 } > "$work/bake.frag"
 glslangValidator "$work/bake.frag"
 echo "the transmittance bake compiles as GLSL 4.50"
+# The multiple-scattering bake's two passes.
+for pass in multiple_scattering_bake multiple_scattering_order_bake; do
+  {
+    echo "#version 450 core"
+    echo "#define AOAS_TIER 2"
+    cat "$shaders/glsl_prelude.glsl" "$shaders/sky_types.glsl" "$shaders/sky_model.glsl" "$shaders/gpu_tables.glsl" \
+        "$shaders/$pass.frag.glsl"
+  } > "$work/$pass.frag"
+  glslangValidator "$work/$pass.frag"
+  echo "$pass compiles as GLSL 4.50"
+done

@@ -15,7 +15,7 @@ cp "$src"/runtime/three/src/*.js "$work/runtime/src/"
 node "$src/runtime/three/scripts/build.mjs" "$work/runtime/generated" >/dev/null
 cat > "$work/runtime/emit.mjs" <<'JS'
 import { writeFileSync } from 'node:fs';
-import { skyFragmentShader, skyVertexShader, fullScreenVertexShader, transmittanceBakeShader, multipleScatteringBakeShader } from './src/shaders.js';
+import { skyFragmentShader, skyVertexShader, fullScreenVertexShader, transmittanceBakeShader, multipleScatteringBakeShader, multipleScatteringOrderBakeShader } from './src/shaders.js';
 const out = process.argv[2];
 const write = (name, text) => writeFileSync(`${out}/${name}`, '#version 300 es\n' + text);
 let n = 0;
@@ -32,6 +32,7 @@ for (const tier of [0, 1, 2])
     }
 write('transmittance.frag', transmittanceBakeShader());
 write('multiple.frag', multipleScatteringBakeShader({ mie: true, ozone: false }));
+write('multiple_order.frag', multipleScatteringOrderBakeShader({ mie: true, ozone: false }));
 write('box.vert', skyVertexShader);
 write('triangle.vert', fullScreenVertexShader);
 JS

@@ -1273,21 +1273,23 @@ TEST_CASE("multiple scattering: the GPU's psi_ms bake agrees with the CPU's, and
         REQUIRE_FALSE(g->tablesFromCpu());
         const MultipleScatteringTable gm = g->readMultipleScatteringTable();
         REQUIRE(gm.texels.size() == m.texels.size());
-        REQUIRE(m.width % 2 == 0);
-        const size_t w = size_t(m.width / 2);  // each row: psi_ms, then psi_2
-        double worst = 0;
+        REQUIRE(m.width % gpu::kMsPlanes == 0);
+        const size_t w = size_t(m.width / gpu::kMsPlanes);  // each row: psi_ms, then the moments over L2
+        double worst = 0, worstMoment = 0;
         for (size_t i = 0; i < m.texels.size(); ++i) {
-          // Both planes relative to psi_ms at the texel: psi_2 crosses zero, and the view sample
-          // adds it in proportion to psi_ms.
-          const size_t iso = i % size_t(m.width) < w ? i : i - w;
+          // psi_ms relative to itself; the moments (ratios in [-1, 1]) as they are.
+          const bool psi = i % size_t(m.width) < w;
           for (int k = 0; k < 3; ++k) {
             REQUIRE(std::isfinite(gm.texels[i][k]));
-            worst = std::max(worst, std::abs(double(gm.texels[i][k]) - m.texels[i][k]) /
-                                        std::max(double(m.texels[iso][k]), 1e-6));
+            const double d = std::abs(double(gm.texels[i][k]) - m.texels[i][k]);
+            if (psi) worst = std::max(worst, d / std::max(double(m.texels[i][k]), 1e-6));
+            else worstMoment = std::max(worstMoment, d);
           }
         }
         CHECK(worst <= 1e-3);
-        MESSAGE("psi_ms and psi_2: GPU vs CPU bake, largest difference relative to psi_ms " << worst);
+        CHECK(worstMoment <= 1e-3);
+        MESSAGE("moments over the second order: GPU vs CPU bake, largest difference " << worstMoment);
+        MESSAGE("psi_ms: GPU vs CPU bake, largest difference relative to psi_ms " << worst);
       } else {
         for (int face : {1, 2, 3}) checkFaceMatchesCpu(*g, *c, face, tier, elevation);  // as created
         g->setTableSource(g->tablesFromCpu() ? GpuSkyRenderer::TableSource::Gpu : GpuSkyRenderer::TableSource::Cpu);

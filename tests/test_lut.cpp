@@ -353,20 +353,18 @@ TEST_CASE("multiple scattering: finite when f_ms -> 1 (an absurdly dense, purely
     CHECK(fraction.x > 0.9f);  // the series is near its pole
   }
   const MultipleScatteringTable m = bakeMultipleScatteringTable(p, t);
-  // psi_ms >= 0; psi_2 within [-psi_ms / 2, psi_ms] (the mean of L P2 with P2 in [-1/2, 1]).
-  const size_t w = size_t(m.width / 2);
+  // psi_ms >= 0; the moments over the second order within their harmonics' ranges: P2 in
+  // [-1/2, 1], sin^2 cos(2 phi) and sin cos(phi) in [-1, 1].
+  REQUIRE(m.width % gpu::kMsPlanes == 0);
+  const size_t w = size_t(m.width / gpu::kMsPlanes);
+  const float low[gpu::kMsPlanes] = {0.0f, -0.5f, -1.0f, -1.0f};
   for (size_t i = 0; i < m.texels.size(); ++i) {
     const glm::vec3& v = m.texels[i];
-    const bool anisotropic = i % size_t(m.width) >= w;
-    const glm::vec3& psi = m.texels[anisotropic ? i - w : i];
+    const size_t plane = (i % size_t(m.width)) / w;
     for (int c = 0; c < 3; ++c) {
       REQUIRE(std::isfinite(v[c]));
-      if (anisotropic) {
-        REQUIRE(v[c] >= -0.5f * psi[c] * 1.0001f);
-        REQUIRE(v[c] <= psi[c] * 1.0001f);
-      } else {
-        REQUIRE(v[c] >= 0.0f);
-      }
+      REQUIRE(v[c] >= low[plane] - 1e-4f);
+      if (plane > 0) REQUIRE(v[c] <= 1.0001f);
     }
   }
   for (ModelTier tier : {ModelTier::ONeil, ModelTier::Integrated, ModelTier::Lut})

@@ -22,7 +22,13 @@ constexpr int kTableUnit = 5;
 constexpr int kViewUnit = 6;
 constexpr int kViewPlanes = 4;
 constexpr const char* kViewSamplers[kViewPlanes] = {"uViewRayleigh", "uViewMie", "uViewTransmittance", "uViewMultiple"};
-constexpr int kMsUnit = 10;  // psi_ms; its anisotropic plane on kMsUnit + 1
+// The multiple-scattering table's planes (psi_ms, then its moments: lut.h) on units 10, 11, 14
+// and 15, and the first pass's second order, which its second pass reads, on unit 4.
+constexpr int kMsPlaneCount = gpu::kMsPlanes;
+constexpr int kMsUnits[kMsPlaneCount] = {10, 11, 14, 15};
+constexpr const char* kMsSamplers[kMsPlaneCount] = {"uMultipleScattering", "uMultipleScatteringAnisotropic",
+                                                     "uMultipleScatteringSpread", "uMultipleScatteringSunward"};
+constexpr int kMsOrderUnit = 4;
 // Previews: the preview table's two planes (sky_model.glsl, previewTableTexel) on units 12, 13.
 constexpr int kPreviewUnit = 12;
 constexpr const char* kPreviewSamplers[2] = {"uPreviewLight", "uPreviewMie"};
@@ -165,9 +171,10 @@ GpuSkyRenderer::~GpuSkyRenderer() {
   if (viewFbo_) glDeleteFramebuffers(1, &viewFbo_);
   if (viewTextures_[0]) glDeleteTextures(kViewPlanes, viewTextures_);
   if (msProgram_) glDeleteProgram(msProgram_);
+  if (msOrderProgram_) glDeleteProgram(msOrderProgram_);
   if (msFbo_) glDeleteFramebuffers(1, &msFbo_);
-  if (msTexture_) glDeleteTextures(1, &msTexture_);
-  if (msAnisotropicTexture_) glDeleteTextures(1, &msAnisotropicTexture_);
+  if (msTextures_[0]) glDeleteTextures(kMsPlaneCount, msTextures_);
+  if (msSecondTexture_) glDeleteTextures(1, &msSecondTexture_);
   if (previewProgram_) glDeleteProgram(previewProgram_);
   if (previewFbo_) glDeleteFramebuffers(1, &previewFbo_);
   if (previewTextures_[0]) glDeleteTextures(2, previewTextures_);
@@ -261,6 +268,8 @@ bool GpuSkyRenderer::setStyle(const Style& style, std::optional<ModelTier> tier,
   if (rebuild) {  // the bakes are compiled for the features too
     if (viewProgram_) glDeleteProgram(viewProgram_);
     if (msProgram_) glDeleteProgram(msProgram_);
+    if (msOrderProgram_) glDeleteProgram(msOrderProgram_);
+    msOrderProgram_ = 0;
     if (previewProgram_) glDeleteProgram(previewProgram_);
     viewProgram_ = msProgram_ = previewProgram_ = 0;
   }
@@ -273,7 +282,7 @@ bool GpuSkyRenderer::setStyle(const Style& style, std::optional<ModelTier> tier,
   // Upload the evaluator's tables (setTableSource): it has both for a style with multiple
   // scattering, whichever the tier.
   const bool fromCpu = features_.multipleScattering && sky_->transmittanceTable() && sky_->multipleScatteringTable() &&
-                       sky_->multipleScatteringTable()->width == 2 * kMsTableWidth &&
+                       sky_->multipleScatteringTable()->width == kMsPlaneCount * kMsTableWidth &&
                        sky_->multipleScatteringTable()->height == kMsTableHeight &&
                        (tableSource_ == TableSource::Cpu || (tableSource_ == TableSource::Auto && softwareRasteriser_));
   const bool sameSource = fromCpu == tablesFromCpu_;
@@ -281,7 +290,7 @@ bool GpuSkyRenderer::setStyle(const Style& style, std::optional<ModelTier> tier,
   const bool keepTransmittance = hadTables && sameSource && sameTransmittanceInputs(before, now);
   const bool keepView = keepTransmittance && viewTextures_[0] && viewBakedWidth_ == viewTableWidth_ &&
                         viewBakedHeight_ == viewTableHeight_ && sameViewTableInputs(before, now);
-  const bool keepMultiple = keepTransmittance && msTexture_ && sameMultipleScatteringInputs(before, now);
+  const bool keepMultiple = keepTransmittance && msTextures_[0] && sameMultipleScatteringInputs(before, now);
   const bool tables = features_.tier == gpu::kModelLut || features_.multipleScattering;
   if (fromCpu) {
     if (!keepTransmittance) uploadTransmittance(*sky_->transmittanceTable());
@@ -368,7 +377,8 @@ bool GpuSkyRenderer::bakeViewTable(std::string* error) {
   }
   uploadSkyParams(viewProgram_);
   glUniform1i(uniformOf(viewProgram_, "uTransmittance"), kTableUnit);
-  bindOnUnits({{kTableUnit, tableTexture_}, {kMsUnit, msTexture_}, {kMsUnit + 1, msAnisotropicTexture_}});
+  bindOnUnits({{kTableUnit, tableTexture_}});
+  bindMultipleScattering();
   if (!drawIntoTextures(viewFbo_, viewTextures_, kViewPlanes, vao_, w, h)) {
     *error = "four RGBA32F render targets for the view table are not supported";
     return false;
@@ -417,24 +427,43 @@ bool GpuSkyRenderer::bakePreviewTable(std::string* error) {
   return true;
 }
 
-// psi_ms, baked on the GPU by the model's multipleScatteringBakeTexel (which reads the
-// transmittance table), then bound for the sky pass and the view-table bake.
+// The multiple-scattering table, baked on the GPU in the model's two passes (which read the
+// transmittance table): the second order and its moments (multipleScatteringBakeSums), then
+// psi_ms from the second order (multipleScatteringOrderBakeTexel); then bound for the sky pass
+// and the view-table bake.
 bool GpuSkyRenderer::bakeMultipleScattering(std::string* error) {
   if (!msProgram_) {
     msProgram_ = linkProgram(glslVersion_, assembleMultipleScatteringBakeShader(features_, glslVersion_), error);
     if (!msProgram_) return false;
+  }
+  if (!msOrderProgram_) {
+    msOrderProgram_ = linkProgram(glslVersion_, assembleMultipleScatteringOrderBakeShader(features_, glslVersion_), error);
+    if (!msOrderProgram_) return false;
   }
   ensureMultipleScatteringTextures();
   if (!msFbo_) glGenFramebuffers(1, &msFbo_);  // not with the textures: an upload may have made them
   uploadSkyParams(msProgram_);
   glUniform1i(uniformOf(msProgram_, "uTransmittance"), kTableUnit);
   bindOnUnits({{kTableUnit, tableTexture_}});
-  const GLuint target[2] = {msTexture_, msAnisotropicTexture_};
-  if (!drawIntoTextures(msFbo_, target, 2, vao_, kMsTableWidth, kMsTableHeight)) {
-    *error = "two RGBA32F render targets for the multiple-scattering table are not supported";
+  const GLuint first[4] = {msSecondTexture_, msTextures_[1], msTextures_[2], msTextures_[3]};
+  if (!drawIntoTextures(msFbo_, first, 4, vao_, kMsTableWidth, kMsTableHeight)) {
+    *error = "four RGBA32F render targets for the multiple-scattering table are not supported";
+    return false;
+  }
+  uploadSkyParams(msOrderProgram_);
+  glUniform1i(uniformOf(msOrderProgram_, "uTransmittance"), kTableUnit);
+  glUniform1i(uniformOf(msOrderProgram_, "uMultipleScatteringOrder"), kMsOrderUnit);
+  bindOnUnits({{kTableUnit, tableTexture_}, {kMsOrderUnit, msSecondTexture_}});
+  if (!drawIntoTextures(msFbo_, &msTextures_[0], 1, vao_, kMsTableWidth, kMsTableHeight)) {
+    *error = "an RGBA32F render target for the multiple-scattering table is not supported";
     return false;
   }
   return true;
+}
+
+void GpuSkyRenderer::bindMultipleScattering() {
+  if (!msTextures_[0]) return;
+  for (int i = 0; i < kMsPlaneCount; ++i) bindOnUnits({{kMsUnits[i], msTextures_[i]}});
 }
 
 // The textures the bakes and the uploads fill, made (or re-sized) on first need.
@@ -446,12 +475,13 @@ void GpuSkyRenderer::ensureTransmittanceTexture(int width, int height) {
   allocateTableTexture(tableTexture_, kTableUnit, tableWidth_, tableHeight_, GL_LINEAR);  // fetched, or filtered by previews
 }
 void GpuSkyRenderer::ensureMultipleScatteringTextures() {
-  if (msTexture_) return;
-  glGenTextures(1, &msTexture_);
-  glGenTextures(1, &msAnisotropicTexture_);
-  // The sky passes filter them.
-  allocateTableTexture(msTexture_, kMsUnit, kMsTableWidth, kMsTableHeight, GL_LINEAR);
-  allocateTableTexture(msAnisotropicTexture_, kMsUnit + 1, kMsTableWidth, kMsTableHeight, GL_LINEAR);
+  if (msTextures_[0]) return;
+  glGenTextures(kMsPlaneCount, msTextures_);
+  glGenTextures(1, &msSecondTexture_);
+  // The sky passes filter the planes; the second pass fetches the second order.
+  for (int i = 0; i < kMsPlaneCount; ++i)
+    allocateTableTexture(msTextures_[i], kMsUnits[i], kMsTableWidth, kMsTableHeight, GL_LINEAR);
+  allocateTableTexture(msSecondTexture_, kMsOrderUnit, kMsTableWidth, kMsTableHeight, GL_NEAREST);
 }
 
 namespace {
@@ -484,19 +514,18 @@ void GpuSkyRenderer::uploadTransmittance(const TransmittanceTable& table) {
   uploadRgbRows(tableTexture_, kTableUnit, table.width, table.height, table.texels.data(), size_t(table.width));
 }
 
-// The CPU's layout (lut.h): each row the isotropic plane, then the anisotropic one.
+// The CPU's layout (lut.h): each row every plane in turn.
 void GpuSkyRenderer::uploadMultipleScattering(const MultipleScatteringTable& table) {
   ensureMultipleScatteringTextures();
-  uploadRgbRows(msTexture_, kMsUnit, kMsTableWidth, kMsTableHeight, table.texels.data(), size_t(table.width));
-  uploadRgbRows(msAnisotropicTexture_, kMsUnit + 1, kMsTableWidth, kMsTableHeight, table.texels.data() + kMsTableWidth,
-                size_t(table.width));
+  for (int i = 0; i < kMsPlaneCount; ++i)
+    uploadRgbRows(msTextures_[i], kMsUnits[i], kMsTableWidth, kMsTableHeight,
+                  table.texels.data() + size_t(i) * size_t(kMsTableWidth), size_t(table.width));
 }
 
 void GpuSkyRenderer::bindTables() {
   if (!tableTexture_ || (features_.tier != gpu::kModelLut && !features_.multipleScattering)) return;
   bindOnUnits({{kTableUnit, tableTexture_}});
-  if (features_.multipleScattering && msTexture_)
-    bindOnUnits({{kMsUnit, msTexture_}, {kMsUnit + 1, msAnisotropicTexture_}});
+  if (features_.multipleScattering) bindMultipleScattering();
   if (features_.viewTable && viewTextures_[0])
     for (int i = 0; i < kViewPlanes; ++i) bindOnUnits({{kViewUnit + i, viewTextures_[i]}});
   if (features_.viewTableOnly && previewTextures_[0])
@@ -538,23 +567,21 @@ TransmittanceTable GpuSkyRenderer::readTransmittanceTable() {
 }
 
 MultipleScatteringTable GpuSkyRenderer::readMultipleScatteringTable() {
-  // The CPU's layout: each row the isotropic plane, then the anisotropic one (lut.h).
-  const TransmittanceTable iso = readTable(features_.multipleScattering, msTexture_, kMsUnit, kMsTableWidth, kMsTableHeight);
-  const TransmittanceTable aniso =
-      readTable(features_.multipleScattering, msAnisotropicTexture_, kMsUnit + 1, kMsTableWidth, kMsTableHeight);
+  // The CPU's layout: each row every plane in turn (lut.h).
+  TransmittanceTable planes[kMsPlaneCount];
+  for (int i = 0; i < kMsPlaneCount; ++i) {
+    planes[i] = readTable(features_.multipleScattering, msTextures_[i], kMsUnits[i], kMsTableWidth, kMsTableHeight);
+    if (planes[i].texels.empty()) return {};
+  }
   MultipleScatteringTable t;
-  if (iso.texels.empty() || aniso.texels.empty()) return t;
-  t.width = 2 * kMsTableWidth;
+  t.width = kMsPlaneCount * kMsTableWidth;
   t.height = kMsTableHeight;
   t.texels.reserve(size_t(t.width) * size_t(t.height));
-  for (int y = 0; y < kMsTableHeight; ++y) {
-    const auto row = [&](const TransmittanceTable& plane) {
+  for (int y = 0; y < kMsTableHeight; ++y)
+    for (const TransmittanceTable& plane : planes) {
       const auto first = plane.texels.begin() + std::ptrdiff_t(y) * kMsTableWidth;
       t.texels.insert(t.texels.end(), first, first + kMsTableWidth);
-    };
-    row(iso);
-    row(aniso);
-  }
+    }
   return t;
 }
 
@@ -613,8 +640,7 @@ void GpuSkyRenderer::uploadSkyParams(unsigned program) {
   for (int i = 0; i < 2; ++i) i1(kPreviewSamplers[i], kPreviewUnit + i);
   f3("uSunTransmittance", previewSunTransmittance_);
   f3("uSunTransmittanceSlope", previewSunTransmittanceSlope_);
-  i1("uMultipleScattering", kMsUnit);
-  i1("uMultipleScatteringAnisotropic", kMsUnit + 1);
+  for (int i = 0; i < kMsPlaneCount; ++i) i1(kMsSamplers[i], kMsUnits[i]);
   i1("uSky.msTableWidth", features_.multipleScattering ? kMsTableWidth : 0);
   i1("uSky.msTableHeight", features_.multipleScattering ? kMsTableHeight : 0);
   f1("uSky.multipleScattering", p.multipleScattering);

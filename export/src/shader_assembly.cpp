@@ -137,6 +137,11 @@ std::string assembleMultipleScatteringBakeShader(const ShaderFeatures& features,
                             aoas::shaders::kMultipleScatteringBake);
 }
 
+std::string assembleMultipleScatteringOrderBakeShader(const ShaderFeatures& features, int glslVersion) {
+  return assembleBakeShader(glslVersion, define("AOAS_ENABLE_MIE", features.mie) + define("AOAS_ENABLE_OZONE", features.ozone),
+                            aoas::shaders::kMultipleScatteringOrderBake);
+}
+
 std::string skyVertexShader(int glslVersion) {
   return "#version " + std::to_string(glslVersion) +
          " core\n"

@@ -39,7 +39,7 @@ SkyEvaluator::SkyEvaluator(const Style& style, std::optional<ModelTier> tierOver
       multiple_ = previous->multiple_;
     else
       multiple_ = std::make_shared<const MultipleScatteringTable>(bakeMultipleScatteringTable(f, *table_));
-    params_.msTableWidth = multiple_->width / 2;  // a row holds both planes (lut.h)
+    params_.msTableWidth = multiple_->width / gpu::kMsPlanes;  // a row holds every plane (lut.h)
     params_.msTableHeight = multiple_->height;
   }
   // Ground ambient: the irradiance of a sky as bright as its zenith everywhere, pi L_zenith

@@ -105,35 +105,67 @@ MultipleScatteringTable bakeMultipleScatteringTable(gpu::SkyParams& p, const Tra
                                                     int width, int height) {
   MultipleScatteringTable t;
   const int w = std::max(width, 2);
-  t.width = 2 * w;  // each row: the isotropic plane, then the anisotropic one
+  t.width = gpu::kMsPlanes * w;  // each row: every plane in turn (gpu::kMsPlanes)
   t.height = std::max(height, 2);
   p.msTableWidth = w;
   p.msTableHeight = t.height;
   t.texels.resize(size_t(t.width) * size_t(t.height));
   const gpu::SkyParams bake = p;
-  // gpu::multipleScatteringBakeSums's arithmetic, with each row's rays (one altitude) prepared
-  // once for all its suns instead of once per texel.
-  auto rows = [&](int first, int step) {
+  // The first pass's second order, and f_ms, per texel (the second pass reads them).
+  TransmittanceTable second;
+  second.width = w;
+  second.height = t.height;
+  second.texels.resize(size_t(w) * size_t(t.height));
+  std::vector<glm::vec3> fraction(second.texels.size());
+  // gpu::multipleScatteringBakeSums's and multipleScatteringOrderBakeTexel's arithmetic, with
+  // each row's rays (one altitude) prepared once for all its suns instead of once per texel.
+  auto prepare = [&](std::vector<gpu::MsRay>& rays, int y) {
+    const float h = gpu::multipleScatteringTexelRay(bake, 0, y).y;
+    for (int i = 0; i < gpu::kMsZeniths; ++i)
+      rays[size_t(i)] = gpu::multipleScatteringRay(bake, h, gpu::multipleScatteringZenith(i));
+    return h;
+  };
+  auto firstPass = [&](int first, int step) {
     const TransmittanceTableScope scope(&transmittance);
     std::vector<gpu::MsRay> rays(static_cast<size_t>(gpu::kMsZeniths));
     for (int y = first; y < t.height; y += step) {
-      const float h = gpu::multipleScatteringTexelRay(bake, 0, y).y;
-      for (int i = 0; i < gpu::kMsZeniths; ++i)
-        rays[size_t(i)] = gpu::multipleScatteringRay(bake, h, gpu::multipleScatteringZenith(i));
+      const float h = prepare(rays, y);
       for (int x = 0; x < w; ++x) {
         const float mu_s = gpu::multipleScatteringTexelRay(bake, x, y).x;
         gpu::MsSums sums = gpu::emptyMsSums();
         for (int i = 0; i < gpu::kMsZeniths; ++i)
           gpu::multipleScatteringAccumulate(bake, rays[size_t(i)], h, gpu::multipleScatteringZenith(i), mu_s,
                                             gpu::multipleScatteringZenithShare(i), sums);
-        const glm::vec3 series = gpu::multipleScatteringSeries(sums);
-        const size_t row = size_t(y) * size_t(t.width);
-        t.texels[row + size_t(x)] = finiteOrZero(sums.second * series);
-        t.texels[row + size_t(w + x)] = finiteOrZero(sums.anisotropic * series);
+        const size_t row = size_t(y) * size_t(t.width), at = size_t(y) * size_t(w) + size_t(x);
+        second.texels[at] = finiteOrZero(sums.second);
+        fraction[at] = finiteOrZero(sums.fraction);
+        t.texels[row + size_t(w + x)] = finiteOrZero(gpu::multipleScatteringRatio(sums.anisotropic, sums.second));
+        t.texels[row + size_t(2 * w + x)] = finiteOrZero(gpu::multipleScatteringRatio(sums.spread, sums.second));
+        t.texels[row + size_t(3 * w + x)] = finiteOrZero(gpu::multipleScatteringRatio(sums.sunward, sums.second));
       }
     }
   };
-  onEveryCore(rows);
+  onEveryCore(firstPass);
+  auto secondPass = [&](int first, int step) {
+    const TransmittanceTableScope scope(&transmittance);
+    detail::currentOrder = &second;
+    std::vector<gpu::MsRay> rays(static_cast<size_t>(gpu::kMsZeniths));
+    for (int y = first; y < t.height; y += step) {
+      const float h = prepare(rays, y);
+      for (int x = 0; x < w; ++x) {
+        const float mu_s = gpu::multipleScatteringTexelRay(bake, x, y).x;
+        glm::vec3 third(0.0f);
+        for (int i = 0; i < gpu::kMsZeniths; ++i)
+          third += gpu::multipleScatteringOrderAccumulate(bake, rays[size_t(i)], h, gpu::multipleScatteringZenith(i),
+                                                          mu_s, gpu::multipleScatteringZenithShare(i));
+        const size_t at = size_t(y) * size_t(w) + size_t(x);
+        t.texels[size_t(y) * size_t(t.width) + size_t(x)] =
+            finiteOrZero(gpu::multipleScatteringTotal(second.texels[at], third, fraction[at]));
+      }
+    }
+    detail::currentOrder = nullptr;
+  };
+  onEveryCore(secondPass);
   return t;
 }
 

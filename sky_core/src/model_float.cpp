@@ -15,4 +15,5 @@ Real3 transmittanceTexelMix(int x0, int x1, int y, Real a) {
 }
 Real3 viewTableTexel(int plane, int x, int y) { return detail::viewTexelOfCurrent(plane, x, y); }
 Real3 multipleScatteringTexel(int plane, int x, int y) { return detail::multipleTexelOfCurrent(plane, x, y); }
+Real3 multipleScatteringOrderTexel(int x, int y) { return detail::orderTexelOfCurrent(x, y); }
 }  // namespace sky::gpu

@@ -111,6 +111,7 @@ class GpuSkyRenderer final : public SkyRenderer {
   bool bakeMultipleScattering(std::string* error);
   void ensureTransmittanceTexture(int width, int height);
   void ensureMultipleScatteringTextures();
+  void bindMultipleScattering();  // its planes on their units
   // The evaluator's CPU tables, uploaded into the textures the bakes above would fill.
   void uploadTransmittance(const TransmittanceTable& table);
   void uploadMultipleScattering(const MultipleScatteringTable& table);
@@ -150,7 +151,9 @@ class GpuSkyRenderer final : public SkyRenderer {
   bool viewTableOnly_ = false;
   bool sunDiskPass_ = true;
   unsigned viewProgram_ = 0, viewFbo_ = 0, viewTextures_[4] = {0, 0, 0, 0};  // the lut tier's view table
-  unsigned msProgram_ = 0, msFbo_ = 0, msTexture_ = 0, msAnisotropicTexture_ = 0;  // psi_ms, psi_2
+  // The multiple-scattering table's two bake passes, its planes (lut.h) and its first pass's
+  // second order.
+  unsigned msProgram_ = 0, msOrderProgram_ = 0, msFbo_ = 0, msTextures_[4] = {0, 0, 0, 0}, msSecondTexture_ = 0;
   unsigned previewProgram_ = 0, previewFbo_ = 0, previewTextures_[2] = {0, 0};  // previews: the preview table
   int previewWidth_ = 0, previewHeight_ = 0;  // as allocated
   glm::vec3 previewSunTransmittance_{0.0f}, previewSunTransmittanceSlope_{0.0f};  // previews: the sun disk's

@@ -76,8 +76,10 @@ std::string assembleTransmittanceBakeShader(int glslVersion = 450);
 std::string assembleViewTableBakeShader(const ShaderFeatures& features, int glslVersion = 450);
 // The preview table (previews of the lut tier): two outputs, over the view table's W x H.
 std::string assemblePreviewTableShader(const ShaderFeatures& features, int glslVersion = 450);
-// The multiple-scattering bake: one fragment per texel of psi_ms.
+// The multiple-scattering bake's two passes: one fragment per texel of the second order and its
+// moments (four outputs), then one per texel of psi_ms.
 std::string assembleMultipleScatteringBakeShader(const ShaderFeatures& features, int glslVersion = 450);
+std::string assembleMultipleScatteringOrderBakeShader(const ShaderFeatures& features, int glslVersion = 450);
 // The matching vertex shader (a full-screen triangle from gl_VertexID).
 std::string skyVertexShader(int glslVersion = 450);
 

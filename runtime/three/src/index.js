@@ -21,7 +21,14 @@ import {
   kModelLut,
 } from './params.js';
 import { chooseAutoTier, resolveAutoStyle, probeSkyDirections, probeBandDirections } from './auto.js';
-import { skyFragmentShader, skyVertexShader, fullScreenVertexShader, transmittanceBakeShader, multipleScatteringBakeShader } from './shaders.js';
+import {
+  skyFragmentShader,
+  skyVertexShader,
+  fullScreenVertexShader,
+  transmittanceBakeShader,
+  multipleScatteringBakeShader,
+  multipleScatteringOrderBakeShader,
+} from './shaders.js';
 
 export { StyleError, loadStyle, normalizeStyle, defaultStyle };
 
@@ -194,8 +201,11 @@ export class AoasSky {
   _tableUniforms(state) {
     return {
       uTransmittance: { value: state.transmittance?.texture ?? null },
-      uMultipleScattering: { value: state.multiple?.textures[0] ?? null },
+      // psi_ms from the second pass, the moments from the first (its texture 0 is the second order).
+      uMultipleScattering: { value: state.multiplePsi?.texture ?? null },
       uMultipleScatteringAnisotropic: { value: state.multiple?.textures[1] ?? null },
+      uMultipleScatteringSpread: { value: state.multiple?.textures[2] ?? null },
+      uMultipleScatteringSunward: { value: state.multiple?.textures[3] ?? null },
     };
   }
 
@@ -242,7 +252,7 @@ export class AoasSky {
   _prepare(style, tier) {
     const features = shaderFeatures(style, tier);
     const params = makeSkyParams(style, tier);
-    const state = { tier, features, params, pattern: null, patternBytes: new ArrayBuffer(kPatternBlockBytes), ubo: null, transmittance: null, multiple: null };
+    const state = { tier, features, params, pattern: null, patternBytes: new ArrayBuffer(kPatternBlockBytes), ubo: null, transmittance: null, multiple: null, multiplePsi: null };
     // The tables: transmittance for lut (and for the multiple-scattering bake), psi_ms whenever
     // multiple scattering is on (every tier), baked by the aoas tool's own bake passes.
     const multiple = params.multipleScattering > 0;
@@ -254,13 +264,23 @@ export class AoasSky {
       // The bake maps its texels through the table's size (multipleScatteringTexelRay).
       params.msTableWidth = kMsTableWidth;
       params.msTableHeight = kMsTableHeight;
-      state.multiple = floatTarget(kMsTableWidth, kMsTableHeight, 2);
+      state.multiple = floatTarget(kMsTableWidth, kMsTableHeight, 4);
       this._draw(
         this._pass(multipleScatteringBakeShader(features), {
           uSky: { value: skyUniformValue(params) },
           uTransmittance: { value: state.transmittance.texture },
         }),
         state.multiple,
+        state,
+      );
+      state.multiplePsi = floatTarget(kMsTableWidth, kMsTableHeight);
+      this._draw(
+        this._pass(multipleScatteringOrderBakeShader(features), {
+          uSky: { value: skyUniformValue(params) },
+          uTransmittance: { value: state.transmittance.texture },
+          uMultipleScatteringOrder: { value: state.multiple.textures[0] },
+        }),
+        state.multiplePsi,
         state,
       );
     }
@@ -306,6 +326,7 @@ export class AoasSky {
     if (!state) return;
     state.transmittance?.dispose();
     state.multiple?.dispose();
+    state.multiplePsi?.dispose();
     if (state.ubo) this.renderer.getContext().deleteBuffer(state.ubo);
     state.ubo = null;
   }

@@ -3,6 +3,8 @@
 // pattern.cpp; the constants are the shaders' own, shaders/*_types.glsl). The tests compare what
 // this writes with what `aoas params` prints for every preset, field by field.
 
+import { msTable } from '../generated/aoas-generated.js';
+
 const DEG = Math.PI / 180;
 
 // Model ids and limits (shaders/sky_types.glsl, pattern_types.glsl, sky_core/style.h, lut.h).
@@ -13,9 +15,10 @@ const kGround = { lit: 0, horizon: 1, color: 2 };
 const kTone = { exposure: 0, reinhard: 1, aces: 2, linear: 3 };
 const kMinSamples = 1;
 const kMaxSamples = 1024;
-// The multiple-scattering table's size: sky_core/include/sky_core/lut.h's kMsTableWidth/Height.
-export const kMsTableWidth = 40;
-export const kMsTableHeight = 24;
+// The multiple-scattering table's size: sky_core/include/sky_core/lut.h's kMsTableWidth/Height
+// (generated).
+export const kMsTableWidth = msTable.width;
+export const kMsTableHeight = msTable.height;
 const kMaxCloudBlobs = 128;
 const kMaxCloudSplines = 64;
 const kMaxCloudVertices = 512;

@@ -39,8 +39,13 @@ export function transmittanceBakeShader() {
   return bakeShader('', 'transmittanceBake');
 }
 
+// The multiple-scattering table's two passes: the second order and its moments, then psi_ms.
 export function multipleScatteringBakeShader(features) {
   return bakeShader(flag('AOAS_ENABLE_MIE', features.mie) + flag('AOAS_ENABLE_OZONE', features.ozone), 'multipleScatteringBake');
+}
+
+export function multipleScatteringOrderBakeShader(features) {
+  return bakeShader(flag('AOAS_ENABLE_MIE', features.mie) + flag('AOAS_ENABLE_OZONE', features.ozone), 'multipleScatteringOrderBake');
 }
 
 // The sky box: a unit cube around the camera whatever its position (the view's rotation only),

@@ -49,17 +49,19 @@ struct ViewTable {
 ViewTable bakeViewTable(gpu::SkyParams& p, const TransmittanceTable& transmittance, int width = kViewTableWidth,
                         int height = kViewTableHeight);
 
-// The multiple-scattering table psi_ms (sky_model.glsl, "Multiple scattering"): 40 sun zenith
-// cosines (-1 .. 1, crowded towards the twilight) x 24 altitudes (0 .. top), in two planes side
-// by side in each row (width 2 x 40): psi_ms, then its anisotropic part psi_2. Hillaire's is
-// 32 x 32; measured against the path tracer, the sun's axis is the one that needs texels (sun
-// -2 degrees: 5.3 % RMS with 32 x 32, 3.8 % with 40 x 24, 4.6 % with 128 x 64 less of them on
-// altitude; 32 x 128 changes nothing), and 40 x 24 is 6 % fewer texels than 32 x 32.
-// runtime/three/src/params.js repeats the size for the web runtime's bake.
-inline constexpr int kMsTableWidth = 40, kMsTableHeight = 24;
+// The multiple-scattering table (sky_model.glsl, "Multiple scattering"): 56 sun zenith cosines
+// (-1 .. 1, crowded towards the twilight) x 12 altitudes (0 .. top, crowded towards the ground),
+// in gpu::kMsPlanes planes side by side in each row (width 4 x 56): psi_ms, then the second
+// order's moments over it. Hillaire's is 32 x 32 (1024 texels); measured against the path
+// tracer, the sun's axis is the one that needs texels (sun -2 degrees: 2.8 % RMS with 40
+// columns, 1.5 % with 48, 1.1 % with 56) and the altitude's needs few once they crowd the
+// ground (12, 16 and 20 rows within 0.1 points; 16 uniform rows 0.5-1 points worse by day);
+// 56 x 12 is 672 texels. runtime/three reads the size from here (scripts/build.mjs).
+inline constexpr int kMsTableWidth = 56, kMsTableHeight = 12;
 using MultipleScatteringTable = TransmittanceTable;
 
-// Every texel through gpu::multipleScatteringBakeTexel on every core; reads `transmittance`.
+// Both passes of the bake (gpu::multipleScatteringBakeSums, then multipleScatteringOrderBakeTexel)
+// on every core; reads `transmittance`.
 // p gets the table's size (p.msTableWidth/Height) so that the model reads it.
 MultipleScatteringTable bakeMultipleScatteringTable(gpu::SkyParams& p, const TransmittanceTable& transmittance,
                                                     int width = kMsTableWidth, int height = kMsTableHeight);
@@ -115,11 +117,20 @@ inline glm::vec3 viewTexelOfCurrent(int plane, int x, int y) {
 }
 inline glm::vec3 multipleTexelOfCurrent(int plane, int x, int y) {
   const MultipleScatteringTable* t = currentMultiple;
-  if (!t || t->texels.empty()) return glm::vec3(0.0f);
-  const int w = t->width / 2;  // a row holds both planes
+  if (!t || t->texels.empty() || plane < 0 || plane >= gpu::kMsPlanes) return glm::vec3(0.0f);
+  const int w = t->width / gpu::kMsPlanes;  // a row holds every plane
   x = x < 0 ? 0 : (x >= w ? w - 1 : x);
   y = y < 0 ? 0 : (y >= t->height ? t->height - 1 : y);
-  return t->texels[size_t(y) * size_t(t->width) + size_t(plane == 1 ? w + x : x)];
+  return t->texels[size_t(y) * size_t(t->width) + size_t(plane * w + x)];
+}
+// The multiple-scattering bake's previous order (one plane), while its second pass runs.
+inline thread_local const TransmittanceTable* currentOrder = nullptr;
+inline glm::vec3 orderTexelOfCurrent(int x, int y) {
+  const TransmittanceTable* t = currentOrder;
+  if (!t || t->texels.empty()) return glm::vec3(0.0f);
+  x = x < 0 ? 0 : (x >= t->width ? t->width - 1 : x);
+  y = y < 0 ? 0 : (y >= t->height ? t->height - 1 : y);
+  return t->texels[size_t(y) * size_t(t->width) + size_t(x)];
 }
 }  // namespace detail
 

@@ -79,10 +79,17 @@
                                     INOUT(MsSums) sums);                                    \
   Real multipleScatteringZenith(int i);                                                     \
   Real multipleScatteringZenithShare(int i);                                                \
-  Real3 multipleScatteringSeries(IN(MsSums) mean);                                          \
+  Real3 multipleScatteringRatio(IN(Real3) moment, IN(Real3) second);                        \
+  Real3 multipleScatteringBack(IN(SkyParams) p, IN(MsRay) ray);                             \
+  Real3 multipleScatteringOrderLookup(IN(SkyParams) p, int y0, int y1, Real ay, Real mu_s);  \
+  MsPhase multipleScatteringField(IN(SkyParams) p, Real h, Real mu_s, Real mu_v, Real nu); \
+  MsPhase multipleScatteringPhase(IN(SkyParams) p, IN(Real3) a2, IN(Real3) s2, IN(Real3) d1, Real mu_s, Real mu_v, Real nu); \
+  Real3 multipleScatteringOrderAccumulate(IN(SkyParams) p, IN(MsRay) ray, Real h, Real mu, Real mu_s, Real share); \
+  Real3 multipleScatteringTotal(IN(Real3) second, IN(Real3) third, IN(Real3) fraction);     \
+  Real3 multipleScatteringOrderBakeTexel(IN(SkyParams) p, int x, int y);                    \
   Real2 multipleScatteringTexelRay(IN(SkyParams) p, int x, int y);                          \
   Real3 multipleScatteringLookup(IN(SkyParams) p, Real h, Real mu_s);                       \
-  Real3 multipleScatteringSource(IN(SkyParams) p, Real h, Real mu_s, Real mu_v, IN(Real3) sigmaR, IN(Real3) sigmaM); \
+  Real3 multipleScatteringSource(IN(SkyParams) p, Real h, Real mu_s, Real mu_v, Real nu, IN(Real3) sigmaR, IN(Real3) sigmaM); \
   bool multipleScatteringOn(IN(SkyParams) p);                                               \
   bool groundInView();                                                                      \
   bool planetShadowInView();                                                                \
