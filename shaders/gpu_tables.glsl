@@ -34,6 +34,9 @@ vec3 multipleScatteringTexel(int plane, int x, int y) {
   if (plane == 3) return texelFetch(uMultipleScatteringSunward, ivec2(x, y), 0).rgb;
   return texelFetch(uMultipleScattering, ivec2(x, y), 0).rgb;
 }
+vec3 multipleScatteringTexelMix(int plane, int x0, int x1, int y, float a) {
+  return mix(multipleScatteringTexel(plane, x0, y), multipleScatteringTexel(plane, x1, y), a);
+}
 vec3 multipleScatteringOrderTexel(int x, int y) { return texelFetch(uMultipleScatteringOrder, ivec2(x, y), 0).rgb; }
 #if defined(AOAS_FILTER_MS_TABLE) && AOAS_FILTER_MS_TABLE
 vec3 multipleScatteringFiltered(int plane, vec2 uv) {

@@ -567,11 +567,12 @@ Real3 transmittanceRowLookup(IN(SkyParams) p, IN(TransmittanceRow) row, Real mu_
 // k E multipleScatteringSource(...) along the view ray (k: p.multipleScattering). Sun zenith
 // cosines below the horizon are stored: they carry twilight.
 //
-// The host provides the texels (multipleScatteringTexel: plane 0 psi, planes 1-3 the moments
+// The host provides the texels (multipleScatteringTexelMix: texels x0 and x1 of row y of a plane,
+// mixed by a (1 - a, a), as transmittanceTexelMix; plane 0 psi, planes 1-3 the moments
 // of P2(mu), sin^2 cos(2 phi) and sin cos(phi) over L2; row y along altitude), baked from
 // multipleScatteringBakeSums and multipleScatteringOrderBakeTexel, which read the
 // transmittance table.
-Real3 multipleScatteringTexel(int plane, int x, int y);
+Real3 multipleScatteringTexelMix(int plane, int x0, int x1, int y, Real a);
 
 // The largest f_ms the series is summed for: an absurdly dense, purely scattering atmosphere
 // (f_ms -> 1) saturates at 1000 times the third order instead of diverging.
@@ -583,10 +584,11 @@ const Real kMaxMsFraction = Real(0.999);
 // columns and a bilinear read between them overshoots (sun -6 degrees, 32 uniform columns: the
 // sky 33 % RMS too bright; with these 10 %).
 const Real kMsSunCentre = Real(-0.1);
+const Real kMsSunAbove = Real(1) / (Real(1) - kMsSunCentre);  // 1 / the range above the centre
+const Real kMsSunBelow = Real(1) / (Real(1) + kMsSunCentre);  // and below it
 Real multipleScatteringSunCoord(Real mu_s) {
   Real d = clamp(mu_s, Real(-1), Real(1)) - kMsSunCentre;
-  Real range = d >= Real(0) ? Real(1) - kMsSunCentre : Real(1) + kMsSunCentre;
-  Real s = sqrt(min(abs(d) / range, Real(1)));
+  Real s = sqrt(min(abs(d) * (d >= Real(0) ? kMsSunAbove : kMsSunBelow), Real(1)));
   return Real(0.5) + Real(0.5) * (d >= Real(0) ? s : -s);
 }
 Real multipleScatteringSunFromCoord(Real x) {
@@ -605,6 +607,24 @@ Real multipleScatteringAltitudeFromCoord(IN(SkyParams) p, Real x) {
   return p.atmosphereHeight * u * u;
 }
 
+// The cell of the table that (h, mu_s) is filtered from, and its weights: linearTableCell of
+// multipleScatteringUv without the round trip through texture coordinates, whose texel
+// centres at (i + 1/2) / n make it x (n - 1) for a unit coordinate x (no division).
+TableCell multipleScatteringCell(IN(SkyParams) p, Real h, Real mu_s) {
+  int w = p.msTableWidth;
+  int n = p.msTableHeight;
+  Real fx = multipleScatteringSunCoord(mu_s) * Real(w - 1);
+  Real fy = multipleScatteringAltitudeCoord(p, h) * Real(n - 1);
+  TableCell c;
+  c.x0 = min(int(fx), w - 1);
+  c.y0 = min(int(fy), n - 1);
+  c.x1 = min(c.x0 + 1, w - 1);
+  c.y1 = min(c.y0 + 1, n - 1);
+  c.ax = fx - Real(c.x0);
+  c.ay = fy - Real(c.y0);
+  return c;
+}
+
 Real2 multipleScatteringUv(IN(SkyParams) p, Real h, Real mu_s) {
   Real xMu = multipleScatteringSunCoord(mu_s);
   Real xH = multipleScatteringAltitudeCoord(p, h);
@@ -620,19 +640,18 @@ Real3 multipleScatteringFiltered(int plane, Real2 uv);
 
 // A plane of the table, bilinear in the cell, as transmittanceTableLookup.
 Real3 multipleScatteringPlane(int plane, IN(TableCell) c) {
-  Real3 bottom = mix(multipleScatteringTexel(plane, c.x0, c.y0), multipleScatteringTexel(plane, c.x1, c.y0), c.ax);
-  Real3 upper = mix(multipleScatteringTexel(plane, c.x0, c.y1), multipleScatteringTexel(plane, c.x1, c.y1), c.ax);
+  Real3 bottom = multipleScatteringTexelMix(plane, c.x0, c.x1, c.y0, c.ax);
+  Real3 upper = multipleScatteringTexelMix(plane, c.x0, c.x1, c.y1, c.ax);
   return mix(bottom, upper, c.ay);
 }
 
 // psi_ms at altitude h, sun zenith cosine mu_s (the isotropic part alone).
 Real3 multipleScatteringLookup(IN(SkyParams) p, Real h, Real mu_s) {
   if (p.msTableWidth <= 0 || p.msTableHeight <= 0) return Real3(0);
-  Real2 uv = multipleScatteringUv(p, h, mu_s);
 #if defined(AOAS_FILTER_MS_TABLE) && AOAS_FILTER_MS_TABLE
-  return multipleScatteringFiltered(0, uv);
+  return multipleScatteringFiltered(0, multipleScatteringUv(p, h, mu_s));
 #else
-  return multipleScatteringPlane(0, linearTableCell(uv, p.msTableWidth, p.msTableHeight));
+  return multipleScatteringPlane(0, multipleScatteringCell(p, h, mu_s));
 #endif
 }
 
@@ -670,14 +689,14 @@ MsPhase multipleScatteringField(IN(SkyParams) p, Real h, Real mu_s, Real mu_v, R
   f.rayleigh = Real3(0);
   f.mie = Real3(0);
   if (p.msTableWidth <= 0 || p.msTableHeight <= 0) return f;
-  Real2 uv = multipleScatteringUv(p, h, mu_s);
 #if defined(AOAS_FILTER_MS_TABLE) && AOAS_FILTER_MS_TABLE
+  Real2 uv = multipleScatteringUv(p, h, mu_s);
   Real3 psi = multipleScatteringFiltered(0, uv);
   Real3 a2 = multipleScatteringFiltered(1, uv);
   Real3 s2 = multipleScatteringFiltered(2, uv);
   Real3 d1 = multipleScatteringFiltered(3, uv);
 #else
-  TableCell c = linearTableCell(uv, p.msTableWidth, p.msTableHeight);
+  TableCell c = multipleScatteringCell(p, h, mu_s);
   Real3 psi = multipleScatteringPlane(0, c);
   Real3 a2 = multipleScatteringPlane(1, c);
   Real3 s2 = multipleScatteringPlane(2, c);
@@ -751,8 +770,7 @@ MsRay multipleScatteringRay(IN(SkyParams) p, Real h, Real mu) {
     ray.stepWeightRayleigh[k] = toStep * p.rayleighScattering * rayleighDensity(p, hq);
     ray.stepWeightMie[k] = toStep * p.mieScattering * mieDensity(p, hq);
     int n = max(p.msTableHeight, 1);
-    Real fy = clamp(tableCoordFromUnit(multipleScatteringAltitudeCoord(p, hq), n) * Real(n) - Real(0.5),
-                    Real(0), Real(n - 1));
+    Real fy = multipleScatteringAltitudeCoord(p, hq) * Real(n - 1);  // as multipleScatteringCell
     ray.stepOrderY0[k] = min(int(fy), n - 1);
     ray.stepOrderY1[k] = min(ray.stepOrderY0[k] + 1, n - 1);
     ray.stepOrderAy[k] = fy - Real(ray.stepOrderY0[k]);
@@ -877,7 +895,7 @@ Real3 multipleScatteringOrderTexel(int x, int y);
 // ay), bilinear (multipleScatteringOrderTexel).
 Real3 multipleScatteringOrderLookup(IN(SkyParams) p, int y0, int y1, Real ay, Real mu_s) {
   int w = p.msTableWidth;
-  Real fx = clamp(tableCoordFromUnit(multipleScatteringSunCoord(mu_s), w) * Real(w) - Real(0.5), Real(0), Real(w - 1));
+  Real fx = multipleScatteringSunCoord(mu_s) * Real(w - 1);  // as multipleScatteringCell
   int x0 = min(int(fx), w - 1);
   int x1 = min(x0 + 1, w - 1);
   Real ax = fx - Real(x0);

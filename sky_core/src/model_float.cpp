@@ -14,6 +14,9 @@ Real3 transmittanceTexelMix(int x0, int x1, int y, Real a) {
   return row ? mix(row[x0], row[x1], a) : Real3(0);
 }
 Real3 viewTableTexel(int plane, int x, int y) { return detail::viewTexelOfCurrent(plane, x, y); }
-Real3 multipleScatteringTexel(int plane, int x, int y) { return detail::multipleTexelOfCurrent(plane, x, y); }
+Real3 multipleScatteringTexelMix(int plane, int x0, int x1, int y, Real a) {
+  const glm::vec3* row = detail::multipleRowOfCurrent(plane, x0, x1, y);
+  return row ? mix(row[x0], row[x1], a) : Real3(0);
+}
 Real3 multipleScatteringOrderTexel(int x, int y) { return detail::orderTexelOfCurrent(x, y); }
 }  // namespace sky::gpu

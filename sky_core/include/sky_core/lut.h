@@ -115,13 +115,16 @@ inline glm::vec3 viewTexelOfCurrent(int plane, int x, int y) {
   y = y < 0 ? 0 : (y >= t->height ? t->height - 1 : y);
   return t->planes[plane][size_t(y) * size_t(t->width) + size_t(x)];
 }
-inline glm::vec3 multipleTexelOfCurrent(int plane, int x, int y) {
+// Texels x0 and x1 (clamped) of row y of a plane of the current multiple-scattering table; null
+// with no table.
+inline const glm::vec3* multipleRowOfCurrent(int plane, int& x0, int& x1, int y) {
   const MultipleScatteringTable* t = currentMultiple;
-  if (!t || t->texels.empty() || plane < 0 || plane >= gpu::kMsPlanes) return glm::vec3(0.0f);
+  if (!t || t->texels.empty() || plane < 0 || plane >= gpu::kMsPlanes) return nullptr;
   const int w = t->width / gpu::kMsPlanes;  // a row holds every plane
-  x = x < 0 ? 0 : (x >= w ? w - 1 : x);
+  x0 = x0 < 0 ? 0 : (x0 >= w ? w - 1 : x0);
+  x1 = x1 < 0 ? 0 : (x1 >= w ? w - 1 : x1);
   y = y < 0 ? 0 : (y >= t->height ? t->height - 1 : y);
-  return t->texels[size_t(y) * size_t(t->width) + size_t(plane * w + x)];
+  return t->texels.data() + size_t(y) * size_t(t->width) + size_t(plane * w);
 }
 // The multiple-scattering bake's previous order (one plane), while its second pass runs.
 inline thread_local const TransmittanceTable* currentOrder = nullptr;
