@@ -472,8 +472,8 @@ TEST_CASE("path tracer: deterministic for a seed, and every order adds light, an
 // comparison at 0.5 % standard error): the zenith, 20 and 5 degrees up, towards, across and
 // away from the sun, by day, at low sun and at -2 degrees. The issue's bounds on the RMS (3 % by
 // day, 5 % at low sun and in twilight), with twice the path tracer's own RMS standard error; no
-// direction more than 12 % off (measured at 0.5 % SE, aoas bench --multiple-scattering-only: the
-// README).
+// direction more than 6 % + 4 SE off (measured here: RMS 1.1-2 %, the worst direction 3.4 %; at
+// 0.5 % SE, aoas bench --multiple-scattering-only: the README).
 TEST_CASE("multiple scattering: lut and integrated within the issue's RMS of the path tracer, every order, day and dusk") {
   struct Sky {
     double elevation, limit;
@@ -502,8 +502,8 @@ TEST_CASE("multiple scattering: lut and integrated within the issue's RMS of the
         REQUIRE(pt.mean[k] > 0.0);
         const double ea = (a[k] - pt.mean[k]) / pt.mean[k], eb = (b[k] - pt.mean[k]) / pt.mean[k];
         const double se = pt.standardError[k] / pt.mean[k];
-        CHECK(std::abs(ea) <= 0.12 + 4.0 * se);
-        CHECK(std::abs(eb) <= 0.12 + 4.0 * se);
+        CHECK(std::abs(ea) <= 0.06 + 4.0 * se);
+        CHECK(std::abs(eb) <= 0.06 + 4.0 * se);
         sumLut += ea * ea;
         sumIntegrated += eb * eb;
         sumSe += se * se;
