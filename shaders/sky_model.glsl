@@ -724,11 +724,6 @@ bool multipleScatteringOn(IN(SkyParams) p) {
 #endif
 }
 
-// One of the bake's directions from altitude h (zenith cosine mu), with all that does not
-// depend on the sun, so that a row of texels (one altitude, every sun) shares it: per step the
-// altitude, the distance and 1 / r there, and T sigma_s dt; the ray's share of f_ms; the ground.
-// (MsRay: sky_types.glsl.)
-
 // The integral of exp(-e s) ds over [0, dt], per channel ((1 - exp(-e dt)) / e; dt (1 - e dt / 2)
 // where e dt is small enough that float would lose it).
 Real3 multipleScatteringStepLength(IN(Real3) e, Real dt) {
@@ -740,6 +735,11 @@ Real3 multipleScatteringStepLength(IN(Real3) e, Real dt) {
   return r;
 }
 
+// One of the bake's directions from altitude h (zenith cosine mu), with all that does not
+// depend on the sun, so that a row of texels (one altitude, every sun) shares it: per step the
+// altitude, the distance and 1 / r there, T sigma_s over the step (multipleScatteringStepLength)
+// and the table rows of its altitude; the ray's share of f_ms; the ground.
+// (MsRay: sky_types.glsl.)
 MsRay multipleScatteringRay(IN(SkyParams) p, Real h, Real mu) {
   MsRay ray;
   Real R = p.planetRadius;
@@ -888,7 +888,7 @@ Real3 multipleScatteringRatio(IN(Real3) moment, IN(Real3) second) {
 // form the series L3 / (1 - f_ms). The series alone from the second order, Hillaire's
 // L2 / (1 - f_ms), assumes that a point's surroundings are as bright as the point itself; in
 // twilight the sunlit air above the shadow is much brighter than the shadow where the point
-// is, and the series left the orders >= 3 30-50 % short in blue (sun -6 degrees).
+// is, and the series left the orders >= 3 20-50 % short in blue (sun -6 degrees).
 Real3 multipleScatteringOrderTexel(int x, int y);
 
 // The previous order's psi at sun zenith cosine mu_s between the table's rows y0 and y1 (weight

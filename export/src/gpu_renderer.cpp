@@ -29,6 +29,7 @@ constexpr int kMsUnits[kMsPlaneCount] = {10, 11, 14, 15};
 constexpr const char* kMsSamplers[kMsPlaneCount] = {"uMultipleScattering", "uMultipleScatteringAnisotropic",
                                                      "uMultipleScatteringSpread", "uMultipleScatteringSunward"};
 constexpr int kMsOrderUnit = 4;
+static_assert(kMsPlaneCount == 4, "the first bake pass writes the second order and three moments: four targets");
 // Previews: the preview table's two planes (sky_model.glsl, previewTableTexel) on units 12, 13.
 constexpr int kPreviewUnit = 12;
 constexpr const char* kPreviewSamplers[2] = {"uPreviewLight", "uPreviewMie"};
