@@ -466,6 +466,15 @@ Real3 transmittanceTableTexel(IN(SkyParams) p, int x, int y) {
 Real3 transmittanceTableFiltered(Real2 uv);
 #endif
 
+// Along one axis of an n-texel table, the two texels a filter coordinate f in [0, n - 1] (texel
+// centres on the integers) falls between, i0 and i1 (the last texel twice at the end), and the
+// weight a of i1.
+void tableAxisCell(Real f, int n, OUT(int) i0, OUT(int) i1, OUT(Real) a) {
+  i0 = min(int(f), n - 1);
+  i1 = min(i0 + 1, n - 1);
+  a = f - Real(i0);
+}
+
 // The four texels a table coordinate uv (in [0, 1]^2) is filtered from in a w x n table, and
 // its weights: bilinear, clamped to the edge texels, texel centres at (i + 0.5) / n — what
 // GL_LINEAR does. (TableCell: sky_types.glsl.)
@@ -473,12 +482,8 @@ TableCell linearTableCell(Real2 uv, int w, int n) {
   Real fx = clamp(uv.x * Real(w) - Real(0.5), Real(0), Real(w - 1));
   Real fy = clamp(uv.y * Real(n) - Real(0.5), Real(0), Real(n - 1));
   TableCell c;
-  c.x0 = min(int(floor(fx)), w - 1);
-  c.y0 = min(int(floor(fy)), n - 1);
-  c.x1 = min(c.x0 + 1, w - 1);
-  c.y1 = min(c.y0 + 1, n - 1);
-  c.ax = fx - Real(c.x0);
-  c.ay = fy - Real(c.y0);
+  tableAxisCell(fx, w, c.x0, c.x1, c.ax);
+  tableAxisCell(fy, n, c.y0, c.y1, c.ay);
   return c;
 }
 
@@ -517,9 +522,7 @@ TransmittanceRow transmittanceRowAt(IN(SkyParams) p, Real h) {
   Real xR = (H > Real(0)) ? clamp(rho / H, Real(0), Real(1)) : Real(0);
   int n = p.transmittanceHeight;
   Real fy = clamp(tableCoordFromUnit(xR, n) * Real(n) - Real(0.5), Real(0), Real(n - 1));
-  row.y0 = min(int(floor(fy)), n - 1);
-  row.y1 = min(row.y0 + 1, n - 1);
-  row.ay = fy - Real(row.y0);
+  tableAxisCell(fy, n, row.y0, row.y1, row.ay);
   return row;
 }
 
@@ -533,10 +536,10 @@ Real3 transmittanceRowLookup(IN(SkyParams) p, IN(TransmittanceRow) row, Real mu_
   Real xMu = clamp((d - row.dMin) * row.invSpan, Real(0), Real(1));
   int w = p.transmittanceWidth;
   // tableCoordFromUnit(xMu, w) * w - 1/2, in [0, w - 1] for xMu in [0, 1].
-  Real fx = xMu * Real(w - 1);
-  int x0 = min(int(fx), w - 1);
-  int x1 = min(x0 + 1, w - 1);
-  Real ax = fx - Real(x0);
+  int x0;
+  int x1;
+  Real ax;
+  tableAxisCell(xMu * Real(w - 1), w, x0, x1, ax);
   Real3 bottom = transmittanceTexelMix(x0, x1, row.y0, ax);
   Real3 upper = transmittanceTexelMix(x0, x1, row.y1, ax);
   return mix(bottom, upper, row.ay);
@@ -613,15 +616,9 @@ Real multipleScatteringAltitudeFromCoord(IN(SkyParams) p, Real x) {
 TableCell multipleScatteringCell(IN(SkyParams) p, Real h, Real mu_s) {
   int w = p.msTableWidth;
   int n = p.msTableHeight;
-  Real fx = multipleScatteringSunCoord(mu_s) * Real(w - 1);
-  Real fy = multipleScatteringAltitudeCoord(p, h) * Real(n - 1);
   TableCell c;
-  c.x0 = min(int(fx), w - 1);
-  c.y0 = min(int(fy), n - 1);
-  c.x1 = min(c.x0 + 1, w - 1);
-  c.y1 = min(c.y0 + 1, n - 1);
-  c.ax = fx - Real(c.x0);
-  c.ay = fy - Real(c.y0);
+  tableAxisCell(multipleScatteringSunCoord(mu_s) * Real(w - 1), w, c.x0, c.x1, c.ax);
+  tableAxisCell(multipleScatteringAltitudeCoord(p, h) * Real(n - 1), n, c.y0, c.y1, c.ay);
   return c;
 }
 
@@ -770,10 +767,8 @@ MsRay multipleScatteringRay(IN(SkyParams) p, Real h, Real mu) {
     ray.stepWeightRayleigh[k] = toStep * p.rayleighScattering * rayleighDensity(p, hq);
     ray.stepWeightMie[k] = toStep * p.mieScattering * mieDensity(p, hq);
     int n = max(p.msTableHeight, 1);
-    Real fy = multipleScatteringAltitudeCoord(p, hq) * Real(n - 1);  // as multipleScatteringCell
-    ray.stepOrderY0[k] = min(int(fy), n - 1);
-    ray.stepOrderY1[k] = min(ray.stepOrderY0[k] + 1, n - 1);
-    ray.stepOrderAy[k] = fy - Real(ray.stepOrderY0[k]);
+    tableAxisCell(multipleScatteringAltitudeCoord(p, hq) * Real(n - 1), n, ray.stepOrderY0[k], ray.stepOrderY1[k],
+                  ray.stepOrderAy[k]);  // as multipleScatteringCell
     ray.seen += ray.stepWeightRayleigh[k] + ray.stepWeightMie[k];
     column += extinction * dt;
   }
@@ -895,10 +890,10 @@ Real3 multipleScatteringOrderTexel(int x, int y);
 // ay), bilinear (multipleScatteringOrderTexel).
 Real3 multipleScatteringOrderLookup(IN(SkyParams) p, int y0, int y1, Real ay, Real mu_s) {
   int w = p.msTableWidth;
-  Real fx = multipleScatteringSunCoord(mu_s) * Real(w - 1);  // as multipleScatteringCell
-  int x0 = min(int(fx), w - 1);
-  int x1 = min(x0 + 1, w - 1);
-  Real ax = fx - Real(x0);
+  int x0;
+  int x1;
+  Real ax;
+  tableAxisCell(multipleScatteringSunCoord(mu_s) * Real(w - 1), w, x0, x1, ax);  // as multipleScatteringCell
   Real3 bottom = mix(multipleScatteringOrderTexel(x0, y0), multipleScatteringOrderTexel(x1, y0), ax);
   Real3 upper = mix(multipleScatteringOrderTexel(x0, y1), multipleScatteringOrderTexel(x1, y1), ax);
   return mix(bottom, upper, ay);
