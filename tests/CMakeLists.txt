@@ -107,6 +107,11 @@ set_tests_properties(runtime_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
 add_test(NAME runtime_params
          COMMAND ${CMAKE_COMMAND} -E env AOAS=$<TARGET_FILE:aoas>
                  bash ${CMAKE_CURRENT_SOURCE_DIR}/runtime/params_test.sh ${PROJECT_SOURCE_DIR} 40 1)
+# The runtime's style reading against hostile input: set()'s pointers resolved against the
+# schema (RFC 6901, own properties only), "__proto__" keys in JSON, a polluted Object.prototype
+# (Node only).
+add_test(NAME runtime_style_pointers
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/runtime/style_pointers_test.sh ${PROJECT_SOURCE_DIR})
 
 # The sanitized build (scripts/sanitized-tests.sh) runs the unit suites and these.
 set_tests_properties(cli export_cli editor_e2e PROPERTIES LABELS cli)

@@ -771,6 +771,55 @@ TEST_CASE("script: set goes through the style loader") {
   CHECK_FALSE(applySetCommand(s, "", "1").style);
 }
 
+TEST_CASE("script: set refuses every pointer that names no field, with the pointer, before writing") {
+  Style s = defaultStyle();
+  s.clouds.shapes.push_back(CloudShape{});
+  s.clouds.shapes.back().points = {{10.0, 20.0}};
+  const std::string before = serializeStyle(s);
+  const std::vector<std::pair<std::string, std::string>> hostile = {
+      {"/__proto__/x", "set: /__proto__/x: the style has no /__proto__"},
+      {"/constructor/prototype/x", "set: /constructor/prototype/x: the style has no /constructor"},
+      {"/sun/__proto__/x", "set: /sun/__proto__/x: the style has no /sun/__proto__"},
+      {"/clouds/shapes/999/x", "set: /clouds/shapes/999/x: index 999 is out of range (/clouds/shapes has 1 element)"},
+      {"/clouds/shapes/1", "set: /clouds/shapes/1: index 1 is out of range"},
+      // An index the array would have to grow to (nlohmann's operator[] would allocate it).
+      {"/clouds/shapes/999999999", "set: /clouds/shapes/999999999: index 999999999 is out of range"},
+      {"/clouds/shapes/4000000000", "set: /clouds/shapes/4000000000: \"4000000000\" is not an index of /clouds/shapes"},
+      {"/clouds/shapes/-", "set: /clouds/shapes/-: \"-\" is not an index of /clouds/shapes"},
+      {"/clouds/shapes/01", "set: /clouds/shapes/01: \"01\" is not an index"},
+      {"/", "set /: /: unknown key"},
+      {"", "set: \"\": the empty pointer names the whole style"},
+      {"/sun/elevationDeg/extra", "set: /sun/elevationDeg/extra: /sun/elevationDeg is number, which has no field \"extra\""},
+      {"/sun~1elevationDeg", "/sun~1elevationDeg: unknown key"},
+      {"/sun/~2", "set: /sun/~2: not a JSON pointer"},
+      {"sun/elevationDeg", "set: sun/elevationDeg: not a JSON pointer"},
+      {"/scattering/rayleighPerKm/3", "set: /scattering/rayleighPerKm/3: index 3 is out of range (/scattering/rayleighPerKm has 3 elements)"},
+  };
+  for (const auto& [pointer, message] : hostile) {
+    CAPTURE(pointer);
+    const SetResult r = applySetCommand(s, pointer, "{\"polluted\": 1}");
+    CHECK_FALSE(r.style);
+    CHECK(r.error.find(message) != std::string::npos);
+    CHECK(r.error.find('\n') == std::string::npos);
+  }
+  CHECK(serializeStyle(s) == before);
+  // RFC 6901 escapes are decoded, left to right.
+  CHECK(splitJsonPointer("/a~1b/m~0n/~01/~10") == std::vector<std::string>{"a/b", "m~n", "~1", "/0"});
+  CHECK(splitJsonPointer("/") == std::vector<std::string>{""});
+  CHECK_FALSE(splitJsonPointer(""));
+  CHECK_FALSE(splitJsonPointer("/~"));
+  CHECK(jsonPointerIndex("0") == 0u);
+  CHECK(jsonPointerIndex("12") == 12u);
+  for (const char* bad : {"", "-", "01", "1e1", "+1", " 1", "1234567890"}) CHECK_FALSE(jsonPointerIndex(bad));
+  // Existing elements and fields through the same resolution.
+  SetResult r = applySetCommand(s, "/clouds/shapes/0/points/0/azimuthDeg", "33");
+  REQUIRE(r.style);
+  CHECK(r.style->clouds.shapes[0].points[0].azimuthDeg == 33.0);
+  r = applySetCommand(s, "/scattering/rayleighPerKm/2", "0.04");
+  REQUIRE(r.style);
+  CHECK(r.style->scattering.rayleighPerKm[2] == 0.04);
+}
+
 namespace {
 
 // Records what a script asked of the editor.

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <variant>
 
 #include <nlohmann/json.hpp>
 
@@ -165,21 +166,65 @@ ScriptParseResult loadScriptFile(const std::string& path) {
   return parseScript(text.str(), path);
 }
 
+namespace {
+
+// A pointer as a message shows it: "" for the empty one.
+std::string shownPointer(const std::string& pointer) { return pointer.empty() ? "\"\"" : pointer; }
+
+// The set command's pointer resolved in the style's JSON: its reference tokens, or why it names
+// no field. Every segment but the last must exist (an object's key, or an index in canonical
+// decimal below its array's size); the last must be an existing element of an array (set never
+// grows one: "/clouds/shapes/4000000000" must not allocate) or a key of an object. A key the
+// style does not have yet is left to the loader, which knows every field and refuses the rest.
+std::variant<std::vector<std::string>, std::string> resolveSetPointer(const nlohmann::json& document,
+                                                                     const std::string& pointer) {
+  const std::string prefix = "set: " + shownPointer(pointer) + ": ";
+  if (pointer.empty()) return prefix + "the empty pointer names the whole style (set takes one field; open replaces the style)";
+  const auto tokens = splitJsonPointer(pointer);
+  if (!tokens)
+    return prefix + "not a JSON pointer (it starts with \"/\", and \"~\" is followed by 0 or 1: \"~0\" is \"~\", \"~1\" is \"/\")";
+  const nlohmann::json* node = &document;
+  std::string at;
+  for (std::size_t i = 0; i < tokens->size(); ++i) {
+    const std::string& token = (*tokens)[i];
+    const std::string where = at.empty() ? "the style" : at;
+    const bool last = i + 1 == tokens->size();
+    const nlohmann::json* next = nullptr;
+    if (node->is_object()) {
+      const auto it = node->find(token);
+      if (it == node->end()) {
+        if (last) break;
+        return prefix + "the style has no " + at + "/" + token;
+      }
+      next = &*it;
+    } else if (node->is_array()) {
+      const auto index = jsonPointerIndex(token);
+      if (!index) return prefix + "\"" + token + "\" is not an index of " + where;
+      if (*index >= node->size())
+        return prefix + "index " + token + " is out of range (" + where + " has " + std::to_string(node->size()) +
+               (node->size() == 1 ? " element)" : " elements)");
+      next = &(*node)[*index];
+    } else {
+      return prefix + where + " is " + std::string(node->type_name()) + ", which has no field \"" + token + "\"";
+    }
+    at += "/";
+    for (const char c : token) at += c == '~' ? std::string("~0") : c == '/' ? std::string("~1") : std::string(1, c);
+    node = next;
+  }
+  return *tokens;
+}
+
+}  // namespace
+
 SetResult applySetCommand(const Style& style, const std::string& pointer, const std::string& valueText) {
   nlohmann::json document = styleToJson(style);
+  const auto resolved = resolveSetPointer(document, pointer);
+  if (const auto* error = std::get_if<std::string>(&resolved)) return {std::nullopt, *error};
+  nlohmann::json::json_pointer at;
+  for (const std::string& token : std::get<std::vector<std::string>>(resolved)) at /= token;
   nlohmann::json value = nlohmann::json::parse(valueText, nullptr, false);
   if (value.is_discarded()) value = valueText;
-  try {
-    const nlohmann::json::json_pointer at(pointer);
-    if (at.empty()) return {std::nullopt, "set: cannot replace the whole style"};
-    const auto parent = at.parent_pointer();
-    const bool parentExists =
-        document.contains(parent) && (document.at(parent).is_object() || document.at(parent).is_array());
-    if (!parentExists) return {std::nullopt, "set: " + pointer + ": the style has no " + parent.to_string()};
-    document[at] = value;
-  } catch (const nlohmann::json::exception& e) {
-    return {std::nullopt, "set: " + pointer + ": not a usable JSON pointer (" + e.what() + ")"};
-  }
+  document[at] = std::move(value);
   StyleLoadResult loaded = parseStyle(document.dump(), "set " + pointer);
   if (!loaded.ok()) return {std::nullopt, loaded.errors.front()};
   if (!loaded.warnings.empty()) return {std::nullopt, loaded.warnings.front()};

@@ -912,8 +912,9 @@ ordered_json shapeJson(const CloudShape& shape) {
   return j;
 }
 
-// The reference token list of a JSON pointer; nullopt when it is not one or names the root.
-std::optional<std::vector<std::string>> splitPointer(const std::string& pointer) {
+}  // namespace
+
+std::optional<std::vector<std::string>> splitJsonPointer(const std::string& pointer) {
   if (pointer.empty() || pointer[0] != '/') return std::nullopt;
   std::vector<std::string> tokens;
   std::string token;
@@ -932,10 +933,19 @@ std::optional<std::vector<std::string>> splitPointer(const std::string& pointer)
   return tokens;
 }
 
+std::optional<std::size_t> jsonPointerIndex(const std::string& token) {
+  if (token.empty() || token.size() > 9 || token.find_first_not_of("0123456789") != std::string::npos ||
+      (token.size() > 1 && token[0] == '0'))
+    return std::nullopt;
+  return static_cast<std::size_t>(std::stoul(token));
+}
+
+namespace {
+
 // Puts a kept unknown key back where it was read. Skipped when its parent is no longer there
 // (a shape the editor removed) or when the key is now a known one.
 void restoreUnknownKey(ordered_json& doc, const std::string& pointer, const json& value) {
-  const auto tokens = splitPointer(pointer);
+  const auto tokens = splitJsonPointer(pointer);
   if (!tokens) return;
   ordered_json* node = &doc;
   for (std::size_t i = 0; i + 1 < tokens->size(); ++i) {
@@ -945,12 +955,9 @@ void restoreUnknownKey(ordered_json& doc, const std::string& pointer, const json
       if (it == node->end()) return;
       node = &*it;
     } else if (node->is_array()) {
-      if (t.empty() || t.size() > 9 || t.find_first_not_of("0123456789") != std::string::npos ||
-          (t.size() > 1 && t[0] == '0'))
-        return;
-      const std::size_t index = std::stoul(t);
-      if (index >= node->size()) return;
-      node = &(*node)[index];
+      const auto index = jsonPointerIndex(t);
+      if (!index || *index >= node->size()) return;
+      node = &(*node)[*index];
     } else {
       return;
     }

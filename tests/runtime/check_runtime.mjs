@@ -356,6 +356,120 @@ for (const preset of presets) {
   if (got.kept !== 12) fail(`a refused set changed the style (elevation ${got.kept})`);
 }
 
+// set() against hostile pointers (what a page forwarding a URL, a form or a saved preset hands
+// it): each refused with its pointer before anything is written. Object.prototype gains nothing,
+// the sky keeps its style and still draws what it drew. Then a seeded random mix of valid and
+// hostile pointers: every valid one draws what `aoas sample` draws for the edited style, every
+// hostile one is refused with nothing changed.
+{
+  const random = mulberry32(20261222);
+  const some = directions(24);
+  // Valid edits: fields the schema defines, values well inside their ranges.
+  const valid = [
+    ['/sun/elevationDeg', () => -4 + 74 * random()],
+    ['/sun/azimuthDeg', () => -180 + 360 * random()],
+    ['/atmosphere/rayleighScaleHeightKm', () => 5 + 5 * random()],
+    ['/atmosphere/mieScaleHeightKm', () => 0.8 + 1.2 * random()],
+    ['/atmosphere/multipleScattering', () => 1.5 * random()],
+    ['/scattering/rayleighPerKm/1', () => 0.008 + 0.012 * random()],
+    ['/scattering/mieAnisotropy', () => 0.5 + 0.4 * random()],
+    ['/ground/color/0', () => random()],
+    ['/render/model', () => ['oneil', 'lut', 'integrated'][Math.floor(3 * random())]],
+  ];
+  // Hostile pointers: the fixed list, then corruptions of valid ones.
+  const fixed = ['/__proto__/x', '/constructor/prototype/x', '/sun/__proto__/x', '/clouds/shapes/999/x', '/', '', '/sun/elevationDeg/extra',
+    '/__proto__/sun', '/sun/constructor', '/scattering/rayleighPerKm/3', '/scattering/rayleighPerKm/-', '/sun~1elevationDeg', '/extras/x'];
+  const corrupt = (pointer) => {
+    const tokens = pointer.split('/').slice(1);
+    const at = Math.floor(random() * (tokens.length + 1));
+    switch (Math.floor(5 * random())) {
+      case 0: tokens.splice(at, 0, ['__proto__', 'constructor', 'prototype'][Math.floor(3 * random())]); break;
+      case 1: tokens.push('extra'); break;
+      case 2: tokens[tokens.length - 1] += 'X'; break;
+      case 3: tokens.splice(at, 0, '999'); break;
+      default: return '/' + tokens.join('~1');
+    }
+    return '/' + tokens.join('/');
+  };
+  const ops = fixed.map((pointer) => ({ pointer, value: { polluted: 'yes' }, hostile: true }));
+  for (let i = 0; i < 16; ++i) {
+    const [pointer, draw] = valid[Math.floor(random() * valid.length)];
+    const value = draw();
+    ops.push(random() < 0.5 ? { pointer, value, hostile: false } : { pointer: corrupt(pointer), value, hostile: true });
+  }
+  const results = await tab.evaluate(async (ops, some) => {
+    const renderer = new window.THREE.WebGLRenderer({ canvas: document.createElement('canvas') });
+    const sky = await window.AoasSky.load('/styles/earth-sunset.json', { renderer, output: 'linear' });
+    const names = () => Object.getOwnPropertyNames(Object.prototype).sort().join(',');
+    const clean = names();
+    const out = [];
+    for (const op of ops) {
+      const before = JSON.stringify(sky.style);
+      const drawn = JSON.stringify(sky.sample(some));
+      let refused = '';
+      try {
+        sky.set(op.pointer, op.value);
+      } catch (e) {
+        refused = `${e.name}: ${e.message}`;
+      }
+      const polluted = names() !== clean || ({}).polluted !== undefined || ({}).sun !== undefined || ({}).x !== undefined;
+      const values = sky.sample(some);
+      out.push({
+        refused,
+        polluted,
+        unchanged: JSON.stringify(sky.style) === before,
+        sameDrawing: JSON.stringify(values) === drawn,
+        values,
+        tier: sky.tier,
+      });
+    }
+    sky.dispose();
+    renderer.dispose();
+    return out;
+  }, ops, some);
+  const style = JSON.parse(readFileSync(join(src, 'styles', 'earth-sunset.json'), 'utf8'));
+  const { writeFileSync } = await import('node:fs');
+  let validCount = 0;
+  let hostileCount = 0;
+  let worstValid = 0;
+  for (let i = 0; i < ops.length; ++i) {
+    const op = ops[i];
+    const r = results[i];
+    const shown = op.pointer === '' ? '""' : op.pointer;
+    if (r.polluted) fail(`set(${JSON.stringify(op.pointer)}) added a property to Object.prototype`);
+    if (op.hostile) {
+      ++hostileCount;
+      if (!r.refused.startsWith(`StyleError: set: ${shown}: `) || r.refused.includes('\n'))
+        fail(`set(${JSON.stringify(op.pointer)}) was not refused with its pointer in one line: "${r.refused}"`);
+      if (!r.unchanged || !r.sameDrawing) fail(`the refused set(${JSON.stringify(op.pointer)}) changed the sky (style kept: ${r.unchanged}, drawing kept: ${r.sameDrawing})`);
+      continue;
+    }
+    ++validCount;
+    if (r.refused) {
+      fail(`the valid set(${op.pointer}, ${JSON.stringify(op.value)}) was refused: ${r.refused}`);
+      continue;
+    }
+    // The same edit on the file's JSON (a trusted pointer from the list above), then the tool.
+    const tokens = op.pointer.split('/').slice(1);
+    let node = style;
+    for (const t of tokens.slice(0, -1)) node = node[t];
+    node[tokens[tokens.length - 1]] = op.value;
+    const file = join(work, `set-mix-${i}.json`);
+    writeFileSync(file, JSON.stringify(style));
+    // The style as it is: an auto style with the tool's own choice (tier and samples), as the runtime's.
+    const args = [file];
+    for (const d of some) args.push('--dir', d.map((v) => v.toPrecision(9)).join(','));
+    const want = JSON.parse(execFileSync(aoas, ['sample', ...args], { encoding: 'utf8' }));
+    const floor = 1e-3 * Math.max(...want.map(luminance));
+    const worst = Math.max(...some.map((_, k) => Math.max(...[0, 1, 2].map((c) => Math.abs(r.values[k][c] - want[k][c]) / Math.max(Math.abs(want[k][c]), floor)))));
+    worstValid = Math.max(worstValid, worst);
+    if (!(worst <= 0.005)) fail(`after set(${op.pointer}, ${JSON.stringify(op.value)}) the sky (${r.tier}, sun ${style.sun.elevationDeg.toFixed(2)} deg) differs from aoas sample of the edited style by ${(100 * worst).toFixed(3)} % (direction ${some.findIndex((_, k) => Math.max(...[0, 1, 2].map((c) => Math.abs(r.values[k][c] - want[k][c]) / Math.max(Math.abs(want[k][c]), floor))) === worst)})`);
+  }
+  console.log(`set() with ${hostileCount} hostile pointers (${fixed.length} fixed, the rest corrupted valid ones): each refused with its pointer, ` +
+              `Object.prototype and the style unchanged; ${validCount} valid edits in between against aoas sample of the edited style: worst ${(100 * worstValid).toFixed(3)} %; ` +
+              `e.g. "${results[0].refused}"`);
+}
+
 // Bad input: refused with the field and the value, as aoas validate does.
 const refused = await tab.evaluate(async () => {
   const renderer = new window.THREE.WebGLRenderer({ canvas: document.createElement('canvas') });

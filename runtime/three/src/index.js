@@ -7,7 +7,7 @@
 //
 // The style's frame is three's world frame: +Y up, azimuth 0 along -Z, azimuth 90 along +X.
 import * as THREE from 'three';
-import { loadStyle, normalizeStyle, StyleError, defaultStyle } from './style.js';
+import { loadStyle, normalizeStyle, StyleError, defaultStyle, withField, decodePointer } from './style.js';
 import {
   makeSkyParams,
   makePatternParams,
@@ -30,7 +30,7 @@ import {
   multipleScatteringOrderBakeShader,
 } from './shaders.js';
 
-export { StyleError, loadStyle, normalizeStyle, defaultStyle };
+export { StyleError, loadStyle, normalizeStyle, defaultStyle, decodePointer };
 
 const kMinThreeRevision = 162;  // package.json's peerDependencies; tested on r162 and r187
 const PATTERN_BINDING = 0;  // the uniform block's binding point (every program's default)
@@ -61,18 +61,6 @@ function fullScreenTriangle() {
   const g = new THREE.BufferGeometry();
   g.setAttribute('position', new THREE.Float32BufferAttribute([-1, -1, 0, 3, -1, 0, -1, 3, 0], 3));
   return g;
-}
-
-// Where JSON pointer `path` ("/sun/elevationDeg") lives in `style`, set to `value`.
-function setAtPointer(style, path, value) {
-  const keys = path.split('/').filter((k) => k.length);
-  if (!keys.length) throw new StyleError('set', [`${path}: not a field`]);
-  let node = style;
-  for (const key of keys.slice(0, -1)) {
-    if (node[key] === undefined || typeof node[key] !== 'object') throw new StyleError('set', [`${path}: no such field`]);
-    node = node[key];
-  }
-  node[keys[keys.length - 1]] = value;
 }
 
 export class AoasSky {
@@ -111,11 +99,12 @@ export class AoasSky {
     this._rebuild();
   }
 
-  // Any one field by its JSON pointer, e.g. set('/clouds/coverage', 0.6); checked against the schema.
+  // Any one field by its JSON pointer (RFC 6901), e.g. set('/clouds/coverage', 0.6). The pointer
+  // must name a field the style schema defines (an existing element of an array), and the value
+  // must be one the schema accepts; anything else throws StyleError ("set: <pointer>: <why>", or
+  // the field and the value) before anything is written, and the sky keeps its style.
   set(pointer, value) {
-    const next = structuredClone(this.style);
-    setAtPointer(next, pointer, value);
-    this.setStyle(next);
+    this.setStyle(withField(this.style, pointer, value));
   }
 
   // The sun by azimuth and elevation (degrees).

@@ -4,6 +4,7 @@
 // this writes with what `aoas params` prints for every preset, field by field.
 
 import { msTable } from '../generated/aoas-generated.js';
+import { own } from './style.js';
 
 const DEG = Math.PI / 180;
 
@@ -11,8 +12,11 @@ const DEG = Math.PI / 180;
 export const kModelOneil = 0;
 export const kModelIntegrated = 1;
 export const kModelLut = 2;
-const kGround = { lit: 0, horizon: 1, color: 2 };
-const kTone = { exposure: 0, reinhard: 1, aces: 2, linear: 3 };
+// Name -> id tables, looked up by style strings: without a prototype, so that no name
+// ("constructor", "__proto__") finds anything but the ids listed.
+const table = (entries) => Object.freeze(Object.assign(Object.create(null), entries));
+const kGround = table({ lit: 0, horizon: 1, color: 2 });
+const kTone = table({ exposure: 0, reinhard: 1, aces: 2, linear: 3 });
 const kMinSamples = 1;
 const kMaxSamples = 1024;
 // The multiple-scattering table's size: sky_core/include/sky_core/lut.h's kMsTableWidth/Height
@@ -24,12 +28,12 @@ const kMaxCloudSplines = 64;
 const kMaxCloudVertices = 512;
 const kMaxCloudOctaves = 8;
 const kCloudOpticalDepthPerDensity = 3;
-const kCloudFill = { none: 0, referenceOutside: 1, referenceInside: 2 };
+const kCloudFill = table({ none: 0, referenceOutside: 1, referenceInside: 2 });
 const kSplineSegmentsPerSpan = 16;
 const kMinPatternAngleDeg = 1e-3;
 const kMaxLatticeCoordinate = 65536;
 const kSamePointChord = 1e-6;
-const kTierDefaults = { oneil: [5, 1], integrated: [32, 12], lut: [30, 1] };
+const kTierDefaults = table({ oneil: [5, 1], integrated: [32, 12], lut: [30, 1] });
 
 export function toneOperatorId(name) {
   return kTone[name] ?? 0;
@@ -94,11 +98,11 @@ export function makeSkyParams(style, tier) {
   const ozoneDepth = ozone ? ozoneColumn(a.ozone, top) : 0;
   const sunIlluminance = scale(style.sun.color, style.sun.intensity);
   const ground = style.ground;
-  const reflectance = ground.albedo ?? ground.color;
+  const reflectance = own(ground, 'albedo') ?? ground.color;
   return {
     model: tier === 'oneil' ? kModelOneil : tier === 'lut' ? kModelLut : kModelIntegrated,
-    viewSamples: samples(style.render.viewSamples ?? defaultView),
-    lightSamples: samples(style.render.lightSamples ?? defaultLight),
+    viewSamples: samples(own(style.render, 'viewSamples') ?? defaultView),
+    lightSamples: samples(own(style.render, 'lightSamples') ?? defaultLight),
     groundMode: kGround[ground.mode],
     transmittanceWidth: style.render.transmittanceWidth,
     transmittanceHeight: style.render.transmittanceHeight,
@@ -139,7 +143,7 @@ export function makeSkyParams(style, tier) {
 
 const bounded = (v, lo, hi, ifNaN) => (Number.isNaN(v) ? ifNaN : clamp(v, lo, hi));
 const angleRad = (degrees) => bounded(degrees, kMinPatternAngleDeg, 180, kMinPatternAngleDeg) * DEG;
-const shapeStrength = (shape) => bounded(shape.strength ?? 1, 0, 1e3, 0);
+const shapeStrength = (shape) => bounded(own(shape, 'strength') ?? 1, 0, 1e3, 0);
 const shapeVisible = (shape) => shape.points.length > 0 && shapeStrength(shape) > 0;
 const shapePoint = (p) => directionFromAzimuthElevation(p.azimuthDeg, p.elevationDeg);
 const angleFromChord = (chord) => 2 * Math.asin(Math.min(chord * 0.5, 1));
@@ -300,17 +304,17 @@ function packSplines(style, q) {
   for (const shape of style.clouds.shapes) {
     if (shape.kind !== 'spline' || !shapeVisible(shape)) continue;
     if (shapes.length === kMaxCloudSplines) continue;
-    controls.push(mergeRepeatedPoints(shape.points.map(shapePoint), shape.closed ?? false));
+    controls.push(mergeRepeatedPoints(shape.points.map(shapePoint), own(shape, 'closed') ?? false));
     shapes.push(shape);
   }
   let totalSpans = 0;
-  shapes.forEach((s, i) => (totalSpans += spansOf(controls[i].length, s.closed ?? false)));
+  shapes.forEach((s, i) => (totalSpans += spansOf(controls[i].length, own(s, 'closed') ?? false)));
   const dots = controls.filter((c) => c.length === 1).length;
   const room = kMaxCloudVertices - shapes.length - dots;
   const segmentsPerSpan = totalSpans > 0 ? clamp(Math.floor(room / totalSpans), 1, kSplineSegmentsPerSpan) : 1;
   if (totalSpans > room) {
     shapes.forEach((s, i) => {
-      const closed = s.closed ?? false;
+      const closed = own(s, 'closed') ?? false;
       const spans = spansOf(controls[i].length, closed);
       if (spans === 0) return;
       const keptSpans = Math.max(1, Math.floor((spans * room) / totalSpans));
@@ -319,11 +323,11 @@ function packSplines(style, q) {
   }
   let vertexCount = 0;
   shapes.forEach((shape, i) => {
-    const closed = shape.closed ?? false;
+    const closed = own(shape, 'closed') ?? false;
     const vertices = tessellateCloudSpline(controls[i], closed, segmentsPerSpan);
     const n = vertices.length;
     if (n === 0 || vertexCount + n > kMaxCloudVertices) return;
-    const halfWidth = 0.5 * angleRad(shape.widthDeg ?? 3);
+    const halfWidth = 0.5 * angleRad(own(shape, 'widthDeg') ?? 3);
     let sum = [0, 0, 0];
     for (let v = 0; v < (closed ? n - 1 : n); ++v) sum = add(sum, vertices[v]);
     const hasMean = length(sum) > 1e-6 * n;
@@ -337,7 +341,7 @@ function packSplines(style, q) {
     q.cloudSplineBounds[s] = [...axis, coneCosine];
     let fillMode = kCloudFill.none;
     let reference = [0, 1, 0];
-    if (closed && shape.fill && n >= 3) {
+    if (closed && own(shape, 'fill') && n >= 3) {
       const r = fillReference(vertices, axis);
       reference = r.direction;
       fillMode = r.inside ? kCloudFill.referenceInside : kCloudFill.referenceOutside;
@@ -354,7 +358,7 @@ function packBlobs(style, q) {
     for (const p of shape.points) {
       if (q.cloudBlobCount === kMaxCloudBlobs) continue;
       const i = q.cloudBlobCount++;
-      q.cloudBlobs[i] = [...shapePoint(p), angleRad(shape.radiusDeg ?? 5)];
+      q.cloudBlobs[i] = [...shapePoint(p), angleRad(own(shape, 'radiusDeg') ?? 5)];
       q.cloudBlobStrengths[i >> 2][i & 3] = shapeStrength(shape);
     }
   }

@@ -15,11 +15,35 @@ export class StyleError extends Error {
 
 const KNOWN_VERSION = 1;
 
+// A style is read through its own properties only: `key in value` and `value[key]` would also
+// see what a page's scripts (or a polluted Object.prototype) put on the prototype chain.
+export const hasOwn = (object, key) => object !== null && typeof object === 'object' && Object.prototype.hasOwnProperty.call(object, key);
+export const own = (object, key) => (hasOwn(object, key) ? object[key] : undefined);
+
+// Writes object[key] as an own data property: for a key read from JSON ("__proto__" included)
+// an assignment would set the object's prototype instead.
+function defineOwn(object, key, value) {
+  Object.defineProperty(object, key, { value, writable: true, enumerable: true, configurable: true });
+}
+
+// The schema with every object's prototype removed (its nodes are read with plain property
+// accesses, which must not find "minimum" or "default" on a polluted Object.prototype).
+function withoutPrototypes(node) {
+  if (Array.isArray(node)) return node.map(withoutPrototypes);
+  if (node === null || typeof node !== 'object') return node;
+  const out = Object.create(null);
+  for (const key of Object.keys(node)) out[key] = withoutPrototypes(node[key]);
+  return out;
+}
+const schema = withoutPrototypes(styleSchema);
+const merged = (...parts) => Object.assign(Object.create(null), ...parts);
+
 function resolveRef(node) {
   if (node && node.$ref) {
     const name = node.$ref.split('/').pop();
-    const { $ref, ...rest } = node;
-    return { ...styleSchema.$defs[name], ...rest };
+    const rest = merged(node);
+    delete rest.$ref;
+    return merged(schema.$defs[name], rest);
   }
   return node;
 }
@@ -52,6 +76,17 @@ function describe(node) {
   return 'a value';
 }
 
+// The member of a oneOf (the cloud shapes) that `value` is, by its own "kind"; a closed spline
+// takes the member's `then` (more points). Null when no member has that kind.
+function shapeKind(node, value) {
+  const kind = own(value, 'kind');
+  const match = node.oneOf.map((n) => resolveRef(n)).find((k) => k.properties.kind.const === kind);
+  if (!match) return null;
+  if (match.if && match.then && own(value, 'closed') === true)
+    return merged(match, { properties: merged(match.properties, { points: merged(match.properties.points, match.then.properties.points) }) });
+  return match;
+}
+
 // Checks `value` against the schema node and returns the normalised value (defaults filled in
 // for omitted keys of objects), pushing "pointer: problem" lines into `problems`.
 function check(node, value, pointer, problems) {
@@ -64,19 +99,16 @@ function check(node, value, pointer, problems) {
       return value;
     }
     const options = kinds.map((k) => k.properties.kind.const);
-    if (!('kind' in value)) {
+    if (!hasOwn(value, 'kind')) {
       problems.push(`${pointer}/kind: missing required key (expected one of ${options.map((o) => JSON.stringify(o)).join(', ')})`);
       return value;
     }
-    const match = kinds.find((k) => k.properties.kind.const === value.kind);
+    const match = shapeKind(node, value);
     if (!match) {
-      problems.push(`${pointer}/kind: expected one of ${options.map((o) => JSON.stringify(o)).join(', ')}, got ${shown(value.kind)}`);
+      problems.push(`${pointer}/kind: expected one of ${options.map((o) => JSON.stringify(o)).join(', ')}, got ${shown(own(value, 'kind'))}`);
       return value;
     }
-    let chosen = match;
-    if (match.if && match.then && value.closed === true) {
-      chosen = { ...match, properties: { ...match.properties, points: { ...match.properties.points, ...match.then.properties.points } } };
-    }
+    const chosen = match;
     return check(chosen, value, pointer, problems);
   }
   if (node.const !== undefined) {
@@ -91,9 +123,9 @@ function check(node, value, pointer, problems) {
       }
       const out = {};
       for (const key of node.required ?? [])
-        if (!(key in value)) problems.push(`${pointer}/${key}: missing required key (expected ${describe(node.properties[key])})`);
+        if (!hasOwn(value, key)) problems.push(`${pointer}/${key}: missing required key (expected ${describe(node.properties[key])})`);
       for (const [key, child] of Object.entries(node.properties ?? {})) {
-        if (key in value) out[key] = check(child, value[key], `${pointer}/${key}`, problems);
+        if (hasOwn(value, key)) out[key] = check(child, value[key], `${pointer}/${key}`, problems);
         else {
           // An omitted object is filled from its own members' defaults (a style without
           // "render" still has a model).
@@ -102,7 +134,9 @@ function check(node, value, pointer, problems) {
           else if (c.default !== undefined) out[key] = structuredClone(c.default);
         }
       }
-      for (const key of Object.keys(value)) if (!(key in out) && !(key in (node.properties ?? {}))) out[key] = value[key];
+      // Keys the schema does not name are kept as they are (as the tool keeps them), as own
+      // data: a "__proto__" key read from JSON stays a key and sets no prototype.
+      for (const key of Object.keys(value)) if (!hasOwn(out, key) && !hasOwn(node.properties, key)) defineOwn(out, key, value[key]);
       return out;
     }
     case 'array': {
@@ -147,17 +181,19 @@ function check(node, value, pointer, problems) {
 export function normalizeStyle(json, source = 'style') {
   if (json === null || typeof json !== 'object' || Array.isArray(json))
     throw new StyleError(source, [`expected a JSON object (an AOAS style), got ${shown(json)}`]);
-  if (json.format !== 'aoas-style')
+  const format = own(json, 'format');
+  const version = own(json, 'version');
+  if (format !== 'aoas-style')
     throw new StyleError(source, [
-      'format' in json ? `/format: expected "aoas-style", got ${shown(json.format)}` : '/format: missing required key (expected "aoas-style")',
+      hasOwn(json, 'format') ? `/format: expected "aoas-style", got ${shown(format)}` : '/format: missing required key (expected "aoas-style")',
     ]);
-  if (!Number.isInteger(json.version))
-    throw new StyleError(source, ['version' in json ? `/version: expected an integer, got ${shown(json.version)}` : '/version: missing required key (expected an integer)']);
-  if (json.version > KNOWN_VERSION)
-    throw new StyleError(source, [`/version: ${json.version} is newer than this runtime reads (${KNOWN_VERSION}); update aoas-sky-three`]);
-  if (json.version < 1) throw new StyleError(source, [`/version: expected 1, got ${json.version}`]);
+  if (!Number.isInteger(version))
+    throw new StyleError(source, [hasOwn(json, 'version') ? `/version: expected an integer, got ${shown(version)}` : '/version: missing required key (expected an integer)']);
+  if (version > KNOWN_VERSION)
+    throw new StyleError(source, [`/version: ${version} is newer than this runtime reads (${KNOWN_VERSION}); update aoas-sky-three`]);
+  if (version < 1) throw new StyleError(source, [`/version: expected 1, got ${version}`]);
   const problems = [];
-  const style = check(styleSchema, json, '', problems);
+  const style = check(schema, json, '', problems);
   if (problems.length) throw new StyleError(source, problems);
   return style;
 }
@@ -191,4 +227,92 @@ export async function loadStyle(source) {
     return normalizeStyle(json, 'style text');
   }
   return normalizeStyle(structuredClone(source), 'style object');
+}
+
+// ---------------------------------------------------------------------------------------
+// JSON Pointers (RFC 6901) to a style's fields: what set() takes from a page, a URL or a form.
+
+// Segments that name no style field and are never followed, whatever the object holds.
+const kNeverFields = new Set(['__proto__', 'constructor', 'prototype']);
+
+// A pointer as an error line shows it: as typed when it is plain printable text, else quoted
+// (the empty pointer, spaces, a line break), so a message stays one line.
+function shownPointer(pointer) {
+  if (typeof pointer !== 'string') return shown(pointer);
+  return /^[\x21-\x7e]+$/.test(pointer) ? pointer : JSON.stringify(pointer);
+}
+
+// "/a~1b/c~0d" -> ["a/b", "c~d"]: a JSON pointer's reference tokens, escapes decoded (RFC 6901:
+// "~1" is "/", "~0" is "~", and "~01" is "~1"); "" -> [] (the whole document). Throws StyleError
+// for a text that is not a pointer: not a string, no leading "/", a "~" not followed by 0 or 1.
+export function decodePointer(pointer, source = 'pointer') {
+  const refuse = (why) => {
+    throw new StyleError(source, [`${shownPointer(pointer)}: ${why}`]);
+  };
+  if (typeof pointer !== 'string') refuse('not a JSON pointer (expected a string such as "/sun/elevationDeg")');
+  if (pointer === '') return [];
+  if (pointer[0] !== '/') refuse('not a JSON pointer (it must start with "/", as in "/sun/elevationDeg")');
+  return pointer
+    .slice(1)
+    .split('/')
+    .map((token) => {
+      if (/~(?![01])/.test(token)) refuse('not a JSON pointer ("~" must be followed by 0 or 1: "~0" is "~", "~1" is "/")');
+      return token.replace(/~1/g, '/').replace(/~0/g, '~');
+    });
+}
+
+// Where `pointer` names a field of the complete style `style`: { parent, key }, parent[key] being
+// the field. Only fields the style schema defines, followed through own properties only, and array
+// elements that exist. Any other pointer (unknown fields, "__proto__", "constructor" or "prototype"
+// segments, indices out of range, a segment below a number, the empty pointer) throws StyleError
+// (source, ["<pointer>: <why>"]); nothing is read past the first segment refused.
+export function resolveStylePointer(style, pointer, source = 'set') {
+  const refuse = (why) => {
+    throw new StyleError(source, [`${shownPointer(pointer)}: ${why}`]);
+  };
+  const tokens = decodePointer(pointer, source);
+  if (!tokens.length) refuse('the empty pointer names the whole style (set() changes one field; setStyle() replaces the style)');
+  let node = schema;
+  let value = style;
+  let at = '';
+  for (let i = 0; i < tokens.length; ++i) {
+    const token = tokens[i];
+    const where = at === '' ? 'the style' : at;
+    if (kNeverFields.has(token)) refuse(`${JSON.stringify(token)} is not a style field (refused, never followed)`);
+    node = resolveRef(node);
+    if (node.oneOf) {
+      node = shapeKind(node, value);
+      if (!node) refuse(`${where} has no known "kind"`);
+    }
+    let child;
+    if (node.type === 'object' && value !== null && typeof value === 'object' && !Array.isArray(value)) {
+      if (!hasOwn(node.properties, token)) refuse(`${where} has no field ${JSON.stringify(token)}`);
+      child = node.properties[token];
+    } else if (node.type === 'array' && Array.isArray(value)) {
+      if (!/^(0|[1-9][0-9]*)$/.test(token)) refuse(`${JSON.stringify(token)} is not an index of ${where} (an array of ${value.length})`);
+      const index = Number(token);
+      if (!(index < value.length)) refuse(`index ${token} is out of range (${where} has ${value.length} element${value.length === 1 ? '' : 's'})`);
+      child = node.items;
+    } else {
+      refuse(`${where} is ${describe(node)}, which has no field ${JSON.stringify(token)}`);
+    }
+    if (i + 1 === tokens.length) return { parent: value, key: token };
+    const next = own(value, token);
+    at += '/' + token.replace(/~/g, '~0').replace(/\//g, '~1');
+    if (next === undefined) refuse(`the style has no ${at} to hold ${JSON.stringify(tokens[i + 1])} (set ${at} whole)`);
+    node = child;
+    value = next;
+  }
+  return null;  // not reached: the loop returns or refuses
+}
+
+// A copy of the complete style `style` with the field at `pointer` set to `value`, for
+// normalizeStyle to check. A pointer that names no field throws StyleError before anything is
+// copied or written; `style` itself is never changed.
+export function withField(style, pointer, value, source = 'set') {
+  resolveStylePointer(style, pointer, source);
+  const next = structuredClone(style);
+  const { parent, key } = resolveStylePointer(next, pointer, source);
+  defineOwn(parent, key, value);
+  return next;
 }

@@ -66,6 +66,15 @@ std::string saveStyleFile(const Style& style, const std::string& path);
 // else "cannot save PATH: REASON" (the system's reason, e.g. "No space left on device").
 std::string writeFileAtomically(const std::string& path, const std::string& text);
 
+// The reference tokens of a JSON pointer (RFC 6901), escapes decoded ("~1" is "/", "~0" is "~",
+// left to right, so "~01" is "~1"); nullopt when it is not one ("~" not followed by 0 or 1, no
+// leading "/") or names the whole document ("").
+std::optional<std::vector<std::string>> splitJsonPointer(const std::string& pointer);
+
+// A reference token as an array index: decimal digits without a leading zero ("0", "12"), at
+// most 9 of them; nullopt for anything else ("-", "01", "1e1", "+1", "").
+std::optional<std::size_t> jsonPointerIndex(const std::string& token);
+
 // The built-in default: Style{} named and described as styles/default.json.
 const Style& defaultStyle();
 
