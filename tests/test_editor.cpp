@@ -795,7 +795,9 @@ TEST_CASE("script: set refuses every pointer that names no field, with the point
       {"sun/elevationDeg", "set: sun/elevationDeg: not a JSON pointer"},
       {"/scattering/rayleighPerKm/3", "set: /scattering/rayleighPerKm/3: index 3 is out of range (/scattering/rayleighPerKm has 3 elements)"},
   };
-  for (const auto& [pointer, message] : hostile) {
+  for (const auto& entry : hostile) {
+    const std::string& pointer = entry.first;  // (clang 14 cannot capture a structured binding)
+    const std::string& message = entry.second;
     CAPTURE(pointer);
     const SetResult r = applySetCommand(s, pointer, "{\"polluted\": 1}");
     CHECK_FALSE(r.style);
