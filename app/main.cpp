@@ -163,6 +163,14 @@ int runSample(const SampleArgs& a) {
       o.maxOrder = int(n);
     }
     const sky::dbl::SkyParams p = sky::SkyEvaluator(style, sky::ModelTier::Reference).params();
+    // A cloud layer is traced as a medium; clouds painted on the dome are no volume to trace.
+    const sky::dbl::PatternParams clouds = sky::makePatternParams(style);
+    if (sky::cloudsEnabled(style)) {
+      if (style.clouds.projection != sky::CloudProjection::Layer)
+        throw CommandError{"--orders: the path tracer traces a cloud layer (clouds.projection \"layer\"); this style's "
+                           "clouds are painted on the dome"};
+      o.clouds = &clouds;
+    }
     o.guideFraction = a.guide;
     const sky::PathGuide guide = sky::buildPathGuide(p);
     o.guide = &guide;
@@ -269,11 +277,35 @@ struct BenchArgs {
   bool modelOnly = false;
   bool previewOnly = false;
   bool multipleScatteringOnly = false;
+  bool cloudsOnly = false;
 };
+
+// The presets of a folder (every *.json but the schema, sorted), each under its file name.
+std::vector<std::pair<std::string, sky::Style>> loadPresets(const std::string& folder) {
+  std::vector<std::pair<std::string, sky::Style>> presets;
+  std::error_code ec;
+  std::vector<std::filesystem::path> files;
+  for (const auto& e : std::filesystem::directory_iterator(folder, ec))
+    if (e.path().extension() == ".json" && e.path().filename().string().find(".schema.") == std::string::npos)
+      files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  for (const auto& f : files) {
+    sky::StyleLoadResult r = sky::loadStyleFile(f.string());
+    if (r.ok()) presets.emplace_back(f.filename().string(), *r.style);
+  }
+  return presets;
+}
 
 int runBench(const BenchArgs& a) {
   sky::Style style = loadStyleOrDefault(a.style);
   auto log = [](const std::string& s) { std::cerr << "aoas bench: " << s << "\n"; };
+  if (a.cloudsOnly) {
+    sky::CloudBenchOptions options;
+    options.quick = a.quick;
+    log("the cloud layer against the path tracer");
+    std::cout << sky::formatCloudBench(sky::runCloudBench(loadPresets(a.presets), options, log), options) << "\n";
+    return 0;
+  }
   if (a.multipleScatteringOnly) {
     sky::BenchOptions options;
     options.quick = a.quick;
@@ -292,17 +324,7 @@ int runBench(const BenchArgs& a) {
       log("wrote the speed/accuracy chart to " + a.plot);
     }
     if (a.autoStyles >= 0) {
-      std::vector<std::pair<std::string, sky::Style>> presets;
-      std::error_code ec;
-      std::vector<std::filesystem::path> files;
-      for (const auto& e : std::filesystem::directory_iterator(a.presets, ec))
-        if (e.path().extension() == ".json" && e.path().filename().string().find(".schema.") == std::string::npos)
-          files.push_back(e.path());
-      std::sort(files.begin(), files.end());
-      for (const auto& f : files) {
-        sky::StyleLoadResult r = sky::loadStyleFile(f.string());
-        if (r.ok()) presets.emplace_back(f.filename().string(), *r.style);
-      }
+      const std::vector<std::pair<std::string, sky::Style>> presets = loadPresets(a.presets);
       log("auto: " + std::to_string(presets.size()) + " presets from " + a.presets + " and " +
           std::to_string(a.autoStyles) + " random styles against the reference");
       std::cout << sky::formatAutoBench(sky::runAutoBench(presets, a.autoStyles, log)) << "\n";
@@ -466,12 +488,15 @@ int main(int argc, char** argv) {
   benchCmd->add_option("--auto", bench.autoStyles,
                        "Check auto's choice against the reference on the presets and N seeded random styles")
       ->check(CLI::Range(0, 100000));
-  benchCmd->add_option("--presets", bench.presets, "Folder of presets for --auto (default: styles)");
+  benchCmd->add_option("--presets", bench.presets, "Folder of presets for --auto and --clouds-only (default: styles)");
   benchCmd->add_flag("--model-only", bench.modelOnly, "Only the model table (tiers: cost per direction vs error)");
   benchCmd->add_flag("--export-only", bench.exportOnly, "Only the export timings (GPU vs CPU, per tier)");
   benchCmd->add_flag("--preview-only", bench.previewOnly, "Only the editor preview's refresh (edit + frame)");
   benchCmd->add_flag("--multiple-scattering-only", bench.multipleScatteringOnly,
                      "Only multiple scattering against the path tracer (long: paths until 0.5 % standard error)");
+  benchCmd->add_flag("--clouds-only", bench.cloudsOnly,
+                     "Only the cloud layer against the path-traced cloud reference (long: the presets with a cloud "
+                     "layer, three suns, viewers below and above)");
 
   ExportArgs exportArgs;
   CLI::App* exportCmd = app.add_subcommand(

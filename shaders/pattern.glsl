@@ -447,6 +447,15 @@ Real cloudDetailLod(IN(PatternParams) q, Real step) {
          kCloudDetailLodBias;
 }
 
+// How many steps the view ray's march takes over a path of `span` km through the layer (fractional,
+// see cloudLayerVolume), and the detail level its steps of dt km at zenith cosine mu resolve.
+Real cloudViewStepCount(IN(PatternParams) q, Real span) {
+  return clamp(span * q.cloudWind.w * Real(8), Real(kCloudViewSteps), Real(kCloudMaxViewSteps));
+}
+Real cloudViewStepLod(IN(PatternParams) q, Real dt, Real mu) {
+  return cloudDetailLod(q, dt * max(sqrt(max(Real(1) - mu * mu, Real(0))), kCloudDetailMinLateral));
+}
+
 // The vertical profile of the layer's density at height fraction hf in [0, 1], and how much
 // higher the coverage cut sits there (cumulus towers narrow as they rise).
 Real cloudHeightProfile(IN(PatternParams) q, Real hf) {
@@ -555,6 +564,18 @@ Real cloudStepJitter(IN(Real3) d) {
   return Real(hash & 65535u) * Real(1.0 / 65536.0);
 }
 
+// The detail level cloudLayerVolume reads the density at along d (0 where d misses the layer):
+// the level of the field that the path-traced reference (sky_core/path_tracer.h) reads everywhere
+// for that view.
+Real cloudViewDetailLod(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) d, IN(Real3) up) {
+  Real h = max(p.viewerAltitude, Real(0));
+  Real mu = clamp(dot(d, up), Real(-1), Real(1));
+  Real2 seg = cloudShellSegment(p.planetRadius, h, mu, q.cloudBaseKm, q.cloudBaseKm + max(q.cloudThicknessKm, Real(1e-3)));
+  if (!(seg.y > seg.x)) return Real(0);
+  Real span = seg.y - seg.x;
+  return cloudViewStepLod(q, span / cloudViewStepCount(q, span), mu);
+}
+
 CloudVolume cloudLayerVolume(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) d, IN(Real3) up) {
   CloudVolume v;
   v.alpha = Real(0);
@@ -579,9 +600,9 @@ CloudVolume cloudLayerVolume(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) d, 
   // (a long grazing path through the layer is faded to its mean density far away anyway). The
   // count is fractional and the last step short, so the samples move continuously from one
   // direction to the next (a whole count would jump, drawing bands where it changes).
-  Real count = clamp(span * q.cloudWind.w * Real(8), Real(kCloudViewSteps), Real(kCloudMaxViewSteps));
+  Real count = cloudViewStepCount(q, span);
   Real dt = span / count;
-  Real lod = cloudDetailLod(q, dt * max(sqrt(max(Real(1) - mu * mu, Real(0))), kCloudDetailMinLateral));
+  Real lod = cloudViewStepLod(q, dt, mu);
   Real jitter = cloudStepJitter(d);
   for (int i = 0; i < kCloudMaxViewSteps + 1; ++i) {
     Real t0 = seg.x + Real(i) * dt;

@@ -10,6 +10,7 @@
 #include "sky_core/auto_tier.h"
 #include "sky_core/evaluator.h"
 #include "sky_core/path_tracer.h"
+#include "sky_core/pattern.h"
 #include "sky_core/sky_params.h"
 #include "sky_core/style_json.h"
 
@@ -430,6 +431,163 @@ std::string formatMultipleScatteringBench(const std::vector<MultipleScatteringBe
                   r.sky.c_str(), r.minPaths, r.maxPaths, 100 * r.worstSe, 100 * r.rms, 100 * r.worst,
                   100 * r.rmsIntegrated, r.zenithRatio.x, r.zenithRatio.y, r.zenithRatio.z, r.horizonRatio.x,
                   r.horizonRatio.y, r.horizonRatio.z, r.seconds);
+    out << line;
+  }
+  return out.str();
+}
+
+// ---------------------------------------------------------------------------------------------
+// Clouds against the path tracer.
+
+namespace {
+
+// n directions of a Fibonacci lattice over elevations [lo, hi] degrees, |elevation| >= 2 degrees.
+std::vector<glm::dvec3> fibonacciBetween(int n, double loDeg, double hiDeg) {
+  std::vector<glm::dvec3> out;
+  const double golden = 3.14159265358979323846 * (3.0 - std::sqrt(5.0));
+  const double y0 = std::sin(loDeg * 3.14159265358979323846 / 180.0), y1 = std::sin(hiDeg * 3.14159265358979323846 / 180.0);
+  const double gap = std::sin(2.0 * 3.14159265358979323846 / 180.0);
+  for (int i = 0; int(out.size()) < n && i < 16 * n; ++i) {
+    const double y = y0 + (y1 - y0) * (i + 0.5) / n;
+    if (std::abs(y) < gap || y > y1) continue;
+    const double r = std::sqrt(std::max(0.0, 1.0 - y * y));
+    out.push_back({std::cos(golden * i) * r, y, std::sin(golden * i) * r});
+  }
+  return out;
+}
+
+double medianNsPerDirection(const SkyEvaluator& ev, const std::vector<glm::dvec3>& dirs, int repeats) {
+  std::vector<double> ns;
+  volatile double sink = 0.0;
+  for (int r = 0; r < repeats; ++r) {
+    const auto t0 = std::chrono::steady_clock::now();
+    for (const glm::dvec3& d : dirs) sink = sink + ev.radiance(d).x;
+    ns.push_back(std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count() / double(dirs.size()));
+  }
+  std::sort(ns.begin(), ns.end());
+  return ns[ns.size() / 2];
+}
+
+double luminanceOf(const glm::dvec3& c) { return 0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z; }
+
+ErrorStats statsOf(std::vector<double> errors) {
+  ErrorStats s;
+  s.count = int(errors.size());
+  if (errors.empty()) return s;
+  double sumSq = 0.0;
+  for (double e : errors) sumSq += e * e;
+  std::sort(errors.begin(), errors.end());
+  s.rms = std::sqrt(sumSq / double(errors.size()));
+  s.p99 = errors[size_t(std::floor(0.99 * double(errors.size() - 1)))];
+  s.max = errors.back();
+  return s;
+}
+
+}  // namespace
+
+std::vector<CloudBenchRow> runCloudBench(const std::vector<std::pair<std::string, Style>>& presets,
+                                         const CloudBenchOptions& options,
+                                         const std::function<void(const std::string&)>& log) {
+  std::vector<CloudBenchRow> rows;
+  for (const auto& [name, preset] : presets) {
+    if (!cloudsEnabled(preset) || preset.clouds.projection != CloudProjection::Layer) continue;
+    const double top = preset.clouds.layer.baseKm + preset.clouds.layer.thicknessKm;
+    const std::vector<double> suns = options.quick ? std::vector<double>{45.0} : std::vector<double>{45.0, 6.0, 1.0};
+    const std::vector<bool> views = options.quick ? std::vector<bool>{false} : std::vector<bool>{false, true};
+    for (double sun : suns) {
+      for (bool above : views) {
+        Style style = preset;
+        style.sun.elevationDeg = sun;
+        style.sun.disk.visible = false;
+        style.viewer.altitudeKm = above ? top + 2.0 : 0.0;
+        Style clear = style;
+        clear.clouds.coverage = 0.0;
+        clear.clouds.shapes.clear();
+        const SkyEvaluator march(style, ModelTier::Integrated), sky(clear, ModelTier::Integrated);
+        const int n = options.quick ? 8 : options.directions;
+        // Below the layer: the sky above the horizon; above it: the layer below, and the sky above.
+        const std::vector<glm::dvec3> dirs = above ? fibonacciBetween(n, -90.0, 60.0) : fibonacciBetween(n, 0.0, 90.0);
+        const dbl::SkyParams p = SkyEvaluator(style, ModelTier::Reference).params();
+        const dbl::PatternParams q = makePatternParams(style);
+        const PathGuide guide = buildPathGuide(p);
+        PathTracerOptions o;
+        o.guide = &guide;
+        o.clouds = &q;
+        o.paths = options.quick ? 256 : 2048;
+        o.targetRelativeError = options.quick ? 0.0 : options.targetRelativeError;
+        o.maxPaths = options.quick ? 256 : options.maxPaths;
+        CloudBenchRow r;
+        char label[160];
+        std::snprintf(label, sizeof label, "%s, sun %g°, %s", name.c_str(), sun, above ? "above" : "below");
+        r.sky = label;
+        if (log) log(r.sky);
+        r.minPaths = std::numeric_limits<int>::max();
+        std::vector<glm::dvec3> traced, marched, clearSky;
+        std::vector<double> se;
+        const auto start = std::chrono::steady_clock::now();
+        for (const glm::dvec3& d : dirs) {
+          const PathTracedRadiance pt = pathTraceRadiance(p, d, {0, 1, 0}, o);
+          traced.push_back(pt.mean);
+          se.push_back(luminanceOf(pt.standardError));
+          r.minPaths = std::min(r.minPaths, pt.paths);
+          r.maxPaths = std::max(r.maxPaths, pt.paths);
+          marched.push_back(march.radiance(d));
+          clearSky.push_back(sky.radiance(d));
+        }
+        r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        double meanY = 0.0;
+        for (const glm::dvec3& t : traced) meanY += luminanceOf(t) / double(traced.size());
+        const double floor = 1e-3 * meanY;
+        std::vector<double> all, clouded, colour;
+        double sumMarch = 0.0, sumTraced = 0.0;
+        for (size_t i = 0; i < dirs.size(); ++i) {
+          const double yt = luminanceOf(traced[i]), ym = luminanceOf(marched[i]), yc = luminanceOf(clearSky[i]);
+          const double e = std::abs(ym - yt) / std::max(yt, floor);
+          all.push_back(e);
+          r.worstSe = std::max(r.worstSe, se[i] / std::max(yt, floor));
+          if (std::abs(ym - yc) > 0.1 * std::max(yc, floor)) {
+            clouded.push_back(e);
+            sumMarch += ym;
+            sumTraced += yt;
+          }
+          if (yt > floor && ym > floor) {
+            double worst = 0.0;
+            for (int c = 0; c < 3; ++c) {
+              const double want = traced[i][c] / yt;
+              if (want > 0.0) worst = std::max(worst, std::abs(marched[i][c] / ym - want) / want);
+            }
+            colour.push_back(worst);
+          }
+        }
+        r.luminance = statsOf(all);
+        r.cloudedLuminance = statsOf(clouded);
+        r.colourRms = statsOf(colour).rms;
+        r.meanRatio = sumTraced > 0.0 ? sumMarch / sumTraced : 0.0;
+        r.marchNs = medianNsPerDirection(march, dirs, options.quick ? 3 : 15);
+        rows.push_back(r);
+      }
+    }
+  }
+  return rows;
+}
+
+std::string formatCloudBench(const std::vector<CloudBenchRow>& rows, const CloudBenchOptions& options) {
+  std::ostringstream out;
+  out << "The cloud layer's march (integrated tier) against the path-traced cloud reference: " << options.directions
+      << " probe directions per sky, paths per direction until the luminance's SE is "
+      << 100.0 * options.targetRelativeError << " % or " << options.maxPaths
+      << "; luminance error |Y - Y_pt| / Y_pt, over every direction and over those the clouds change by > 10 %; "
+         "colour: the RMS of the largest channel's relative error of rgb / Y\n\n"
+         "| sky | luminance RMS | p99 | through cloud: RMS | p99 | march / traced (mean Y, through cloud) | colour RMS | "
+         "path tracer's worst SE | paths | march ns/direction | path tracer time |\n"
+         "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  char line[400];
+  for (const CloudBenchRow& r : rows) {
+    std::snprintf(line, sizeof line,
+                  "| %s | %.1f %% | %.1f %% | %.1f %% (%d) | %.1f %% | %.2f | %.1f %% | %.1f %% | %d–%d | %.0f | %.0f s |\n",
+                  r.sky.c_str(), 100 * r.luminance.rms, 100 * r.luminance.p99, 100 * r.cloudedLuminance.rms,
+                  r.cloudedLuminance.count, 100 * r.cloudedLuminance.p99, r.meanRatio, 100 * r.colourRms,
+                  100 * r.worstSe, r.minPaths, r.maxPaths, r.marchNs, r.seconds);
     out << line;
   }
   return out.str();

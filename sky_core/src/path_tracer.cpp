@@ -96,12 +96,109 @@ double sampleHenyeyGreenstein(double g, double xi) {
 
 struct Medium {
   glm::dvec3 rayleigh, mie, extinction;  // scattering by each, and the extinction (1/km)
+  glm::dvec3 cloud{0.0};                 // scattering by the cloud (its share of extinction included)
 };
 
 Medium mediumAt(const dbl::SkyParams& p, double h) {
   const double rR = dbl::rayleighDensity(p, h), rM = dbl::mieDensity(p, h), rO = dbl::ozoneDensity(p, h);
   return {p.rayleighScattering * rR, p.mieScattering * rM,
           p.rayleighScattering * rR + p.mieExtinction * rM + p.ozoneAbsorption * rO};
+}
+
+// The cloud layer as the path tracer reads it (PathTracerOptions::clouds): the march's density
+// field at one detail level, in the shell [R + base, R + base + thickness].
+struct CloudField {
+  const dbl::PatternParams* q = nullptr;  // null: no clouds
+  double R = 0.0, viewer = 0.0, base = 0.0, thick = 1.0, lod = 0.0;
+  double sigma = 0.0;     // extinction (1/km) at density 1
+  double majorant = 0.0;  // the largest extinction anywhere in the shell
+  glm::dvec3 albedo{1.0};
+  double inner = 0.0, outer = 0.0;  // the shell's radii
+
+  // Extinction (1/km) at x (planet-centred km; the layer's frame is x - (0, R, 0)).
+  double extinction(const glm::dvec3& x) const {
+    const double r = glm::length(x);
+    const double hf = (r - R - base) / thick;
+    if (!(hf > 0.0) || !(hf < 1.0)) return 0.0;
+    return sigma * dbl::cloudLayerDensityAt(*q, glm::dvec3(x.x, x.y - R, x.z), hf, viewer, lod);
+  }
+
+  bool contains(const glm::dvec3& x) const {
+    const double r2 = glm::dot(x, x);
+    return r2 >= inner * inner && r2 <= outer * outer;
+  }
+
+  // The stretches of x + t w, t in [0, tEnd], inside the shell (at most two): [t[2i], t[2i+1]].
+  int stretches(const glm::dvec3& x, const glm::dvec3& w, double tEnd, double (&t)[4]) const {
+    double b0 = 0, b1 = 0, a0 = 0, a1 = 0;
+    if (!sphereRoots(x, w, outer, b0, b1)) return 0;
+    const bool throughInner = sphereRoots(x, w, inner, a0, a1) && a1 > a0;
+    double cut[4] = {b0, b1, 0.0, 0.0};
+    int n = 2;
+    if (throughInner && a0 < b1 && a1 > b0) {
+      cut[0] = b0;
+      cut[1] = std::max(a0, b0);
+      cut[2] = std::min(a1, b1);
+      cut[3] = b1;
+      n = 4;
+    }
+    int kept = 0;
+    for (int i = 0; i < n; i += 2) {
+      const double lo = std::max(cut[i], 0.0), hi = std::min(cut[i + 1], tEnd);
+      if (hi > lo) {
+        t[kept++] = lo;
+        t[kept++] = hi;
+      }
+    }
+    return kept / 2;
+  }
+
+  // The cloud's transmittance over [0, tEnd] along x + t w, by ratio tracking under the shell's
+  // majorant (unbiased), with Russian roulette once it falls below 0.1.
+  template <class Rng>
+  double transmittance(const glm::dvec3& x, const glm::dvec3& w, double tEnd, Rng& rng) const {
+    double t[4];
+    const int n = stretches(x, w, tEnd, t);
+    double T = 1.0;
+    for (int i = 0; i < n; ++i) {
+      for (double s = t[2 * i];;) {
+        s -= std::log(1.0 - rng.uniform()) / majorant;
+        if (s >= t[2 * i + 1]) break;
+        T *= std::max(1.0 - extinction(x + w * s) / majorant, 0.0);
+        if (T < 0.1) {
+          if (rng.uniform() >= T / 0.1) return 0.0;
+          T = 0.1;
+        }
+      }
+    }
+    return T;
+  }
+};
+
+// The largest density the layer can have: the noise's is at most 1, a shape's its strength.
+double largestCloudDensity(const dbl::PatternParams& q) {
+  double most = 1.0;
+  for (int i = 0; i < q.cloudBlobCount; ++i) most = std::max(most, double(q.cloudBlobStrengths[i / 4][i % 4]));
+  for (int i = 0; i < q.cloudSplineCount; ++i) most = std::max(most, double(q.cloudSplineSpans[i].w));
+  return most;
+}
+
+CloudField cloudFieldFor(const dbl::SkyParams& p, const PathTracerOptions& o, const glm::dvec3& d, const glm::dvec3& up) {
+  CloudField f;
+  if (!o.clouds || o.clouds->cloudsEnabled == 0 || o.clouds->cloudProjection != dbl::kCloudProjectionLayer) return f;
+  const dbl::PatternParams& q = *o.clouds;
+  f.q = &q;
+  f.R = p.planetRadius;
+  f.viewer = std::max(p.viewerAltitude, 0.0);
+  f.base = q.cloudBaseKm;
+  f.thick = std::max(q.cloudThicknessKm, 1e-3);  // as the march
+  f.lod = o.cloudLod >= 0.0 ? o.cloudLod : dbl::cloudViewDetailLod(p, q, d, up);
+  f.sigma = q.cloudOpticalDepth / f.thick;
+  f.majorant = std::max(f.sigma * largestCloudDensity(q), 1e-12);
+  f.albedo = glm::clamp(glm::dvec3(q.cloudTint), 0.0, 1.0);
+  f.inner = f.R + f.base;
+  f.outer = f.R + f.base + f.thick;
+  return f;
 }
 
 // Runs task(i) for i in 0 .. count - 1 on every core (each i once, in no particular order).
@@ -274,6 +371,16 @@ struct Tracer {
   const PathTracerOptions& o;
   double R, top, majorant;
   const PathGuide* guide;
+  CloudField clouds;
+
+  // The cloud's transmittance along x + t w over [0, t] (1 without clouds).
+  double cloudTransmittance(const glm::dvec3& x, const glm::dvec3& w, double t, Random& rng) const {
+    return clouds.q ? clouds.transmittance(x, w, t, rng) : 1.0;
+  }
+  // ... and from x towards the sun, out of the shell.
+  double cloudShadow(const glm::dvec3& x, Random& rng) const {
+    return clouds.q ? clouds.transmittance(x, p.sunDirection, 2.0 * top, rng) : 1.0;
+  }
 
   // The sun's light at x (altitude h), through the atmosphere, 0 in the planet's shadow.
   glm::dvec3 sunAt(const glm::dvec3& x) const {
@@ -359,7 +466,9 @@ struct Tracer {
         const Medium m = mediumAt(p, std::max(glm::length(y) - R, 0.0));
         const glm::dvec3 sun = sunAt(y);
         if (!(sun.x > 0.0 || sun.y > 0.0 || sun.z > 0.0)) continue;
-        const glm::dvec3 T = glm::exp(-(depth[k] + depthOver(x, w, edge[k], t)));
+        const double clouded = clouds.q ? cloudTransmittance(x, w, t, rng) * cloudShadow(y, rng) : 1.0;
+        if (!(clouded > 0.0)) continue;
+        const glm::dvec3 T = glm::exp(-(depth[k] + depthOver(x, w, edge[k], t))) * clouded;
         out += T * (m.rayleigh * phaseR + m.mie * phaseM) * sun * (dt * total / pdf[k] / kEvents);
       }
     }
@@ -367,7 +476,10 @@ struct Tracer {
       const glm::dvec3 g = x + w * tEnd;
       const glm::dvec3 n = glm::normalize(g);
       const double cosSun = glm::dot(n, p.sunDirection);
-      if (cosSun > 0.0) out += glm::exp(-depth[kSteps]) * p.groundAlbedo / kPiD * cosSun * sunAt(n * R);
+      if (cosSun > 0.0) {
+        const double clouded = clouds.q ? cloudTransmittance(x, w, tEnd, rng) * cloudShadow(n * R, rng) : 1.0;
+        out += glm::exp(-depth[kSteps]) * clouded * p.groundAlbedo / kPiD * cosSun * sunAt(n * R);
+      }
     }
     return out;
   }
@@ -389,36 +501,78 @@ struct Tracer {
       const bool toGround = tGround >= 0.0 && tGround < tTop;
       const double tEnd = toGround ? tGround : std::max(tTop, 0.0);
       // The next scattering's light from the sun along this segment, in expectation.
-      if (o.maxOrder <= 0 || order < o.maxOrder) L += beta * segmentLight(x, w, tEnd, toGround, rng);
-      // Delta tracking with spectral weights (Kutz et al. 2017, the average-based probabilities).
+      // (A segment that starts inside the cloud layer takes its next events at its collisions
+      // instead, the air's share with the cloud's: its light is mostly the cloud's, which the
+      // expectation along the segment would track through the cloud at every one of its events.
+      // The choice depends only on where the segment starts, so both estimates stay unbiased.)
+      const bool fromCloud = clouds.q && clouds.contains(x);
+      const bool nextEvents = o.maxOrder <= 0 || order < o.maxOrder;
+      if (nextEvents && !fromCloud) L += beta * segmentLight(x, w, tEnd, toGround, rng);
+      // Delta tracking with spectral weights (Kutz et al. 2017, the average-based probabilities),
+      // in pieces: the air's majorant, plus the cloud's inside the shell.
+      double pieceEnd[5] = {tEnd};
+      bool pieceCloud[5] = {false};
+      int pieces = 1;
+      if (clouds.q) {
+        double c[4];
+        const int n = clouds.stretches(x, w, tEnd, c);
+        pieces = 0;
+        double at = 0.0;
+        for (int i = 0; i < n; ++i) {
+          if (c[2 * i] > at) {
+            pieceEnd[pieces] = c[2 * i];
+            pieceCloud[pieces++] = false;
+          }
+          pieceEnd[pieces] = c[2 * i + 1];
+          pieceCloud[pieces++] = true;
+          at = c[2 * i + 1];
+        }
+        if (at < tEnd || pieces == 0) {
+          pieceEnd[pieces] = tEnd;
+          pieceCloud[pieces++] = false;
+        }
+      }
       double t = 0.0;
       bool scattered = false;
       Medium m{};
-      while (true) {
-        t -= std::log(1.0 - rng.uniform()) / majorant;
-        if (t >= tEnd) break;
+      for (int piece = 0; piece < pieces;) {
+        const double bound = pieceCloud[piece] ? majorant + clouds.majorant : majorant;
+        t -= std::log(1.0 - rng.uniform()) / bound;
+        if (t >= pieceEnd[piece]) {
+          t = pieceEnd[piece++];  // the flight starts anew at the piece's end (memoryless)
+          continue;
+        }
         const glm::dvec3 y = x + w * t;
         m = mediumAt(p, std::max(glm::length(y) - R, 0.0));
-        const glm::dvec3 scatter = m.rayleigh + m.mie, absorb = glm::max(m.extinction - scatter, 0.0),
-                         null = glm::max(glm::dvec3(majorant) - m.extinction, 0.0);
+        if (pieceCloud[piece]) {
+          const double c = clouds.extinction(y);
+          m.cloud = clouds.albedo * c;
+          m.extinction += glm::dvec3(c);
+        }
+        const glm::dvec3 scatter = m.rayleigh + m.mie + m.cloud, absorb = glm::max(m.extinction - scatter, 0.0),
+                         null = glm::max(glm::dvec3(bound) - m.extinction, 0.0);
         const double cs = average(scatter * beta), ca = average(absorb * beta), cn = average(null * beta),
                      sum = cs + ca + cn;
         if (!(sum > 0.0)) return L;
         const double xi = rng.uniform() * sum;
         if (xi < ca) return L;  // absorbed
         if (xi < ca + cs) {
-          beta /= majorant * (cs / sum);  // times sigma_s, applied with the phase below
+          beta /= bound * (cs / sum);  // times sigma_s, applied with the phase below
           x = y;
           scattered = true;
           break;
         }
-        beta *= null / (majorant * (cn / sum));
+        beta *= null / (bound * (cn / sum));
       }
       if (!scattered) {
         if (!toGround || o.blackGround) return L;  // out to space, or into a black ground
         x += w * tGround;
         const glm::dvec3 n = glm::normalize(x);
         x = n * R;  // on the ground exactly
+        if (fromCloud && nextEvents) {
+          const double cosSun = glm::dot(n, p.sunDirection);
+          if (cosSun > 0.0) L += beta * p.groundAlbedo / kPiD * cosSun * sunAt(x) * cloudShadow(x, rng);
+        }
         ++order;
         // (its next event was taken with the segment's)
         if (o.maxOrder > 0 && order >= o.maxOrder) return L;
@@ -428,27 +582,55 @@ struct Tracer {
         beta *= p.groundAlbedo;
         x += n * 1e-9;
       } else {
+        // The sun's light scattered here by the cloud (the air's was taken with the segment's).
+        // (and the air's too, on a segment from inside the cloud layer).
+        const double cloudShare = average(m.cloud) / std::max(average(m.rayleigh + m.mie + m.cloud), 1e-300);
+        if ((cloudShare > 0.0 || fromCloud) && nextEvents) {
+          const glm::dvec3 sun = sunAt(x);
+          if (sun.x > 0.0 || sun.y > 0.0 || sun.z > 0.0) {
+            const double nu = std::clamp(glm::dot(w, p.sunDirection), -1.0, 1.0);
+            glm::dvec3 phase = m.cloud * dbl::cloudPhase(nu);
+            if (fromCloud) phase += m.rayleigh * dbl::rayleighPhase(nu) + m.mie * dbl::cornetteShanksPhase(p.mieG, nu);
+            L += beta * phase * sun * cloudShadow(x, rng);
+          }
+        }
         ++order;  // (its next event was taken with the segment's)
         if (o.maxOrder > 0 && order >= o.maxOrder) return L;
-        // The next direction from a mixture: with probability guideFraction the guide, else
-        // uniform (Rayleigh-like) or Henyey-Greenstein at g (Mie-like); weighted by the phase
-        // functions over the whole mixture's density (one-sample multiple importance sampling).
+        // The next direction from a mixture: with probability guideFraction the guide (of the
+        // air's share), else the cloud's phase function (its share), uniform (Rayleigh-like) or
+        // Henyey-Greenstein at g (Mie-like); weighted by the phase functions over the whole
+        // mixture's density (one-sample multiple importance sampling).
         const double q = average(m.rayleigh) / std::max(average(m.rayleigh + m.mie), 1e-300);
         GuideFrame frame;
-        if (o.guideFraction > 0.0) frame = guideFrame(*guide, x, p.sunDirection, R);
-        const double a = frame.cdf ? std::clamp(o.guideFraction, 0.0, 1.0) : 0.0;
+        if (o.guideFraction > 0.0 && cloudShare < 1.0) frame = guideFrame(*guide, x, p.sunDirection, R);
+        const double a = frame.cdf ? std::clamp(o.guideFraction, 0.0, 1.0) * (1.0 - cloudShare) : 0.0;
         glm::dvec3 next;
         if (a > 0.0 && rng.uniform() < a) {
           next = sampleGuide(frame, rng.uniform(), rng.uniform(), rng.uniform(), rng.uniform());
+        } else if (cloudShare > 0.0 && rng.uniform() * (1.0 - a) < cloudShare) {
+          const double g = rng.uniform() < double(dbl::kCloudBackwardWeight) ? double(dbl::kCloudBackwardG)
+                                                                              : double(dbl::kCloudForwardG);
+          next = aroundAxis(w, sampleHenyeyGreenstein(g, rng.uniform()), 2.0 * kPiD * rng.uniform());
         } else {
           const double cosTheta =
               rng.uniform() < q ? 1.0 - 2.0 * rng.uniform() : sampleHenyeyGreenstein(p.mieG, rng.uniform());
           next = aroundAxis(w, cosTheta, 2.0 * kPiD * rng.uniform());
         }
         const double c = std::clamp(glm::dot(w, next), -1.0, 1.0);
-        const double pdfPhase = q / (4.0 * kPiD) + (1.0 - q) * henyeyGreenstein(p.mieG, c);
-        const double pdf = (1.0 - a) * pdfPhase + (a > 0.0 ? a * guideDensity(frame, next) : 0.0);
-        beta *= (m.rayleigh * dbl::rayleighPhase(c) + m.mie * dbl::cornetteShanksPhase(p.mieG, c)) / pdf;
+        double pdfPhase = q / (4.0 * kPiD) + (1.0 - q) * henyeyGreenstein(p.mieG, c);
+        glm::dvec3 phase = m.rayleigh * dbl::rayleighPhase(c) + m.mie * dbl::cornetteShanksPhase(p.mieG, c);
+        double pdf = 0.0;
+        if (cloudShare > 0.0) {
+          // The mixture without the guide: cloudShare of the cloud's lobes, the rest the air's.
+          const double cloudPdf = (1.0 - double(dbl::kCloudBackwardWeight)) * henyeyGreenstein(dbl::kCloudForwardG, c) +
+                                  double(dbl::kCloudBackwardWeight) * henyeyGreenstein(dbl::kCloudBackwardG, c);
+          const double rest = 1.0 - a;  // the share not drawn from the guide
+          pdf = cloudShare * cloudPdf + (rest - cloudShare) * pdfPhase + (a > 0.0 ? a * guideDensity(frame, next) : 0.0);
+          phase += m.cloud * dbl::cloudPhase(c);
+        } else {
+          pdf = (1.0 - a) * pdfPhase + (a > 0.0 ? a * guideDensity(frame, next) : 0.0);
+        }
+        beta *= phase / pdf;
         w = next;
       }
       // Russian roulette from the fourth event on.
@@ -478,7 +660,7 @@ PathTracedRadiance pathTraceRadiance(const dbl::SkyParams& p, const glm::dvec3& 
     own = buildPathGuide(p);
     guide = &own;
   }
-  const Tracer tracer{p, options, R, top, majorant, guide};
+  const Tracer tracer{p, options, R, top, majorant, guide, cloudFieldFor(p, options, d, up)};
   const glm::dvec3 start = glm::normalize(up) * (R + std::max(p.viewerAltitude, 0.0));
   const glm::dvec3 w = glm::normalize(d);
   const std::uint64_t base = options.seed ^ hashDirection(d);

@@ -101,6 +101,36 @@ struct MultipleScatteringBenchRow {
 std::vector<MultipleScatteringBenchRow> runMultipleScatteringBench(const BenchOptions& options);
 std::string formatMultipleScatteringBench(const std::vector<MultipleScatteringBenchRow>& rows);
 
+// The cloud layer against the path-traced cloud reference (path_tracer.h, PathTracerOptions::
+// clouds): for each preset with a cloud layer, the sun at 45, 6 and 1 degrees, the viewer on the
+// ground below the layer and above it; probe directions (a Fibonacci set of the view's half of
+// the sphere, the horizon +-2 degrees left out), the march of the integrated tier (the sky's
+// multiple scattering on, the sun disk hidden) against the path tracer's mean. Luminance: the
+// relative error per direction, |Y - Y_pt| / max(Y_pt, 1e-3 x the mean), its RMS and p99, and
+// the same over the directions the cloud changes by more than 10 % (the march with and without
+// it); colour: the RMS over directions of the largest channel's relative error of rgb / Y.
+struct CloudBenchRow {
+  std::string sky;                    // "cumulus-afternoon, sun 45°, below"
+  ErrorStats luminance;               // every probe direction
+  ErrorStats cloudedLuminance;        // where the clouds change the march by more than 10 %
+  double colourRms = 0.0;
+  double meanRatio = 0.0;             // mean march luminance / mean path-traced (through cloud)
+  double worstSe = 0.0;               // the path tracer's largest relative SE of a luminance
+  int minPaths = 0, maxPaths = 0;
+  double marchNs = 0.0;               // the march's CPU cost per direction (median, one thread)
+  double seconds = 0.0;               // the path tracer's time for the row
+};
+struct CloudBenchOptions {
+  bool quick = false;       // 8 directions, 256 paths, one sun and viewer per preset (CI smoke test)
+  int directions = 24;
+  double targetRelativeError = 0.015;
+  int maxPaths = 1 << 16;
+};
+std::vector<CloudBenchRow> runCloudBench(const std::vector<std::pair<std::string, Style>>& presets,
+                                         const CloudBenchOptions& options,
+                                         const std::function<void(const std::string&)>& log = {});
+std::string formatCloudBench(const std::vector<CloudBenchRow>& rows, const CloudBenchOptions& options);
+
 // The speed/accuracy chart of a model bench as an SVG: ns/direction (log) against the RMS
 // error (log; the larger of the sky's and the horizon band's), one point per tier x samples x
 // sky, and the Pareto front (no point both cheaper and more exact) drawn through them.

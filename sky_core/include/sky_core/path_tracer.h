@@ -9,7 +9,12 @@
 // the sunlit air to see it; scattering by Rayleigh's and Cornette-Shanks' phase functions, a
 // Lambertian ground of the style's albedo (or a black one), every order, Russian roulette from
 // the fourth.
-// The sun disk itself is not part of it (as the reference's sky).
+// The sun disk itself is not part of it (as the reference's sky). With a cloud layer it traces
+// the clouds too (PathTracerOptions::clouds): free paths by delta tracking under a majorant that
+// adds the cloud's only inside the layer's shell, a cloud's share of each scattering drawn from
+// its phase function, the sun's light at a cloud's scattering by next-event estimation (the air's
+// transmittance by quadrature, the cloud's by ratio tracking), and the next events along each
+// segment dimmed by the cloud's transmittance to them and from them towards the sun.
 //
 // Directions after a scattering are drawn from a one-sample mixture of the phase functions and
 // a guide (PathGuide): a table, per altitude and sun zenith cosine, of where the sky's
@@ -25,6 +30,7 @@
 #include <glm/glm.hpp>
 
 #include "sky_core/model.h"
+#include "sky_core/pattern.h"
 #include "sky_core/reference.h"
 
 namespace sky {
@@ -64,6 +70,16 @@ struct PathTracerOptions {
   // sky build it once).
   double guideFraction = 0.5;
   const PathGuide* guide = nullptr;
+  // The cloud layer (projection "layer"; null, or clouds off: the clear sky): a medium beside the
+  // air, with the march's own density field (pattern.glsl's cloudLayerDensityAt, in double) read
+  // at one detail level everywhere, cloudLod (below 0: the level the march reads along the
+  // camera ray, cloudViewDetailLod); extinction cloudOpticalDepth / thickness per unit density,
+  // the cloud's tint its single-scattering albedo, cloudPhase its phase function. The layer's
+  // frame is the march's: km from the ground point below the viewer, up along +Y (so `up` must
+  // be +Y when there are clouds). Light reaches a cloud through the air (the reference's sun
+  // transmittance) and through the cloud (ratio tracking); every order, the ground's albedo.
+  const dbl::PatternParams* clouds = nullptr;
+  double cloudLod = -1.0;
 };
 
 struct PathTracedRadiance {

@@ -33,6 +33,7 @@
   Real cloudAltitude(IN(Real3) x, Real R, Real rx);                                                  \
   Real2 cloudShellSegment(Real R, Real h, Real mu, Real base, Real top);                             \
   Real cloudLayerDensityAt(IN(PatternParams) q, IN(Real3) x, Real hf, Real h, Real lod);             \
+  Real cloudViewDetailLod(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) d, IN(Real3) up);          \
   CloudVolume cloudLayerVolume(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) d, IN(Real3) up);     \
   Real3 compositeCloudVolume(IN(SkyParams) p, IN(Real3) d, IN(Real3) up, IN(Real3) sky, IN(CloudVolume) c); \
   Real cloudSplineMask(IN(PatternParams) q, IN(Real3) d);                                            \
