@@ -531,13 +531,23 @@ Real2 cloudShellSegment(Real R, Real h, Real mu, Real base, Real top) {
 // One ray of sunlight through the layer from x (km) at height fraction hf: the optical depth of
 // the clouds' bodies (the steps are too long to resolve the detail) along kCloudShadowSteps steps
 // towards the sun, each twice as long as the one before, over the path to the layer's top (or
-// base) or kCloudShadowReach features, whichever is shorter. Equal steps over a low sun's long path would
-// sample far-apart clouds and band the shading.
+// base) or kCloudShadowReach features, whichever is shorter, and beyond the reach the layer's mean
+// density over the rest of the path (a low sun's light crosses tens of km of the layer: at 1
+// degree the path out of a 1.5 km layer is 66 km on the curved Earth). The path out of the
+// layer is the sphere's, from x's own vertical (far from the viewer the sun stands lower or
+// higher than overhead). Equal steps over a low sun's long path would sample far-apart clouds
+// and band the shading.
 Real cloudShadowDepth(IN(PatternParams) q, IN(Real3) x, Real hf, IN(Real3) toSun, Real R, Real h, Real sigma, Real base,
                       Real thick) {
   Real reach = kCloudShadowReach / q.cloudWind.w;
   // The path inside the layer: up to its top, or down to its base for a sun below the horizon.
-  Real inside = (toSun.y > Real(0)) ? thick * (Real(1) - hf) / toSun.y : thick * hf / max(-toSun.y, Real(1e-6));
+  Real3 fromCentre = x + Real3(0, R, 0);
+  Real rx = length(fromCentre);
+  Real alt = (hf * thick) + base;
+  Real b = rx * dot(toSun, fromCentre / rx);
+  Real top = base + thick;
+  Real tBase = sphereEntryDistance(b, (alt - base) * (Real(2) * R + alt + base));
+  Real inside = (tBase >= Real(0)) ? tBase : max(sphereExitDistance(b, (alt - top) * (Real(2) * R + alt + top)), Real(0));
   Real path = min(inside, reach);
   Real unit = path / (exp2(Real(kCloudShadowSteps)) - Real(1));
   Real tau = Real(0);
@@ -545,12 +555,13 @@ Real cloudShadowDepth(IN(PatternParams) q, IN(Real3) x, Real hf, IN(Real3) toSun
   Real step = unit;
   for (int k = 0; k < kCloudShadowSteps; ++k) {
     Real3 y = x + toSun * (start + Real(0.5) * step);
-    Real alt = cloudAltitude(y, R, length(y + Real3(0, R, 0)));
-    tau += cloudLayerDensityAt(q, y, (alt - base) / thick, h, Real(0)) * sigma * step;
+    Real altY = cloudAltitude(y, R, length(y + Real3(0, R, 0)));
+    tau += cloudLayerDensityAt(q, y, (altY - base) / thick, h, Real(0)) * sigma * step;
     start += step;
     step *= Real(2);
   }
-  return tau;
+  // The rest of the path at the layer's mean density (its coverage's, over its height profile).
+  return tau + max(inside - path, Real(0)) * sigma * q.cloudCoverage * kCloudMeanMask * kCloudMeanProfile;
 }
 
 // Where in each view step the density is sampled, in [0, 1): a hash of d quantised to 2^-13, the
@@ -604,6 +615,11 @@ CloudVolume cloudLayerVolume(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) d, 
   Real dt = span / count;
   Real lod = cloudViewStepLod(q, dt, mu);
   Real jitter = cloudStepJitter(d);
+  // The light from below the layer is the ground's and the haze's, which the layer shadows: its
+  // covered fraction passes only the clouds' diffuse transmittance (two-stream, through the mean
+  // column's optical depth).
+  Real meanColumn = q.cloudOpticalDepth * kCloudMeanMask * kCloudMeanProfile;
+  Real groundShadow = Real(1) - q.cloudCoverage + q.cloudCoverage / (Real(1) + kCloudDiffusionSlope * meanColumn);
   for (int i = 0; i < kCloudMaxViewSteps + 1; ++i) {
     Real t0 = seg.x + Real(i) * dt;
     if (!(t0 < seg.y)) break;
@@ -641,9 +657,10 @@ CloudVolume cloudLayerVolume(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) d, 
       scattered = sunAtCloud * (octaves * powder);
     }
     // The sky's light from above and below, through the cloud above and below this point
-    // (isotropic: half of each hemisphere's mean radiance per unit scattering).
+    // (isotropic: half of each hemisphere's mean radiance per unit scattering; the light from
+    // below in the layer's own shadow).
     Real3 ambient = Real(0.5) * (Real3(q.cloudAmbientTop) * exp(-sigmaT * thick * (Real(1) - hf) * Real(0.5)) +
-                                 Real3(q.cloudAmbientBottom) * exp(-sigmaT * thick * hf * Real(0.5)));
+                                 groundShadow * Real3(q.cloudAmbientBottom) * exp(-sigmaT * thick * hf * Real(0.5)));
     Real3 source = tint * (scattered + ambient);  // per unit sigma_s (albedo = tint)
     // Frostbite's energy-conserving step: (S - S e^{-sigma dt}) / sigma with S = sigma source.
     Real stepT = exp(-sigmaT * len);

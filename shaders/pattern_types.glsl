@@ -74,6 +74,9 @@ const int kCloudMaxViewSteps = 96;    // and at most
 const int kCloudShadowSteps = 3;      // towards the sun from each
 const Real kCloudShadowReach = Real(2);  // features: how far towards the sun the shadow looks, at most
 const Real kCloudCirrusStretch = Real(6);  // streaks: features this many times longer along the wind
+// The layer's diffuse transmittance, two-stream 1 / (1 + 3/4 (1 - g) tau), with g the mean cosine
+// of the two-lobe phase above: 0.5 x 0.8 + 0.5 x (-0.5) = 0.15.
+const Real kCloudDiffusionSlope = Real(0.6375);
 const Real kCloudPowder = Real(0.6);  // Beer-powder: how much darker a cloud's sunlit edge's far side is
 // Wrenninge's multiple-scattering octaves: each scatters a^i as much, sees b^i the optical depth
 // towards the sun and a phase of c^i the anisotropy.
@@ -87,6 +90,7 @@ const Real kCloudOctaveC = Real(0.5);
 const Real kCloudDetailFadeStart = Real(12);
 const Real kCloudDetailFadeEnd = Real(60);
 const Real kCloudMeanMask = Real(0.6);        // the coverage mask's mean where it is not 0 (soft edges)
+const Real kCloudMeanProfile = Real(0.75);    // the height profiles' mean over the layer (about 0.8 fbm and cumulus, 0.5 cirrus)
 const Real kCloudVerticalSquash = Real(0.5);  // the clouds' bodies change this much slower with height
 const int kCloudShapeOctaves = 2;             // octaves of a cloud's body; the rest are detail
 const Real kCloudDetailLodBias = Real(0.5);   // detail octaves kept beyond two samples per period

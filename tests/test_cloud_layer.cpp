@@ -167,10 +167,10 @@ TEST_CASE("cloud layer: deterministic, and continuous across a cube face's edge"
 
 TEST_CASE("cloud layer: at sunset the clouds away from the sun are darker than those towards it") {
   // Towards the sun the cloud phase's forward peak lights the thin parts and the edges; away
-  // from it the viewer sees the sunlit faces through the backward lobe. Measured 0.67 (the
-  // faces are lit since the shadow march stops at the layer's top: session 6); the bound was
-  // 0.6 when it was written, against a shadow march that darkened those faces, and was never
-  // run by ctest until the test names lost their ';' (doctest_discover_tests split them).
+  // from it the viewer sees the faces the low sun reaches only through tens of km of layer.
+  // Measured on what the viewer sees through cloud (the composed radiance where the layer is
+  // opaque): 0.44 here; the path tracer gives 0.68 for the same sky (8 directions, 8192 paths),
+  // where the march before the shadow's long path was 5-15 times too bright on both sides.
   Style s = layerStyle(0.6);
   s.sun.elevationDeg = 4.0;
   s.sun.azimuthDeg = 0.0;
@@ -182,7 +182,7 @@ TEST_CASE("cloud layer: at sunset the clouds away from the sun are darker than t
       for (double e = 8; e <= 30; e += 4) {
         const gpu::CloudVolume v = volume(sky, azEl(az + da, e));
         if (v.alpha > 0.2f) {
-          sum += glm::dvec3(v.radiance);
+          sum += sky.radiance(azEl(az + da, e));
           ++n;
         }
       }
@@ -190,22 +190,27 @@ TEST_CASE("cloud layer: at sunset the clouds away from the sun are darker than t
     return sum / double(n);
   };
   const glm::dvec3 towards = mean(0.0), away = mean(180.0);
-  MESSAGE("cloud radiance towards the sun " << luminance(towards) << ", away " << luminance(away));
+  MESSAGE("through cloud, towards the sun " << luminance(towards) << ", away " << luminance(away));
   CHECK(luminance(away) < 0.8 * luminance(towards));
 }
 
-TEST_CASE("cloud layer: a distant cloud is nearer the horizon's colour than an overhead one") {
-  // The same full cover seen overhead and 3° up: its difference from the clear sky there,
-  // relative to that sky, shrinks with distance (the air in front adds the haze).
+TEST_CASE("cloud layer: a distant cloud is seen through the air in front of it, an overhead one barely") {
+  // The same full cover seen overhead and 3° up: how much of what the viewer sees is the air
+  // between (its in-scattering, and its transmittance dimming the cloud), against the cloud and
+  // the sky behind it composed without that air. (Not the contrast against the clear sky: under a
+  // full cover the path tracer's horizon is not the clear sky's, the air beneath it is shadowed.)
   const Style cloudy = layerStyle(1.0), clear = layerStyle(0.0);
   const SkyEvaluator a(cloudy, ModelTier::Integrated), b(clear, ModelTier::Integrated);
-  auto contrast = [&](const glm::dvec3& d) {
-    const glm::dvec3 x = a.radiance(d), y = b.radiance(d);
-    return luminance(glm::abs(x - y)) / luminance(y);
+  auto airShare = [&](const glm::dvec3& d) {
+    const gpu::CloudVolume v = volume(a, d);
+    const glm::dvec3 seen = a.radiance(d), sky = b.radiance(d);
+    const glm::dvec3 withoutAir = sky * (1.0 - double(v.alpha)) + glm::dvec3(v.radiance) * double(v.alpha);
+    return luminance(glm::abs(seen - withoutAir)) / luminance(seen);
   };
-  const double overhead = contrast(azEl(90, 80)), distant = contrast(azEl(90, 3));
-  MESSAGE("contrast against the clear sky: overhead " << overhead << ", 3° up " << distant);
-  CHECK(distant < 0.5 * overhead);
+  const double overhead = airShare(azEl(90, 80)), distant = airShare(azEl(90, 3));
+  MESSAGE("the air's share of what is seen: overhead " << overhead << ", 3° up " << distant);
+  CHECK(distant > 0.3);
+  CHECK(distant > 3.0 * overhead);
   // And the air's transmittance to a distant cloud is well below 1.
   const gpu::CloudVolume v = volume(a, azEl(90, 3));
   CHECK(v.distance > 20.0f);
