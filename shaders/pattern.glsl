@@ -560,8 +560,14 @@ Real cloudShadowDepth(IN(PatternParams) q, IN(Real3) x, Real hf, IN(Real3) toSun
     start += step;
     step *= Real(2);
   }
-  // The rest of the path at the layer's mean density (its coverage's, over its height profile).
-  return tau + max(inside - path, Real(0)) * sigma * q.cloudCoverage * kCloudMeanMask * kCloudMeanProfile;
+  // The rest of the path through a broken layer: n features, each covered with probability c and
+  // then of optical depth tau1 (its mean density over a feature's length), each passing
+  // (1 - c) + c e^-tau1 of the light; the mean transmittance of such a layer, not the transmittance
+  // of its mean density, which would darken every gap the light finds.
+  Real features = max(inside - path, Real(0)) * q.cloudWind.w;
+  Real tau1 = sigma * kCloudMeanMask * kCloudMeanProfile / q.cloudWind.w;
+  Real c = clamp(q.cloudCoverage, Real(0), Real(1));
+  return tau - features * log(max(Real(1) - c + c * exp(-tau1), Real(1e-30)));
 }
 
 // Where in each view step the density is sampled, in [0, 1): a hash of d quantised to 2^-13, the
@@ -619,6 +625,10 @@ CloudVolume cloudLayerVolume(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) d, 
   // covered fraction passes only the clouds' diffuse transmittance (two-stream, through the mean
   // column's optical depth).
   Real meanColumn = q.cloudOpticalDepth * kCloudMeanMask * kCloudMeanProfile;
+  // Each of Wrenninge's octaves scatters this much of the one before: the share of light a layer
+  // of the style's optical depth scatters again rather than lets out (two-stream: a thin cirrus
+  // sheet passes most of it on, a deck of cumulus or stratus keeps it).
+  Real octaveWeight = kCloudDiffusionSlope * q.cloudOpticalDepth / (Real(1) + kCloudDiffusionSlope * q.cloudOpticalDepth);
   Real groundShadow = Real(1) - q.cloudCoverage + q.cloudCoverage / (Real(1) + kCloudDiffusionSlope * meanColumn);
   for (int i = 0; i < kCloudMaxViewSteps + 1; ++i) {
     Real t0 = seg.x + Real(i) * dt;
@@ -650,7 +660,7 @@ CloudVolume cloudLayerVolume(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) d, 
         Real phase = mix(henyeyGreensteinPhase(kCloudForwardG * c, nu), henyeyGreensteinPhase(kCloudBackwardG * c, nu),
                          kCloudBackwardWeight);
         octaves += a * phase * exp(-b * tauSun);
-        a *= kCloudOctaveA;
+        a *= octaveWeight;
         b *= kCloudOctaveB;
         c *= kCloudOctaveC;
       }

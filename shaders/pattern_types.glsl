@@ -78,10 +78,10 @@ const Real kCloudCirrusStretch = Real(6);  // streaks: features this many times 
 // of the two-lobe phase above: 0.5 x 0.8 + 0.5 x (-0.5) = 0.15.
 const Real kCloudDiffusionSlope = Real(0.6375);
 const Real kCloudPowder = Real(0.6);  // Beer-powder: how much darker a cloud's sunlit edge's far side is
-// Wrenninge's multiple-scattering octaves: each scatters a^i as much, sees b^i the optical depth
-// towards the sun and a phase of c^i the anisotropy.
+// Wrenninge's multiple-scattering octaves: each scatters a^i as much (a from the style's optical
+// depth, pattern.glsl's cloudLayerVolume), sees b^i the optical depth towards the sun and a phase
+// of c^i the anisotropy.
 const int kCloudScatterOctaves = 3;
-const Real kCloudOctaveA = Real(0.5);
 const Real kCloudOctaveB = Real(0.5);
 const Real kCloudOctaveC = Real(0.5);
 // Where a feature looks this many times smaller than overhead (distance over the layer's
