@@ -386,7 +386,9 @@ Real remapRange(Real v, Real lo, Real hi, Real newLo, Real newHi) {
 // Lattice coordinates of x (km, altitude alt) for the body's noise.
 Real3 cloudBodyCoordinates(IN(PatternParams) q, IN(Real3) x, Real alt) {
   Real f = q.cloudWind.w;  // 1 / feature size
-  Real3 y = Real3(x.x * f, alt * f * kCloudVerticalSquash, x.z * f);
+  // (An fbm layer's bodies change with height as fast as across: lenses, not towers.)
+  Real squash = (q.cloudType == kCloudTypeFbm) ? Real(1) : kCloudVerticalSquash;
+  Real3 y = Real3(x.x * f, alt * f * squash, x.z * f);
   if (q.cloudType == kCloudTypeCirrus) {
     // Streaks: squeeze the coordinate along the wind, then warp it sideways with a coarse field.
     Real3 wind = Real3(q.cloudWind);
@@ -486,7 +488,17 @@ Real cloudLayerDensityAt(IN(PatternParams) q, IN(Real3) x, Real hf, Real h, Real
     y = cloudBodyCoordinates(q, x, alt);
     u = cloudBodyNoise(q, y);
   }
-  Real erode = (q.cloudType == kCloudTypeCumulus) ? Real(0.35) * hf : Real(0);
+  // How much higher the coverage cut sits at this height: cumulus towers narrow as they rise;
+  // an fbm layer's bodies are lenses, thinning towards its base and its top (without it an
+  // outline that barely changes with height extrudes through the layer as a column, and seen
+  // upwards the columns' sides converge on the zenith as streaks), the less so the more of the
+  // sky the layer covers (a deck keeps its flat base) and the thinner it is than a feature (a
+  // sheet has no room for lenses).
+  Real lens = Real(2) * hf - Real(1);
+  Real erode = (q.cloudType == kCloudTypeCumulus) ? Real(0.35) * hf
+               : (q.cloudType == kCloudTypeFbm)   ? kCloudLensErosion * (Real(1) - q.cloudCoverage) *
+                                                          min(q.cloudThicknessKm * q.cloudWind.w, Real(1)) * lens * lens
+                                                  : Real(0);
   Real body = cloudCoverageMask(q, u - erode);
   // Detail erodes what the body fills (only there: empty space costs the body alone).
   if (body > Real(0) && fade < Real(1)) {

@@ -90,6 +90,7 @@ const Real kCloudOctaveC = Real(0.5);
 const Real kCloudDetailFadeStart = Real(12);
 const Real kCloudDetailFadeEnd = Real(60);
 const Real kCloudMeanMask = Real(0.6);        // the coverage mask's mean where it is not 0 (soft edges)
+const Real kCloudLensErosion = Real(0.6);    // fbm layer: the coverage cut up to this much higher at its base and top (x (1 - coverage))
 const Real kCloudMeanProfile = Real(0.75);    // the height profiles' mean over the layer (about 0.8 fbm and cumulus, 0.5 cirrus)
 const Real kCloudVerticalSquash = Real(0.5);  // the clouds' bodies change this much slower with height
 const int kCloudShapeOctaves = 2;             // octaves of a cloud's body; the rest are detail

@@ -278,3 +278,54 @@ TEST_CASE("cloud layer: a shape keeps its outline, and the heart drawn in the sk
     }
   }
 }
+
+TEST_CASE("cloud layer: an fbm layer's bodies change with height as fast as across, and every type thins towards the top (no columns)") {
+  // Seen upwards, bodies that change more slowly with height than across are columns, and the
+  // columns' sides converge on the zenith as streaks (an fbm layer's did: half a feature up its
+  // density correlated 0.51, beside 0.26). Measured as the correlation of the density over
+  // ground points 0.3 km apart between two points half a feature apart, one above the other and
+  // one beside it. Cumulus towers (0.46 against 0.23) and cirrus sheets (0.41 against 0.12
+  // across the wind) are meant to hold together with height: their shapes say so (towers
+  // narrowing as they rise; streaks along the wind), so only fbm, which has no shape of its own,
+  // is held to the same rate up and across.
+  for (const CloudType type : {CloudType::Fbm, CloudType::Cumulus, CloudType::Cirrus}) {
+    CAPTURE(int(type));
+    Style s = layerStyle(0.5, type);
+    const dbl::PatternParams q = makePatternParams(s);
+    const double base = q.cloudBaseKm, thick = q.cloudThicknessKm, half = 0.5 / q.cloudWind.w;
+    auto at = [&](double x, double hf, double z) {
+      return dbl::cloudLayerDensityAt(q, glm::dvec3(x, base + hf * thick, z), hf, 0.0, 4.0);
+    };
+    std::vector<double> here, above, beside;
+    double meanTop = 0.0, meanMiddle = 0.0;
+    for (int i = 0; i < 40; ++i)
+      for (int j = 0; j < 40; ++j) {
+        const double x = -6.0 + 0.3 * i, z = -6.0 + 0.3 * j, hf = 0.5 - 0.5 * half / thick;
+        here.push_back(at(x, hf, z));
+        above.push_back(at(x, hf + half / thick, z));
+        beside.push_back(at(x + half, hf, z));
+        meanTop += at(x, 0.95, z);
+        meanMiddle += at(x, 0.5, z);
+      }
+    auto correlation = [](const std::vector<double>& a, const std::vector<double>& b) {
+      double ma = 0, mb = 0;
+      for (size_t k = 0; k < a.size(); ++k) {
+        ma += a[k] / double(a.size());
+        mb += b[k] / double(b.size());
+      }
+      double sab = 0, saa = 0, sbb = 0;
+      for (size_t k = 0; k < a.size(); ++k) {
+        sab += (a[k] - ma) * (b[k] - mb);
+        saa += (a[k] - ma) * (a[k] - ma);
+        sbb += (b[k] - mb) * (b[k] - mb);
+      }
+      return sab / std::sqrt(std::max(saa * sbb, 1e-300));
+    };
+    const double vertical = correlation(here, above), horizontal = correlation(here, beside);
+    MESSAGE("type " << int(type) << ": half a feature up the density correlates " << vertical << ", beside "
+                    << horizontal << "; the mean at 95 % of the height / at the middle " << meanTop / meanMiddle);
+    if (type == CloudType::Fbm) CHECK(vertical < horizontal + 0.15);
+    CHECK(vertical < 0.6);
+    CHECK(meanTop < 0.5 * meanMiddle);
+  }
+}
