@@ -157,6 +157,10 @@ for cx, cy in centres:
 PY
 echo "$bench" | grep -q "^auto on [0-9]* styles: budget met " && pass || fail "bench --auto: $bench"
 rm -rf "$plotdir"
+# The clouds against the path tracer: one row per preset with a cloud layer, each finite.
+bench=$(cd "$SRC" && "$AOAS" bench --quick --clouds-only 2>/dev/null)
+rows=$(echo "$bench" | grep -c '^| [a-z-]*\.json, sun 45°, below | [0-9.]* % | ')
+[ "$rows" -eq 3 ] && ! echo "$bench" | grep -qi 'nan\|inf' && pass || fail "bench --clouds-only: $bench"
 fi
 
 finish

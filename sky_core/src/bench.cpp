@@ -574,7 +574,7 @@ std::vector<CloudBenchRow> runCloudBench(const std::vector<std::pair<std::string
 std::string formatCloudBench(const std::vector<CloudBenchRow>& rows, const CloudBenchOptions& options) {
   std::ostringstream out;
   out << "The cloud layer's march (integrated tier) against the path-traced cloud reference: " << options.directions
-      << " probe directions per sky, paths per direction until the luminance's SE is "
+      << " probe directions per sky, paths per direction until every channel's SE is "
       << 100.0 * options.targetRelativeError << " % or " << options.maxPaths
       << "; luminance error |Y - Y_pt| / Y_pt, over every direction and over those the clouds change by > 10 %; "
          "colour: the RMS of the largest channel's relative error of rgb / Y\n\n"

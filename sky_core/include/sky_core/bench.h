@@ -122,9 +122,9 @@ struct CloudBenchRow {
 };
 struct CloudBenchOptions {
   bool quick = false;       // 8 directions, 256 paths, one sun and viewer per preset (CI smoke test)
-  int directions = 24;
-  double targetRelativeError = 0.015;
-  int maxPaths = 1 << 16;
+  int directions = 16;
+  double targetRelativeError = 0.03;  // every channel's SE, relative
+  int maxPaths = 1 << 15;
 };
 std::vector<CloudBenchRow> runCloudBench(const std::vector<std::pair<std::string, Style>>& presets,
                                          const CloudBenchOptions& options,
