@@ -1,4 +1,4 @@
-# Sourced by the tests that run a real JavaScript consumer (threejs/run.sh, babylon/run.sh):
+# Sourced by the tests that run a real JavaScript consumer (threejs/run.sh, babylon/run.sh, the runtime's):
 # require_node NAME exits 1 with one clear line when node or npm is missing or Node is older
 # than 18.
 require_node() {
@@ -14,4 +14,12 @@ require_node() {
     echo "$name: FAIL: Node.js $(node --version) is too old (18+ needed)" >&2
     exit 1
   fi
+}
+
+# runtime_copy SRC DIR: the three.js runtime of the checkout SRC as a page loads it, its sources
+# in DIR/src and what its build script generates from shaders/ and the schema in DIR/generated.
+runtime_copy() {
+  mkdir -p "$2/src"
+  cp "$1"/runtime/three/src/*.js "$2/src/"
+  node "$1/runtime/three/scripts/build.mjs" "$2/generated" >/dev/null
 }

@@ -10,9 +10,7 @@ source "$src/tests/require_node.sh"
 require_node runtime_glsl_es
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-mkdir -p "$work/runtime/src"
-cp "$src"/runtime/three/src/*.js "$work/runtime/src/"
-node "$src/runtime/three/scripts/build.mjs" "$work/runtime/generated" >/dev/null
+runtime_copy "$src" "$work/runtime"
 cat > "$work/runtime/emit.mjs" <<'JS'
 import { writeFileSync } from 'node:fs';
 import { skyFragmentShader, skyVertexShader, fullScreenVertexShader, transmittanceBakeShader, multipleScatteringBakeShader, multipleScatteringOrderBakeShader } from './src/shaders.js';

@@ -8,7 +8,5 @@ source "$src/tests/require_node.sh"
 require_node runtime_params
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-mkdir -p "$work/src"
-cp "$src"/runtime/three/src/*.js "$work/src/"
-node "$src/runtime/three/scripts/build.mjs" "$work/generated" >/dev/null
+runtime_copy "$src" "$work"
 node "$src/tests/runtime/check_params.mjs" "$work" "${2:-60}" "${3:-1}"

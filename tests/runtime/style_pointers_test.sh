@@ -7,7 +7,5 @@ source "$src/tests/require_node.sh"
 require_node runtime_style_pointers
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-mkdir -p "$work/src"
-cp "$src"/runtime/three/src/*.js "$work/src/"
-node "$src/runtime/three/scripts/build.mjs" "$work/generated" >/dev/null
+runtime_copy "$src" "$work"
 node "$src/tests/runtime/check_style_pointers.mjs" "$work" "$src"
