@@ -160,7 +160,7 @@ rm -rf "$plotdir"
 # The clouds against the path tracer: one row per preset with a cloud layer, each finite.
 bench=$(cd "$SRC" && "$AOAS" bench --quick --clouds-only 2>/dev/null)
 rows=$(echo "$bench" | grep -c '^| [a-z-]*\.json, sun 45°, below | [0-9.]* % | ')
-[ "$rows" -eq 3 ] && ! echo "$bench" | grep -qi 'nan\|inf' && pass || fail "bench --clouds-only: $bench"
+[ "$rows" -eq 3 ] && ! echo "$bench" | grep -Eqiw 'nan|-?inf' && pass || fail "bench --clouds-only: $bench"
 fi
 
 finish
