@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "sky_core/evaluator.h"
+#include "sky_core/lut.h"
 #include "sky_core/path_tracer.h"
 #include "sky_core/pattern.h"
 #include "sky_core/reference.h"
@@ -170,4 +171,55 @@ TEST_CASE("cloud reference: finite and non-negative at the extremes (density 100
       CHECK(test::allFiniteNonNegative(r.standardError));
     }
   }
+}
+
+TEST_CASE("cloud reference: a noon cumulus' bases are darker than its sunlit tops, in the march as in the path tracer") {
+  // cumulus-afternoon at 45°, seen from the ground (bases) and from 5 km (tops), through cloud
+  // only (the march's opacity above 0.6). The bench's 16 directions a side measured the bases at
+  // 0.66 of the tops' luminance in the path tracer and 0.75 in the march; these 4 steep
+  // directions a side measure 0.35 (1024 paths, ~3 % SE each) and 0.46. The bounds leave room
+  // for the path tracer's noise: both below 0.85, and within 0.25 of each other.
+  Style s = presetStyle("cumulus-afternoon.json");
+  s.sun.elevationDeg = 45.0;
+  Style above = s;
+  above.viewer.altitudeKm = 5.0;
+  const SkyEvaluator below(s, ModelTier::Integrated), over(above, ModelTier::Integrated);
+  auto throughCloud = [](const SkyEvaluator& sky, double elevation) {
+    std::vector<glm::dvec3> dirs;
+    const TransmittanceTableScope scope(sky.transmittanceTable(), nullptr, sky.multipleScatteringTable());
+    for (double az = 0; az < 360 && dirs.size() < 4; az += 7)
+      for (double e = elevation; std::abs(e) <= 80 && dirs.size() < 4; e += (elevation > 0 ? 9 : -9)) {
+        const glm::dvec3 d = azEl(az, e);
+        if (gpu::cloudLayerVolume(sky.floatParams(), *sky.floatPattern(), glm::vec3(d), glm::vec3(0, 1, 0)).alpha > 0.6f)
+          dirs.push_back(d);
+      }
+    CAPTURE(elevation);
+    REQUIRE(dirs.size() == 4);
+    return dirs;
+  };
+  const std::vector<glm::dvec3> bases = throughCloud(below, 55.0), tops = throughCloud(over, -55.0);
+  auto meanLuminance = [](auto&& radiance, const std::vector<glm::dvec3>& dirs) {
+    double sum = 0.0;
+    for (const glm::dvec3& d : dirs) sum += luminance(radiance(d));
+    return sum / double(dirs.size());
+  };
+  const double marchRatio = meanLuminance([&](const glm::dvec3& d) { return below.radiance(d); }, bases) /
+                            meanLuminance([&](const glm::dvec3& d) { return over.radiance(d); }, tops);
+  const dbl::SkyParams pBelow = makeSkyParams(s, ModelTier::Integrated), pAbove = makeSkyParams(above, ModelTier::Integrated);
+  const dbl::PatternParams q = makePatternParams(s);
+  const PathGuide guideBelow = buildPathGuide(pBelow), guideAbove = buildPathGuide(pAbove);
+  auto traced = [&](const dbl::SkyParams& p, const PathGuide& guide) {
+    return [&p, &guide, &q](const glm::dvec3& d) {
+      PathTracerOptions o;
+      o.paths = 1024;
+      o.guide = &guide;
+      o.clouds = &q;
+      return pathTraceRadiance(p, d, {0, 1, 0}, o).mean;
+    };
+  };
+  const double tracedRatio = meanLuminance(traced(pBelow, guideBelow), bases) / meanLuminance(traced(pAbove, guideAbove), tops);
+  MESSAGE("bases / tops: march " << marchRatio << ", path tracer " << tracedRatio);
+  CHECK(marchRatio < 0.85);
+  CHECK(tracedRatio < 0.85);
+  CHECK(std::abs(marchRatio - tracedRatio) < 0.25);
 }
