@@ -108,8 +108,7 @@ function check(node, value, pointer, problems) {
       problems.push(`${pointer}/kind: expected one of ${options.map((o) => JSON.stringify(o)).join(', ')}, got ${shown(own(value, 'kind'))}`);
       return value;
     }
-    const chosen = match;
-    return check(chosen, value, pointer, problems);
+    return check(match, value, pointer, problems);
   }
   if (node.const !== undefined) {
     if (value !== node.const) problems.push(`${pointer}: expected ${JSON.stringify(node.const)}, got ${shown(value)}`);
