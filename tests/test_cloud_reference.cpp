@@ -62,7 +62,8 @@ glm::dvec3 singleScatteringQuadrature(const dbl::SkyParams& p, const dbl::Patter
   };
   const double nu = glm::dot(d, sun);
   const double phaseR = dbl::rayleighPhase(nu), phaseM = dbl::cornetteShanksPhase(p.mieG, nu), phaseC = dbl::cloudPhase(nu);
-  const double tBase = exitDistance(x0, d, R + base), tTop = exitDistance(x0, d, R + base + thick);
+  // (A viewer inside the layer starts in it: its base is behind the viewer.)
+  const double tBase = h > base ? 0.0 : exitDistance(x0, d, R + base), tTop = exitDistance(x0, d, R + base + thick);
   const double tEnd = exitDistance(x0, d, R + p.atmosphereHeight);
   glm::dvec3 depth(0.0), L(0.0);
   auto step = [&](double t, double dt) {
@@ -110,6 +111,24 @@ TEST_CASE("cloud reference: its first order is a quadrature of the same cloud's 
                            << ", quadrature " << want.x << " " << want.y << " " << want.z);
   }
   CHECK(compared == 9);
+  // A viewer inside the layer: the camera's segment starts in the cloud, so every next event,
+  // the air's too, is taken at its collisions.
+  s.viewer.altitudeKm = 2.2;
+  const dbl::SkyParams inside = makeSkyParams(s, ModelTier::Integrated);
+  const PathGuide insideGuide = buildPathGuide(inside);
+  for (const glm::dvec3& d : {azEl(0, 60), azEl(150, 80)}) {
+    const double lod = dbl::cloudViewDetailLod(inside, q, d, {0, 1, 0});
+    const glm::dvec3 want = singleScatteringQuadrature(inside, q, lod, d);
+    PathTracerOptions o;
+    o.guide = &insideGuide;
+    o.paths = 8000;
+    o.maxOrder = 1;
+    o.clouds = &q;
+    o.cloudLod = lod;
+    const PathTracedRadiance got = pathTraceRadiance(inside, d, {0, 1, 0}, o);
+    for (int k = 0; k < 3; ++k) CHECK(std::abs(got.mean[k] - want[k]) <= 4.0 * got.standardError[k] + 5e-3 * want[k]);
+    MESSAGE("inside the layer: first order " << got.mean.y << " +- " << got.standardError.y << ", quadrature " << want.y);
+  }
 }
 
 TEST_CASE("cloud reference: deterministic for a seed, a layer without cloud is the clear sky to the bit, and every order adds light") {
