@@ -367,7 +367,7 @@ Real worleyNoise(IN(Real3) x, Uint seed) {
 
 // The altitude of x (km from the ground point below the viewer, +Y up there) over a planet of
 // radius R, rx = |x + (0, R, 0)| its distance from the centre, without subtracting two
-// planet-sized numbers (REFERENCE.md §6): a 10 m layer stays resolved in float.
+// planet-sized numbers: a 10 m layer stays resolved in float.
 Real cloudAltitude(IN(Real3) x, Real R, Real rx) { return (dot(x, x) + Real(2) * R * x.y) / (rx + R); }
 
 Real remapRange(Real v, Real lo, Real hi, Real newLo, Real newHi) {

@@ -7,7 +7,7 @@
 
 // A cube face (or any square view) by its basis: the direction through the face centre,
 // and the directions that s and t grow along. OpenGL's +X face, for instance, has
-// forward = +X, right = -Z, down = -Y (REFERENCE.md §10: sc = -z, tc = -y).
+// forward = +X, right = -Z, down = -Y (OpenGL's cube-map table: sc = -z, tc = -y).
 Real3 faceDirection(IN(Real3) forward, IN(Real3) right, IN(Real3) down, Real s, Real t) {
   return normalize(forward + right * (Real(2) * s - Real(1)) + down * (Real(2) * t - Real(1)));
 }

@@ -23,7 +23,7 @@
 Real safeSqrt(Real a) { return sqrt(max(a, Real(0))); }
 Real clampCosine(Real mu) { return clamp(mu, Real(-1), Real(1)); }
 
-// r^2 - R^2 for a point at altitude h, without forming r^2 (REFERENCE.md §6).
+// r^2 - R^2 for a point at altitude h, without forming r^2.
 Real radiusSquaredExcess(Real R, Real h) { return h * (Real(2) * R + h); }
 
 // Altitude at distance t along a ray from altitude h with zenith cosine mu. Written as
@@ -167,7 +167,7 @@ Real distanceToTop(Real R, Real Htop, Real h, Real mu) {
 }
 
 // ---------------------------------------------------------------------------------------
-// Phase functions (REFERENCE.md §2)
+// Phase functions
 
 Real rayleighPhase(Real nu) {
   return Real(3) * (Real(1) + nu * nu) / (Real(16) * kPi);
@@ -317,7 +317,7 @@ Real3 integratedSunTransmittance(IN(SkyParams) p, Real h, Real mu_s) {
 // H = sqrt(top^2 - R^2); x_mu = (d - d_min) / (d_max - d_min) with d the distance to the top,
 // d_min = top - r, d_max = rho + H (the horizon ray). Both are remapped so that 0 and 1 fall
 // on the first and last texel centres (no extrapolation at the ends). Every r^2 - R^2 is
-// formed as h (2R + h) (REFERENCE.md §6).
+// formed as h (2R + h).
 //
 // The host provides the texels, a row's pair at a time: transmittanceTexelMix(x0, x1, y, a) =
 // mix(texel (x0, y), texel (x1, y), a), row y along r (the filter's step along a row: on the CPU
@@ -1395,7 +1395,7 @@ SkySample oneilSky(IN(SkyParams) p, Real h, Real mu, Real mu_s, Real nu) {
 }
 
 // ---------------------------------------------------------------------------------------
-// AOAS dome -> earth mapping (REFERENCE.md §1).
+// AOAS dome -> earth mapping.
 // The dome's centre is the planet's centre. The viewer's offset from it gives the apex
 // (local up) direction; the viewer stands at R + viewerAltitude along it, whatever the
 // dome's size. The view direction d = normalize(P_f - P_v) is shared by both spaces, so

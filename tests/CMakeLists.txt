@@ -41,7 +41,7 @@ add_test(NAME glsl_pattern_compiles
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/glsl_pattern_compile_test.sh ${PROJECT_SOURCE_DIR}/shaders)
 
 # The GPU renderer (headless EGL) against the CPU, each engine target's orientation, seams,
-# every file format read back, the sidecar and half overflow (issue 4). Needs EGL: fails, with
+# every file format read back, the sidecar and half overflow. Needs EGL: fails, with
 # a message, where no context can be made.
 add_executable(aoas_export_tests test_main.cpp test_export.cpp test_engines.cpp)
 target_link_libraries(aoas_export_tests PRIVATE sky::export sky::core doctest::doctest PkgConfig::OpenImageIO
@@ -68,7 +68,7 @@ add_test(NAME editor_e2e
 set_tests_properties(editor_e2e PROPERTIES SKIP_RETURN_CODE 77)
 
 # `aoas export` end to end: names, summary, every error message and what a failure leaves
-# behind; `aoas render` / `aoas sample` on the GPU against the CPU (issue 4).
+# behind; `aoas render` / `aoas sample` on the GPU against the CPU.
 add_test(NAME export_cli COMMAND ${CMAKE_COMMAND} -E env AOAS=$<TARGET_FILE:aoas> SRC=${PROJECT_SOURCE_DIR}
          bash ${CMAKE_CURRENT_SOURCE_DIR}/export_cli_test.sh)
 
@@ -81,20 +81,20 @@ add_test(NAME threejs_loaders
 
 # A real consumer: Babylon.js (@babylonjs/core from npm, pinned by tests/babylon/package-lock.json,
 # installed into the build tree on first use) loads our --target babylon exports in Node through
-# its own CubeTexture face loading and its own panorama-to-cube conversion (issue 9).
+# its own CubeTexture face loading and its own panorama-to-cube conversion.
 add_test(NAME babylon_loaders
          COMMAND ${CMAKE_COMMAND} -E env AOAS=$<TARGET_FILE:aoas>
                  bash ${CMAKE_CURRENT_SOURCE_DIR}/babylon/run.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/node-babylon)
 
 # A real consumer: Blender (Debian's blender, headless) renders a tiny view towards the style's sun
-# with our --target blender EXR as the World's Environment Texture (issue 9). Skipped (77) only
+# with our --target blender EXR as the World's Environment Texture. Skipped (77) only
 # where blender is not installed.
 add_test(NAME blender_world
          COMMAND ${CMAKE_COMMAND} -E env AOAS=$<TARGET_FILE:aoas>
                  bash ${CMAKE_CURRENT_SOURCE_DIR}/blender/run.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(blender_world PROPERTIES SKIP_RETURN_CODE 77)
 
-# The three.js runtime (runtime/three, issue 13): its generated programs compile as GLSL ES 3.00,
+# The three.js runtime (runtime/three): its generated programs compile as GLSL ES 3.00,
 # and in Debian's chromium (headless, SwiftShader) it draws every preset as `aoas sample` does
 # (three and puppeteer-core pinned by tests/runtime/package-lock.json, installed into the build
 # tree). Skipped (77) only where no chromium is installed.

@@ -130,7 +130,7 @@ expect_fail "threejs cross" "--layout cross: three.js loads faces, equirect" exp
 expect_fail "missing style file" "nope.json" exp "$work/nope.json" -o "$work/err" --size 4
 expect_empty "failed exports" "$work/err"
 
-# --- a full disk (issue 14): every file goes through one staged write that checks each write,
+# --- a full disk: every file goes through one staged write that checks each write,
 # the flush and the close; on failure nothing is left and the message names the file asked for
 # and the system's reason. By fault injection (AOAS_FAULT_WRITE_AFTER=N: the write carrying the
 # process's byte N+1 fails with ENOSPC) at the first byte, inside an image, and in the last file

@@ -1,4 +1,4 @@
-// The cloud layer with perspective (issue 12; shaders/pattern.glsl, "The cloud layer with
+// The cloud layer with perspective (shaders/pattern.glsl, "The cloud layer with
 // perspective"): geometry, the extremes, continuity, lighting and aerial perspective, measured
 // on the values the renderers draw (SkyEvaluator::radiance and the layer's own volume).
 #include <doctest/doctest.h>

@@ -88,16 +88,14 @@ glm::dvec3 singleScatteringQuadrature(const dbl::SkyParams& p, const dbl::Patter
 
 TEST_CASE("cloud reference: its first order is a quadrature of the same cloud's single scattering") {
   Style s = presetStyle("cumulus-afternoon.json");
-  const dbl::SkyParams p = makeSkyParams(s, ModelTier::Integrated);
   const dbl::PatternParams q = makePatternParams(s);
-  int compared = 0;
-  const PathGuide guide = buildPathGuide(p);
-  for (const glm::dvec3& d : {azEl(0, 60), azEl(100, 35), azEl(200, 75)}) {
+  // The path tracer's first order along d against the quadrature, both at the march's detail level.
+  auto compare = [&q](const dbl::SkyParams& p, const PathGuide& guide, const glm::dvec3& d, int paths) {
     const double lod = dbl::cloudViewDetailLod(p, q, d, {0, 1, 0});
     const glm::dvec3 want = singleScatteringQuadrature(p, q, lod, d);
     PathTracerOptions o;
     o.guide = &guide;
-    o.paths = 6000;
+    o.paths = paths;
     o.maxOrder = 1;
     o.clouds = &q;
     o.cloudLod = lod;
@@ -105,30 +103,19 @@ TEST_CASE("cloud reference: its first order is a quadrature of the same cloud's 
     for (int k = 0; k < 3; ++k) {
       CAPTURE(k);
       CHECK(std::abs(got.mean[k] - want[k]) <= 4.0 * got.standardError[k] + 5e-3 * want[k]);
-      ++compared;
     }
     MESSAGE("first order " << got.mean.x << " " << got.mean.y << " " << got.mean.z << " +- " << got.standardError.y
                            << ", quadrature " << want.x << " " << want.y << " " << want.z);
-  }
-  CHECK(compared == 9);
+  };
+  const dbl::SkyParams p = makeSkyParams(s, ModelTier::Integrated);
+  const PathGuide guide = buildPathGuide(p);
+  for (const glm::dvec3& d : {azEl(0, 60), azEl(100, 35), azEl(200, 75)}) compare(p, guide, d, 6000);
   // A viewer inside the layer: the camera's segment starts in the cloud, so every next event,
   // the air's too, is taken at its collisions.
   s.viewer.altitudeKm = 2.2;
   const dbl::SkyParams inside = makeSkyParams(s, ModelTier::Integrated);
   const PathGuide insideGuide = buildPathGuide(inside);
-  for (const glm::dvec3& d : {azEl(0, 60), azEl(150, 80)}) {
-    const double lod = dbl::cloudViewDetailLod(inside, q, d, {0, 1, 0});
-    const glm::dvec3 want = singleScatteringQuadrature(inside, q, lod, d);
-    PathTracerOptions o;
-    o.guide = &insideGuide;
-    o.paths = 8000;
-    o.maxOrder = 1;
-    o.clouds = &q;
-    o.cloudLod = lod;
-    const PathTracedRadiance got = pathTraceRadiance(inside, d, {0, 1, 0}, o);
-    for (int k = 0; k < 3; ++k) CHECK(std::abs(got.mean[k] - want[k]) <= 4.0 * got.standardError[k] + 5e-3 * want[k]);
-    MESSAGE("inside the layer: first order " << got.mean.y << " +- " << got.standardError.y << ", quadrature " << want.y);
-  }
+  for (const glm::dvec3& d : {azEl(0, 60), azEl(150, 80)}) compare(inside, insideGuide, d, 8000);
 }
 
 TEST_CASE("cloud reference: deterministic for a seed, a layer without cloud is the clear sky to the bit, and every order adds light") {

@@ -1,4 +1,4 @@
-// AOAS dome -> earth mapping (REFERENCE.md §1): the colour along a direction does not
+// AOAS dome -> earth mapping: the colour along a direction does not
 // depend on the dome's size, shape or position; the viewer-at-centre fallback.
 #include <doctest/doctest.h>
 

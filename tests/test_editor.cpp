@@ -1032,7 +1032,7 @@ TEST_CASE("accuracy: every tier against the reference, and auto's choice, on a b
     CHECK(t.error.max >= t.error.rms);
     CHECK(t.cpuMicrosecondsPerDirection > 0.0);
   }
-  // The integrated tier is the accurate one (REFERENCE.md: within 1% on the default sky).
+  // The integrated tier is the accurate one (within 1 % of the double-precision reference on the default sky).
   CHECK(direct.tiers[2].error.max < 0.01);
   CHECK(direct.referenceMillisecondsPerDirection > 0.0);
 

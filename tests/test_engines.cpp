@@ -1,4 +1,4 @@
-// Every engine target through the engine's own lookup (issue 9). For each engine this file
+// Every engine target through the engine's own lookup. For each engine this file
 // states, from that engine's own source (named at each function), two things independently of
 // export/src/targets.cpp:
 //   - its world basis: how its axes sit in the style frame (right-handed, +Y up, -Z forward);
@@ -175,7 +175,7 @@ PanoramaCoord panoramaLookup(EngineTarget t, const glm::dvec3& d) {
 
 // ---- what each engine loads -----------------------------------------------------------
 
-// The layouts each engine can take our files in (from its importers; REFERENCE.md §10):
+// The layouts each engine can take our files in (from its importers; OpenGL's cube-map table):
 //   OpenGL: six faces, or any layout the application cuts; Unity: Texture Shape Cube detects a
 //   6x1 strip, a 4x3 cross or a lat-long, and Skybox/6 Sided takes six faces; Unreal: a lat-long
 //   .hdr imports as a TextureCube; Godot: one image 6x1/1x6/2x3/3x2 as a Cubemap

@@ -1,4 +1,4 @@
-// The GPU renderer and the export (issue 4): the GPU (headless EGL; llvmpipe here) against
+// The GPU renderer and the export: the GPU (headless EGL; llvmpipe here) against
 // the CPU evaluator on every preset, each engine target's orientation, seams, every file
 // format read back through OpenImageIO, the sidecar, half-float overflow and the face layouts.
 #include <doctest/doctest.h>
@@ -341,7 +341,7 @@ TEST_CASE("every texel the renderers draw is the texel the engine samples for it
 
 // Where each engine shows the sun, through the engine's own lookup: tests/test_engines.cpp.
 
-// three.js's face set against the OpenGL one (REFERENCE.md §10): GL faces appear mirrored in
+// three.js's face set against the OpenGL one: GL faces appear mirrored in
 // three; swapping px <-> nx and flipping every face horizontally makes them exact. Both sets
 // come from the same CPU evaluator and, at a power-of-two size, s and 1 - s are exact in
 // float, so the mirrored texels look along bit-identical directions.
@@ -1300,7 +1300,7 @@ TEST_CASE("multiple scattering: the GPU's psi_ms bake agrees with the CPU's, and
   }
 }
 
-// The sidecar's irradiance SH (issue 13): the exported radiance projected onto three.js's SH
+// The sidecar's irradiance SH: the exported radiance projected onto three.js's SH
 // basis with exact texel solid angles, against a brute-force projection of the CPU evaluator's
 // radiance over 20000 Fibonacci directions; for a cube and a panorama export.
 TEST_CASE("the sidecar's irradiance SH matches a brute-force projection of the sky") {

@@ -1,4 +1,4 @@
-// REFERENCE.md §7: every extreme, every tier. Each case checks what physics expects, not
+// Every extreme, every tier. Each case checks what physics expects, not
 // only that the numbers are finite.
 #include <doctest/doctest.h>
 

@@ -1,4 +1,4 @@
-// The lut tier (issue 10): its transmittance table against the reference's transmittance, the
+// The lut tier: its transmittance table against the reference's transmittance, the
 // tier against the reference over the sun elevations artists work at, twilight down to -18
 // degrees, and "auto".
 #include <doctest/doctest.h>
@@ -277,7 +277,7 @@ TEST_CASE("lut tier: sunset clouds lit through lut's own transmittance, within 1
 }
 
 // ---------------------------------------------------------------------------------------
-// Multiple scattering (issue 11): psi_ms, the style keys, their defaults for old files.
+// Multiple scattering: psi_ms, the style keys, their defaults for old files.
 
 TEST_CASE("multiple scattering: Earth's f_ms within Hillaire 2020's figures at 0-15 km") {
   // Hillaire (2020, fig. 9) computes f_ms for Earth from 0 to 15 km: about 0.08-0.10 (red),

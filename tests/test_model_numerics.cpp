@@ -7,7 +7,7 @@
 using namespace sky;
 
 TEST_CASE("altitude along a ray keeps metre precision in float at planet scale") {
-  // REFERENCE.md §6: |P| - R in float loses everything below ~0.5 m; the cancellation-free
+  // |P| - R in float loses everything below ~0.5 m; the cancellation-free
   // form must agree with a double evaluation to well under a metre.
   const float R = 6360.0f;
   for (float mu : {1.0f, 0.3f, 0.0f, -0.01f, -0.3f}) {
@@ -60,7 +60,7 @@ TEST_CASE("atmosphere segment from space enters at the top sphere") {
 }
 
 TEST_CASE("O'Neil's scale function is within a few percent of the exact optical depth for cos >= 0") {
-  // REFERENCE.md §3: fitted for top = 1.025 R and H = 0.25 T. Measured: +1.6% at c = 1,
+  // O'Neil's scale function is fitted for top = 1.025 R and H = 0.25 T. Measured: +1.6% at c = 1,
   // +0.2% at 0.2, -2.4% at 0. We allow 3% over [0, 1].
   const double T = 1.0, R = 40.0, H = 0.25;
   for (double c = 0.0; c <= 1.0001; c += 0.05) {
@@ -107,7 +107,7 @@ TEST_CASE("O'Neil mapping: the vertical optical depth matches the physical atmos
 }
 
 TEST_CASE("integrated tier transmittance to the sun matches the reference (Bruneton's Earth figures)") {
-  // REFERENCE.md §4, measured with ozone on: zenith (0.940, 0.868, 0.762).
+  // Measured with ozone on: zenith (0.940, 0.868, 0.762).
   Style s;
   dbl::SkyParams p = makeSkyParams(s, ModelTier::Integrated);
   const glm::dvec3 zenith = referenceSunTransmittance(p, 0.0, 1.0);

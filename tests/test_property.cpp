@@ -1,4 +1,4 @@
-// Property test (issue 14): any style the loader accepts keeps every tier finite. Seeded random
+// Property test: any style the loader accepts keeps every tier finite. Seeded random
 // styles are drawn from the schema's whole accepted range of every field (log-uniform over the
 // wide ranges, the endpoints and the values just inside an open end included, random shapes),
 // read through the real loader, and every tier is evaluated at the zenith, the nadir, the

@@ -1,4 +1,4 @@
-// The one staged write every file goes through (sky_core/staged_write.h, issue 14): a writer
+// The one staged write every file goes through (sky_core/staged_write.h): a writer
 // that fails at byte N, for every N across a file, leaves the target as it was and no
 // staging file, and says the system's reason; the style saver on top of it names the file
 // the user asked for.

@@ -138,7 +138,7 @@ TEST_CASE("the sky darkens monotonically as the sun sets, down to a sun straight
   for (ModelTier tier : test::kAllTiers) {
     CAPTURE(toString(tier));
     double last = 1e30;
-    // sun cosines 1 ... -1, including the REFERENCE.md §7 set -0.05, -0.3, -1.
+    // sun cosines 1 ... -1, including the extremes' set -0.05, -0.3, -1.
     for (double mu_s : {1.0, 0.5, 0.2, 0.05, 0.0, -0.02, -0.05, -0.1, -0.3, -1.0}) {
       Style s;
       s.sun.elevationDeg = std::asin(mu_s) * 180.0 / 3.14159265358979323846;

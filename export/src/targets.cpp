@@ -175,7 +175,7 @@ const TargetConvention& targetConvention(EngineTarget target) {
 }
 
 ViewBasis glFaceBasis(int face) {
-  // forward = major axis; right = +sc; down = +tc (REFERENCE.md §10).
+  // forward = major axis; right = +sc; down = +tc.
   switch (face) {
     case 0: return {{1, 0, 0}, {0, 0, -1}, {0, -1, 0}};
     case 1: return {{-1, 0, 0}, {0, 0, 1}, {0, -1, 0}};

@@ -191,7 +191,7 @@ for (const [name, extra, kind] of [['equirect-exr-half', [], 'half'], ['equirect
   check(cube.isCubeTexture === true && cube.isRenderTargetTexture === false, 'a CubeTexture (x is negated when sampled)');
   check(cube.flipY === false, 'CubeTexture flipY = false (row 0 at t = 0)');
   check(cube.images.length === 6, `six face images (got ${cube.images.length})`);
-  // OpenGL's major-axis table (REFERENCE.md §10): the cube direction of face f at (sc, tc).
+  // OpenGL's major-axis table: the cube direction of face f at (sc, tc).
   const glDir = [
     (sc, tc) => [1, -tc, -sc], (sc, tc) => [-1, -tc, sc], (sc, tc) => [sc, 1, tc],
     (sc, tc) => [sc, -1, -tc], (sc, tc) => [sc, -tc, 1], (sc, tc) => [-sc, -tc, -1],

@@ -1,4 +1,4 @@
-// Engine conventions (REFERENCE.md §10): which layout and format each engine loads, how
+// Engine conventions: which layout and format each engine loads, how
 // its cube faces are oriented and named, and how its panoramas are turned.
 //
 // A cube face is always described the OpenGL way (major axis, sc, tc) in the axes the
@@ -32,7 +32,7 @@ const char* fileExtension(ImageFormat format);
 inline constexpr std::array<const char*, 6> kFaceIds = {"px", "nx", "py", "ny", "pz", "nz"};
 inline constexpr std::array<const char*, 6> kFaceAxes = {"+X", "-X", "+Y", "-Y", "+Z", "-Z"};
 
-// One row per engine. Three separate facts, each from the engine's own code (REFERENCE.md §10;
+// One row per engine. Three separate facts, each from the engine's own code (OpenGL's cube-map table;
 // tests/test_engines.cpp re-derives each from the engine's formula, not from this table):
 //   1. its world: how its axes sit in the style frame (right-handed, +Y up, -Z forward);
 //   2. its cube sampling: the direction it hands the GPU's cube lookup for a world direction
@@ -59,7 +59,7 @@ struct TargetConvention {
 
 const TargetConvention& targetConvention(EngineTarget target);
 
-// The OpenGL face basis (REFERENCE.md §10) of face f in its own axes.
+// The OpenGL face basis of face f in its own axes.
 ViewBasis glFaceBasis(int face);
 // The basis of the engine's face f in the style frame.
 ViewBasis targetFaceBasis(const TargetConvention& t, int face);

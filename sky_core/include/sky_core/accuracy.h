@@ -1,4 +1,4 @@
-// Measuring an approximation against the reference (REFERENCE.md §8): linear relative
+// Measuring an approximation against the reference: linear relative
 // error per direction, summarised as RMS, p99 and max, over the sky and over a dense
 // band within ±5° of the horizon; directions near the sun disk are reported apart.
 #pragma once

@@ -83,7 +83,7 @@ struct FeatureBenchRow {
 std::vector<FeatureBenchRow> runFeatureBench(const Style& base, const BenchOptions& options);
 std::string formatFeatureBench(const std::vector<FeatureBenchRow>& rows);
 
-// Multiple scattering against the path tracer (the long runs issue 11 keeps out of the tests):
+// Multiple scattering against the path tracer (the long runs kept out of the tests):
 // lut with atmosphere.multipleScattering = 1 on 8 directions per sky, Earth from noon into
 // twilight, Mars, a green hue; RMS of the relative difference, the path tracer's largest
 // standard error, and total / single scattering at the zenith.

@@ -1,4 +1,4 @@
-// The multiple-scattering reference (issue 11): a Monte Carlo path tracer through the same
+// The multiple-scattering reference: a Monte Carlo path tracer through the same
 // atmosphere as the double reference (sky_core/reference.h), in double precision. Free paths
 // by delta tracking under a majorant (spectral tracking, Kutz et al. 2017: one path carries
 // all three channels, with weights); next-event estimation towards the sun along every segment

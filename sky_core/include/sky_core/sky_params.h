@@ -15,7 +15,7 @@ glm::dvec3 directionFromAzimuthElevation(double azimuthDeg, double elevationDeg)
 
 // O'Neil's coefficients in his equivalent planet (R' = 40 T, top = 41 T, H' = T/4, all km)
 // chosen so that the vertical optical depth from the ground, as his scale function
-// computes it, equals the physical one per channel (REFERENCE.md §3).
+// computes it, equals the physical one per channel.
 struct OneilCoefficients {
   glm::dvec3 rayleigh;        // scattering = extinction
   glm::dvec3 mieScattering;
