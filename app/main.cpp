@@ -226,6 +226,11 @@ int runParams(const ParamsArgs& a) {
                    {"predictedErrorPercent", c.predictedErrorPercent},
                    {"oneilPredictedPercent", c.oneilPredictedPercent}, {"reason", c.reason}};
   }
+  if (style.render.cloudTier == sky::CloudTier::Auto) {
+    const sky::CloudAutoChoice c = sky::chooseAutoCloudTier(style);
+    out["cloudAuto"] = {{"tier", sky::toString(c.tier)}, {"measuredErrorPercent", c.measuredErrorPercent},
+                        {"balancedPercent", c.balancedPercent}, {"fastPercent", c.fastPercent}, {"reason", c.reason}};
+  }
   out["sky"] = {{"model", p.model}, {"viewSamples", p.viewSamples}, {"lightSamples", p.lightSamples},
                 {"groundMode", p.groundMode}, {"transmittanceWidth", p.transmittanceWidth},
                 {"transmittanceHeight", p.transmittanceHeight}, {"msTableWidth", p.msTableWidth},
@@ -254,7 +259,9 @@ int runParams(const ParamsArgs& a) {
                       {"cloudSeed", q->cloudSeed}, {"cloudOctaves", q->cloudOctaves}, {"cloudBlobCount", q->cloudBlobCount},
                       {"cloudSplineCount", q->cloudSplineCount}, {"cloudTint", v4(q->cloudTint)},
                       {"cloudProjection", q->cloudProjection}, {"cloudType", q->cloudType}, {"cloudBaseKm", q->cloudBaseKm},
-                      {"cloudThicknessKm", q->cloudThicknessKm}, {"cloudWind", v4(q->cloudWind)},
+                      {"cloudThicknessKm", q->cloudThicknessKm}, {"cloudStepScale", q->cloudStepScale},
+                      {"cloudShadowSteps", q->cloudShadowSteps},
+                      {"cloudTier", q->cloudTier}, {"cloudWind", v4(q->cloudWind)},
                       {"cloudAmbientTop", v4(q->cloudAmbientTop)}, {"cloudAmbientBottom", v4(q->cloudAmbientBottom)},
                       {"cloudBlobs", list(q->cloudBlobs, q->cloudBlobCount)},
                       {"cloudBlobStrengths", list(q->cloudBlobStrengths, (q->cloudBlobCount + 3) / 4)},
@@ -278,7 +285,14 @@ struct BenchArgs {
   bool previewOnly = false;
   bool multipleScatteringOnly = false;
   bool cloudsOnly = false;
+  bool cloudTiersOnly = false;
 };
+
+// The cloud tiers' chart beside the model's: "chart.svg" -> "chart-clouds.svg".
+std::string cloudPlotPath(const std::string& plot) {
+  const std::filesystem::path p(plot);
+  return (p.parent_path() / (p.stem().string() + "-clouds" + p.extension().string())).string();
+}
 
 // The presets of a folder (every *.json but the schema, sorted), each under its file name.
 std::vector<std::pair<std::string, sky::Style>> loadPresets(const std::string& folder) {
@@ -306,6 +320,22 @@ int runBench(const BenchArgs& a) {
     std::cout << sky::formatCloudBench(sky::runCloudBench(loadPresets(a.presets), options, log), options) << "\n";
     return 0;
   }
+  auto cloudTiers = [&](const std::string& plot) {
+    sky::CloudTierBenchOptions options;
+    options.quick = a.quick;
+    log("the cloud tiers against the top tier");
+    const std::vector<sky::CloudTierBenchRow> rows = sky::runCloudTierBench(loadPresets(a.presets), options, log);
+    std::cout << sky::formatCloudTierBench(rows, options) << "\n";
+    if (!plot.empty()) {
+      if (const std::string error = sky::writeFileAtomically(plot, sky::cloudTierPlotSvg(rows)); !error.empty())
+        throw CommandError{error};
+      log("wrote the cloud tiers' chart to " + plot);
+    }
+  };
+  if (a.cloudTiersOnly) {
+    cloudTiers(a.plot);
+    return 0;
+  }
   if (a.multipleScatteringOnly) {
     sky::BenchOptions options;
     options.quick = a.quick;
@@ -329,6 +359,7 @@ int runBench(const BenchArgs& a) {
           std::to_string(a.autoStyles) + " random styles against the reference");
       std::cout << sky::formatAutoBench(sky::runAutoBench(presets, a.autoStyles, log)) << "\n";
     }
+    cloudTiers(a.plot.empty() ? "" : cloudPlotPath(a.plot));
     log("pattern layer costs");
     std::cout << sky::formatPatternBench(sky::runPatternBench(style, options)) << "\n";
     log("atmosphere features skipped");
@@ -484,16 +515,21 @@ int main(int argc, char** argv) {
                "reference, on canonical skies derived from the style; prints a Markdown table.");
   benchCmd->add_option("style", bench.style, "Style file the canonical skies start from (default: built-in)");
   benchCmd->add_flag("--quick", bench.quick, "Few directions, sizes and runs (a smoke test, not for figures)");
-  benchCmd->add_option("--plot", bench.plot, "Also write the speed/accuracy chart (SVG) of the model table");
+  benchCmd->add_option("--plot", bench.plot,
+                       "Also write the speed/accuracy chart (SVG) of the model table, and the cloud tiers' beside it "
+                       "(NAME-clouds.svg)");
   benchCmd->add_option("--auto", bench.autoStyles,
                        "Check auto's choice against the reference on the presets and N seeded random styles")
       ->check(CLI::Range(0, 100000));
-  benchCmd->add_option("--presets", bench.presets, "Folder of presets for --auto and --clouds-only (default: styles)");
+  benchCmd->add_option("--presets", bench.presets, "Folder of presets for --auto, --clouds-only and the cloud tiers (default: styles)");
   benchCmd->add_flag("--model-only", bench.modelOnly, "Only the model table (tiers: cost per direction vs error)");
   benchCmd->add_flag("--export-only", bench.exportOnly, "Only the export timings (GPU vs CPU, per tier)");
   benchCmd->add_flag("--preview-only", bench.previewOnly, "Only the editor preview's refresh (edit + frame)");
   benchCmd->add_flag("--multiple-scattering-only", bench.multipleScatteringOnly,
                      "Only multiple scattering against the path tracer (long: paths until 0.5 % standard error)");
+  benchCmd->add_flag("--cloud-tiers-only", bench.cloudTiersOnly,
+                     "Only the cloud tiers against the top tier (cost per direction vs error, the presets with a cloud "
+                     "layer); with --plot, their chart");
   benchCmd->add_flag("--clouds-only", bench.cloudsOnly,
                      "Only the cloud layer against the path-traced cloud reference (long: the presets with a cloud "
                      "layer, three suns, viewers below and above)");

@@ -450,9 +450,12 @@ Real cloudDetailLod(IN(PatternParams) q, Real step) {
 }
 
 // How many steps the view ray's march takes over a path of `span` km through the layer (fractional,
-// see cloudLayerVolume), and the detail level its steps of dt km at zenith cosine mu resolve.
-Real cloudViewStepCount(IN(PatternParams) q, Real span) {
-  return clamp(span * q.cloudWind.w * Real(8), Real(kCloudViewSteps), Real(kCloudMaxViewSteps));
+// see cloudLayerVolume) at a step scale (the cloud tier's q.cloudStepScale: it scales both ends,
+// keeping two steps at least), and the detail level its steps of dt km at zenith cosine mu resolve.
+Real cloudViewStepCountAt(IN(PatternParams) q, Real span, Real stepScale) {
+  Real scale = clamp(stepScale, kCloudMinStepScale, kCloudMaxStepScale);
+  return clamp(span * q.cloudWind.w * Real(8) * scale, max(Real(kCloudViewSteps) * scale, Real(2)),
+               max(Real(kCloudMaxViewSteps) * scale, Real(2)));
 }
 Real cloudViewStepLod(IN(PatternParams) q, Real dt, Real mu) {
   return cloudDetailLod(q, dt * max(sqrt(max(Real(1) - mu * mu, Real(0))), kCloudDetailMinLateral));
@@ -541,7 +544,7 @@ Real2 cloudShellSegment(Real R, Real h, Real mu, Real base, Real top) {
 }
 
 // One ray of sunlight through the layer from x (km) at height fraction hf: the optical depth of
-// the clouds' bodies (the steps are too long to resolve the detail) along kCloudShadowSteps steps
+// the clouds' bodies (the steps are too long to resolve the detail) along q.cloudShadowSteps steps
 // towards the sun, each twice as long as the one before, over the path to the layer's top (or
 // base) or kCloudShadowReach features, whichever is shorter, and beyond the reach the layer's mean
 // density over the rest of the path (a low sun's light crosses tens of km of the layer: at 1
@@ -561,11 +564,13 @@ Real cloudShadowDepth(IN(PatternParams) q, IN(Real3) x, Real hf, IN(Real3) toSun
   Real tBase = sphereEntryDistance(b, (alt - base) * (Real(2) * R + alt + base));
   Real inside = (tBase >= Real(0)) ? tBase : max(sphereExitDistance(b, (alt - top) * (Real(2) * R + alt + top)), Real(0));
   Real path = min(inside, reach);
-  Real unit = path / (exp2(Real(kCloudShadowSteps)) - Real(1));
+  int steps = clamp(q.cloudShadowSteps, 1, kCloudShadowSteps);
+  Real unit = path / (exp2(Real(steps)) - Real(1));
   Real tau = Real(0);
   Real start = Real(0);
   Real step = unit;
   for (int k = 0; k < kCloudShadowSteps; ++k) {
+    if (k >= steps) break;
     Real3 y = x + toSun * (start + Real(0.5) * step);
     Real altY = cloudAltitude(y, R, length(y + Real3(0, R, 0)));
     tau += cloudLayerDensityAt(q, y, (altY - base) / thick, h, Real(0)) * sigma * step;
@@ -602,7 +607,7 @@ Real cloudViewDetailLod(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) d, IN(Re
   Real2 seg = cloudShellSegment(p.planetRadius, h, mu, q.cloudBaseKm, q.cloudBaseKm + max(q.cloudThicknessKm, Real(1e-3)));
   if (!(seg.y > seg.x)) return Real(0);
   Real span = seg.y - seg.x;
-  return cloudViewStepLod(q, span / cloudViewStepCount(q, span), mu);
+  return cloudViewStepLod(q, span / cloudViewStepCountAt(q, span, Real(1)), mu);
 }
 
 CloudVolume cloudLayerVolume(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) d, IN(Real3) up) {
@@ -629,9 +634,12 @@ CloudVolume cloudLayerVolume(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) d, 
   // (a long grazing path through the layer is faded to its mean density far away anyway). The
   // count is fractional and the last step short, so the samples move continuously from one
   // direction to the next (a whole count would jump, drawing bands where it changes).
-  Real count = cloudViewStepCount(q, span);
+  Real count = cloudViewStepCountAt(q, span, q.cloudStepScale);
   Real dt = span / count;
-  Real lod = cloudViewStepLod(q, dt, mu);
+  // The detail level of the balanced tier's steps whatever the tier: every tier marches the
+  // same field, in shorter or longer steps (the jitter turns what longer steps miss into grain,
+  // not ripples).
+  Real lod = cloudViewStepLod(q, span / cloudViewStepCountAt(q, span, Real(1)), mu);
   Real jitter = cloudStepJitter(d);
   // The light from below the layer is the ground's and the haze's, which the layer shadows: its
   // covered fraction passes only the clouds' diffuse transmittance (two-stream, through the mean
@@ -642,7 +650,7 @@ CloudVolume cloudLayerVolume(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) d, 
   // sheet passes most of it on, a deck of cumulus or stratus keeps it).
   Real octaveWeight = kCloudDiffusionSlope * q.cloudOpticalDepth / (Real(1) + kCloudDiffusionSlope * q.cloudOpticalDepth);
   Real groundShadow = Real(1) - q.cloudCoverage + q.cloudCoverage / (Real(1) + kCloudDiffusionSlope * meanColumn);
-  for (int i = 0; i < kCloudMaxViewSteps + 1; ++i) {
+  for (int i = 0; i < 2 * kCloudMaxViewSteps + 1; ++i) {
     Real t0 = seg.x + Real(i) * dt;
     if (!(t0 < seg.y)) break;
     Real len = min(dt, seg.y - t0);

@@ -5,7 +5,7 @@
 // Layout: PatternParams holds only 4-byte scalars (in groups of four) and Real4 arrays, so
 // that its float C++ version (sky::gpu::PatternParams) has exactly the std140 layout of
 // the GLSL struct and can be uploaded as is (static_asserts in sky_core/pattern.h). Its
-// size, 13 888 bytes, stays under 16 384, the smallest GL_MAX_UNIFORM_BLOCK_SIZE that
+// size, 13 968 bytes, stays under 16 384, the smallest GL_MAX_UNIFORM_BLOCK_SIZE that
 // OpenGL 4.5 allows.
 
 #ifndef AOAS_PATTERN_TYPES_GLSL
@@ -69,9 +69,15 @@ const int kCloudProjectionLayer = 1;
 const int kCloudTypeFbm = 0;
 const int kCloudTypeCumulus = 1;
 const int kCloudTypeCirrus = 2;
+// Cloud tiers, the most exact first (render.cloudTier).
+const int kCloudTierFull = 0;
+const int kCloudTierBalanced = 1;
+const int kCloudTierFast = 2;
+const Real kCloudMinStepScale = Real(0.25);
+const Real kCloudMaxStepScale = Real(2);
 const int kCloudViewSteps = 8;        // density samples along the view ray through the layer, at least
 const int kCloudMaxViewSteps = 96;    // and at most
-const int kCloudShadowSteps = 3;      // towards the sun from each
+const int kCloudShadowSteps = 3;      // towards the sun from each (the top tier; cheaper tiers fewer)
 const Real kCloudShadowReach = Real(2);  // features: how far towards the sun the shadow looks, at most
 const Real kCloudCirrusStretch = Real(6);  // streaks: features this many times longer along the wind
 // The layer's diffuse transmittance, two-stream 1 / (1 + 3/4 (1 - g) tau), with g the mean cosine
@@ -122,6 +128,14 @@ struct PatternParams {
   int cloudType;            // kCloudTypeFbm, kCloudTypeCumulus or kCloudTypeCirrus
   Real cloudBaseKm;         // the layer's base above the ground, and its thickness (km)
   Real cloudThicknessKm;
+
+  // The cloud tier's march (render.cloudTier; sky_core/pattern.h's cloudTierSettings): the view
+  // steps as a multiple of the balanced tier's (kCloudViewSteps .. kCloudMaxViewSteps), and the
+  // steps of each shadow ray.
+  Real cloudStepScale;      // [kCloudMinStepScale, kCloudMaxStepScale]
+  int cloudShadowSteps;     // [1, kCloudShadowSteps]
+  int cloudTier;            // kCloudTier*: which tier the two above are (for readouts)
+  int cloudPadding;         // std140: the group of four
 
   Real4 cloudWind;          // xyz: the wind's unit direction (horizontal, style frame); w: 1 / feature size (1/km)
   Real4 cloudAmbientTop;    // rgb: the sky's mean radiance over the upper hemisphere at the layer (host)

@@ -1108,6 +1108,28 @@ TEST_CASE("the cloud layer draws on the GPU what the CPU draws, every type and t
   CHECK(compared == 36);
 }
 
+TEST_CASE("every cloud tier draws on the GPU what the CPU draws") {
+  int compared = 0;
+  for (CloudTier cloudTier : {CloudTier::Full, CloudTier::Fast}) {
+    Style style = defaultStyle();
+    style.clouds.projection = CloudProjection::Layer;
+    style.clouds.type = CloudType::Cumulus;
+    style.clouds.coverage = 0.5;
+    style.clouds.density = 2.0;
+    style.sun.elevationDeg = 30.0;
+    style.render.cloudTier = cloudTier;
+    const std::string tierName = toString(cloudTier);
+    CAPTURE(tierName);
+    std::string error;
+    auto g = GpuSkyRenderer::createHeadless(style, ModelTier::ONeil, &error);
+    REQUIRE_MESSAGE(g != nullptr, error);
+    auto c = makeCpuRenderer(style, ModelTier::ONeil, 0);
+    checkFaceMatchesCpu(*g, *c, 2, ModelTier::ONeil, 30.0);
+    ++compared;
+  }
+  CHECK(compared == 2);
+}
+
 // Each ground mode is compiled into the GPU shader on its own (AOAS_GROUND_MODE); each must
 // draw what the CPU draws, for every tier, from noon into twilight (where the lut tier's export
 // draws the planet's shadow edge in its second, integrating pass).

@@ -31,6 +31,7 @@ AccuracyReport measureAccuracy(const Style& style, std::uint64_t styleRevision, 
   const glm::dvec3 sun = reference.params().sunDirection;
   const double sunRadius = reference.params().sunAngularRadius;
   report.autoChoice = chooseAutoTier(style);
+  report.cloudAutoChoice = chooseAutoCloudTier(style);
   for (ModelTier tier : {ModelTier::ONeil, ModelTier::Lut, ModelTier::Integrated}) {
     const SkyEvaluator sky(style, tier);
     start = Clock::now();

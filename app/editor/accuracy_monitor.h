@@ -29,6 +29,7 @@ struct AccuracyReport {
   int directions = 0;
   std::vector<TierAccuracy> tiers;  // oneil, lut, integrated
   AutoChoice autoChoice;            // what "auto" picks for this style (shown when the style uses it)
+  CloudAutoChoice cloudAutoChoice;  // and for its cloud tier
   double referenceMillisecondsPerDirection = 0.0;
 };
 

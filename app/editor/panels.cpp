@@ -281,6 +281,21 @@ bool renderSection(RenderSettings& r, const RenderReadout& readout) {
     if (tier == ModelTier::Integrated) changed |= sampleCountControl("light samples", r.lightSamples, defaults.lightSamples);
   }
 
+  // The clouds' own dial (the layer's march; dome clouds ignore it).
+  changed |= ui::enumCombo("cloud tier", r.cloudTier,
+                           {{CloudTier::Auto, "auto (cheapest within the error budget)"},
+                            {CloudTier::Full, "full (twice the steps: no grain)"},
+                            {CloudTier::Balanced, "balanced"},
+                            {CloudTier::Fast, "fast (half the steps: grainy)"}});
+  if (r.cloudTier == CloudTier::Auto) {
+    if (tier != ModelTier::Auto)
+      changed |= ui::sliderDouble("error budget", r.maxErrorPercent, 0.01, 100.0, "%.2f %%", Scale::Logarithmic);
+    if (readout.accuracy)
+      ImGui::Text("clouds: auto chose %s", readout.accuracy->cloudAutoChoice.reason.c_str());
+    else
+      ImGui::TextDisabled("clouds: auto choosing...");
+  }
+
   ImGui::Separator();
   if (readout.skyPassMs)
     ImGui::Text("Sky pass %.1f ms at %d x %d (%s)", *readout.skyPassMs, readout.previewWidth, readout.previewHeight,

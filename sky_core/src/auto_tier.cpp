@@ -1,10 +1,13 @@
 #include "sky_core/auto_tier.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <memory>
 
 #include "sky_core/accuracy.h"
 #include "sky_core/evaluator.h"
+#include "sky_core/pattern.h"
 #include "sky_core/sky_params.h"
 
 namespace sky {
@@ -82,15 +85,94 @@ AutoChoice chooseAutoTier(const Style& style) {
   return c;
 }
 
+std::vector<glm::dvec3> cloudProbeDirections(const Style& style, int count) {
+  const dbl::SkyParams p = makeSkyParams(style, ModelTier::ONeil);
+  const dbl::PatternParams q = makePatternParams(style);
+  const double h = std::max(p.viewerAltitude, 0.0);
+  const double top = q.cloudBaseKm + std::max(q.cloudThicknessKm, 1e-3);
+  // A Fibonacci lattice over the sphere, dense enough that `count` of it meet the layer
+  // whether the viewer is below it (the upper hemisphere), inside or above it.
+  std::vector<glm::dvec3> out;
+  const double golden = 3.14159265358979323846 * (3.0 - std::sqrt(5.0));
+  for (int n = count; int(out.size()) < count && n <= 16 * count; n *= 2) {
+    out.clear();
+    for (int i = 0; i < n && int(out.size()) < count; ++i) {
+      const double y = 1.0 - (double(i) + 0.5) * 2.0 / double(n);
+      const double r = std::sqrt(std::max(1.0 - y * y, 0.0));
+      const glm::dvec3 d(r * std::cos(golden * i), y, r * std::sin(golden * i));
+      const glm::dvec2 seg = dbl::cloudShellSegment(p.planetRadius, h, y, q.cloudBaseKm, top);
+      if (seg.y > seg.x) out.push_back(d);
+    }
+  }
+  return out;
+}
+
+CloudAutoChoice chooseAutoCloudTier(const Style& style) {
+  CloudAutoChoice c;
+  if (!cloudsEnabled(style) || style.clouds.projection != CloudProjection::Layer) {
+    c.reason = "full: the style has no cloud layer";
+    return c;
+  }
+  Style probe = style;
+  probe.render.model = ModelTier::ONeil;
+  probe.render.viewSamples.reset();
+  probe.render.lightSamples.reset();
+  probe.sun.disk.visible = false;
+  const std::vector<glm::dvec3> dirs = cloudProbeDirections(probe);
+  auto luminance = [](const glm::dvec3& v) { return 0.2126 * v.x + 0.7152 * v.y + 0.0722 * v.z; };
+  auto march = [&](CloudTier tier, const SkyEvaluator* previous) {
+    Style s = probe;
+    s.render.cloudTier = tier;
+    auto e = std::make_unique<SkyEvaluator>(s, ModelTier::ONeil, ReferenceOptions{}, previous);
+    std::vector<double> y;
+    for (const glm::dvec3& d : dirs) y.push_back(luminance(e->radiance(d)));
+    return std::pair(std::move(e), std::move(y));
+  };
+  const auto full = march(CloudTier::Full, nullptr);
+  double mean = 0.0;
+  for (double y : full.second) mean += y / double(std::max<std::size_t>(dirs.size(), 1));
+  const double floor = std::max(1e-3 * mean, 1e-30);
+  auto errorOf = [&](CloudTier tier) {
+    const auto v = march(tier, full.first.get());
+    double sum = 0.0;
+    for (std::size_t i = 0; i < dirs.size(); ++i) {
+      const double e = (v.second[i] - full.second[i]) / std::max(full.second[i], floor);
+      sum += e * e;
+    }
+    return 100.0 * std::sqrt(sum / double(std::max<std::size_t>(dirs.size(), 1)));
+  };
+  c.fastPercent = errorOf(CloudTier::Fast);
+  c.balancedPercent = errorOf(CloudTier::Balanced);
+  const double budget = style.render.maxErrorPercent;
+  char line[200];
+  if (c.fastPercent <= budget) {
+    c.tier = CloudTier::Fast;
+    c.measuredErrorPercent = c.fastPercent;
+  } else if (c.balancedPercent <= budget) {
+    c.tier = CloudTier::Balanced;
+    c.measuredErrorPercent = c.balancedPercent;
+  }
+  if (c.tier == CloudTier::Full)
+    std::snprintf(line, sizeof line, "full: balanced %.2g%%, fast %.2g%% over the %.3g%% budget", c.balancedPercent,
+                  c.fastPercent, budget);
+  else
+    std::snprintf(line, sizeof line, "%s: %.2g%% <= %.3g%% against full (balanced %.2g%%, fast %.2g%%)",
+                  toString(c.tier), c.measuredErrorPercent, budget, c.balancedPercent, c.fastPercent);
+  c.reason = line;
+  return c;
+}
+
 Style resolveAutoStyle(const Style& style) {
-  if (style.render.model != ModelTier::Auto) return style;
-  const AutoChoice c = chooseAutoTier(style);
   Style s = style;
-  s.render.model = c.tier;
-  // Under auto the sample counts are auto's too.
-  s.render.viewSamples.reset();
-  s.render.lightSamples.reset();
-  if (c.viewSamples > 0) s.render.viewSamples = c.viewSamples;
+  if (style.render.model == ModelTier::Auto) {
+    const AutoChoice c = chooseAutoTier(style);
+    s.render.model = c.tier;
+    // Under auto the sample counts are auto's too.
+    s.render.viewSamples.reset();
+    s.render.lightSamples.reset();
+    if (c.viewSamples > 0) s.render.viewSamples = c.viewSamples;
+  }
+  if (style.render.cloudTier == CloudTier::Auto) s.render.cloudTier = chooseAutoCloudTier(style).tier;
   return s;
 }
 

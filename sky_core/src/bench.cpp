@@ -594,6 +594,168 @@ std::string formatCloudBench(const std::vector<CloudBenchRow>& rows, const Cloud
 }
 
 // ---------------------------------------------------------------------------------------------
+// The cloud tiers against the top tier.
+
+std::vector<CloudTierBenchRow> runCloudTierBench(const std::vector<std::pair<std::string, Style>>& presets,
+                                                 const CloudTierBenchOptions& options,
+                                                 const std::function<void(const std::string&)>& log) {
+  std::vector<CloudTierBenchRow> rows;
+  struct Sky {
+    double sunDeg;  // < -90: the preset's own
+    bool above;
+  };
+  const std::vector<Sky> skies = options.quick ? std::vector<Sky>{{-100.0, false}}
+                                               : std::vector<Sky>{{-100.0, false}, {6.0, false}, {1.0, false}, {-100.0, true}};
+  for (const auto& [name, preset] : presets) {
+    if (!cloudsEnabled(preset) || preset.clouds.projection != CloudProjection::Layer) continue;
+    for (const Sky& k : skies) {
+      Style style = preset;
+      if (k.sunDeg > -90.0) style.sun.elevationDeg = k.sunDeg;
+      style.sun.disk.visible = false;
+      if (k.above) style.viewer.altitudeKm = style.clouds.layer.baseKm + style.clouds.layer.thicknessKm + 2.0;
+      style.render.model = ModelTier::Lut;
+      style.render.viewSamples.reset();
+      char label[160];
+      std::snprintf(label, sizeof label, "%s, sun %g°, %s", name.c_str(), style.sun.elevationDeg, k.above ? "above" : "below");
+      if (log) log(label);
+      const std::vector<glm::dvec3> dirs = cloudProbeDirections(style, options.quick ? 64 : options.directions);
+      const std::vector<glm::dvec3> timed(dirs.begin(), dirs.begin() + std::min<std::ptrdiff_t>(dirs.size(), 256));
+      Style autoStyle = style;
+      autoStyle.render.cloudTier = CloudTier::Auto;
+      const CloudTier picked = chooseAutoCloudTier(autoStyle).tier;
+      std::vector<double> full;
+      double floor = 0.0;
+      for (CloudTier tier : {CloudTier::Full, CloudTier::Balanced, CloudTier::Fast}) {
+        Style s = style;
+        s.render.cloudTier = tier;
+        const SkyEvaluator e(s, ModelTier::Lut);
+        std::vector<double> y;
+        for (const glm::dvec3& d : dirs) y.push_back(luminanceOf(e.radiance(d)));
+        CloudTierBenchRow r;
+        r.sky = label;
+        r.tier = tier;
+        r.autoChoice = tier == picked;
+        if (tier == CloudTier::Full) {
+          full = y;
+          double mean = 0.0;
+          for (double v : y) mean += v / double(std::max<std::size_t>(y.size(), 1));
+          floor = std::max(1e-3 * mean, 1e-30);
+        }
+        std::vector<double> errors;
+        for (std::size_t i = 0; i < y.size(); ++i) errors.push_back(std::abs(y[i] - full[i]) / std::max(full[i], floor));
+        r.luminance = statsOf(errors);
+        r.ns = medianNsPerDirection(e, timed, options.quick ? 3 : 7);
+        rows.push_back(r);
+      }
+    }
+  }
+  return rows;
+}
+
+std::string formatCloudTierBench(const std::vector<CloudTierBenchRow>& rows, const CloudTierBenchOptions& options) {
+  std::ostringstream out;
+  out << "The cloud tiers against the top tier (full), the lut atmosphere: " << (options.quick ? 64 : options.directions)
+      << " directions through the layer per sky; luminance error |Y - Y_full| / Y_full; CPU ns per direction (median, "
+         "one thread); auto: the tier auto picks at the style's budget\n\n"
+         "| sky | tier | ns/direction | × full | luminance RMS | p99 | auto |\n|---|---|---:|---:|---:|---:|---|\n";
+  char line[300];
+  double fullNs = 0.0;
+  for (const CloudTierBenchRow& r : rows) {
+    if (r.tier == CloudTier::Full) fullNs = r.ns;
+    std::snprintf(line, sizeof line, "| %s | %s | %.0f | %.2f | %.2f %% | %.2f %% | %s |\n", r.sky.c_str(),
+                  toString(r.tier), r.ns, fullNs > 0.0 ? r.ns / fullNs : 0.0, 100 * r.luminance.rms,
+                  100 * r.luminance.p99, r.autoChoice ? "chosen" : "");
+    out << line;
+  }
+  return out.str();
+}
+
+std::string cloudTierPlotSvg(const std::vector<CloudTierBenchRow>& rows) {
+  const double W = 820, H = 520, left = 90, right = 300, top = 30, bottom = 60;
+  const double floorPercent = 0.01;  // full itself, drawn on the error axis' floor
+  auto errorOf = [&](const CloudTierBenchRow& r) { return std::max(100.0 * r.luminance.rms, floorPercent); };
+  double x0 = 1e300, x1 = 0, y1 = 1.0;
+  for (const CloudTierBenchRow& r : rows) {
+    if (!(r.ns > 0)) continue;
+    x0 = std::min(x0, r.ns);
+    x1 = std::max(x1, r.ns);
+    y1 = std::max(y1, errorOf(r));
+  }
+  if (!(x1 > 0)) x0 = 1, x1 = 10;
+  const double lx0 = std::floor(std::log10(x0)), lx1 = std::ceil(std::log10(x1));
+  const double ly0 = std::log10(floorPercent), ly1 = std::ceil(std::log10(y1));
+  auto px = [&](double ns) { return left + (std::log10(ns) - lx0) / std::max(lx1 - lx0, 1.0) * (W - left - right); };
+  auto py = [&](double e) { return top + (ly1 - std::log10(e)) / std::max(ly1 - ly0, 1.0) * (H - top - bottom); };
+  const char* colours[] = {"#7570b3", "#1b9e77", "#d95f02"};  // full, balanced, fast
+  std::ostringstream o;
+  char b[512];
+  std::snprintf(b, sizeof b,
+                "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.0f\" height=\"%.0f\" viewBox=\"0 0 %.0f %.0f\" "
+                "font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n"
+                "<title>aoas bench: the cloud tiers, CPU cost per direction against the luminance error versus full</title>\n",
+                W, H, W, H);
+  o << b;
+  for (double d = lx0; d <= lx1; ++d) {
+    std::snprintf(b, sizeof b,
+                  "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#ddd\"/><text x=\"%.1f\" y=\"%.1f\" "
+                  "text-anchor=\"middle\">%g</text>\n",
+                  px(std::pow(10, d)), top, px(std::pow(10, d)), H - bottom, px(std::pow(10, d)), H - bottom + 16,
+                  std::pow(10, d));
+    o << b;
+  }
+  for (double d = ly0; d <= ly1; ++d) {
+    std::snprintf(b, sizeof b,
+                  "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#ddd\"/><text x=\"%.1f\" y=\"%.1f\" "
+                  "text-anchor=\"end\">%s%g%%</text>\n",
+                  left, py(std::pow(10, d)), W - right, py(std::pow(10, d)), left - 6, py(std::pow(10, d)) + 4,
+                  d == ly0 ? "≤ " : "", std::pow(10, d));
+    o << b;
+  }
+  std::snprintf(b, sizeof b,
+                "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">CPU ns per direction through the layer (one thread, "
+                "log)</text>\n<text x=\"16\" y=\"%.1f\" text-anchor=\"middle\" transform=\"rotate(-90 16 %.1f)\">luminance "
+                "RMS error vs full (log; full on the floor)</text>\n",
+                left + (W - left - right) / 2, H - 16, top + (H - top - bottom) / 2, top + (H - top - bottom) / 2);
+  o << b;
+  // One polyline per sky through its three tiers.
+  std::vector<std::string> skies;
+  for (const CloudTierBenchRow& r : rows)
+    if (std::find(skies.begin(), skies.end(), r.sky) == skies.end()) skies.push_back(r.sky);
+  for (const std::string& sky : skies) {
+    std::string points;
+    for (const CloudTierBenchRow& r : rows)
+      if (r.sky == sky && r.ns > 0) {
+        std::snprintf(b, sizeof b, "%s%.1f,%.1f", points.empty() ? "" : " ", px(r.ns), py(errorOf(r)));
+        points += b;
+      }
+    o << "<polyline fill=\"none\" stroke=\"#bbb\" points=\"" << points << "\"><title>" << sky << "</title></polyline>\n";
+  }
+  for (const CloudTierBenchRow& r : rows) {
+    if (!(r.ns > 0)) continue;
+    std::snprintf(b, sizeof b,
+                  "<circle class=\"point\" cx=\"%.1f\" cy=\"%.1f\" r=\"%d\" fill=\"%s\"%s><title>%s, %s: %.0f ns, %.3g%% "
+                  "RMS, %.3g%% p99%s</title></circle>\n",
+                  px(r.ns), py(errorOf(r)), r.autoChoice ? 7 : 4, colours[int(r.tier) % 3],
+                  r.autoChoice ? " stroke=\"#000\" stroke-width=\"1.5\"" : "", r.sky.c_str(), toString(r.tier), r.ns,
+                  100 * r.luminance.rms, 100 * r.luminance.p99, r.autoChoice ? " (auto's choice)" : "");
+    o << b;
+  }
+  double ly = top + 10;
+  for (CloudTier t : {CloudTier::Full, CloudTier::Balanced, CloudTier::Fast}) {
+    std::snprintf(b, sizeof b, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"5\" fill=\"%s\"/><text x=\"%.1f\" y=\"%.1f\">%s</text>\n",
+                  W - right + 20, ly, colours[int(t)], W - right + 32, ly + 4, toString(t));
+    o << b;
+    ly += 18;
+  }
+  std::snprintf(b, sizeof b,
+                "<text x=\"%.1f\" y=\"%.1f\">large, outlined: auto's choice</text>\n<text x=\"%.1f\" y=\"%.1f\">grey "
+                "lines: one sky's tiers (%zu skies)</text>\n",
+                W - right + 14, ly + 4, W - right + 14, ly + 22, skies.size());
+  o << b << "</svg>\n";
+  return o.str();
+}
+
+// ---------------------------------------------------------------------------------------------
 // The chart.
 
 namespace {

@@ -13,15 +13,17 @@ SkyEvaluator::SkyEvaluator(const Style& style, std::optional<ModelTier> tierOver
                            const SkyEvaluator* previous, bool cpuTables)
     : referenceOptions_(referenceOptions) {
   // "auto" becomes a tier (and its sample counts) for this style first.
+  // So does a cloud tier of "auto".
   const ModelTier asked = tierOverride.value_or(style.render.model);
   Style resolved;
-  if (asked == ModelTier::Auto) {
+  const bool resolve = asked == ModelTier::Auto || style.render.cloudTier == CloudTier::Auto;
+  if (resolve) {
     Style s = style;
-    s.render.model = ModelTier::Auto;
+    s.render.model = asked;
     resolved = resolveAutoStyle(s);
   }
-  const Style& used = asked == ModelTier::Auto ? resolved : style;
-  tier_ = asked == ModelTier::Auto ? resolved.render.model : asked;
+  const Style& used = resolve ? resolved : style;
+  tier_ = resolve ? used.render.model : asked;
   params_ = makeSkyParams(used, tier_);
   // Multiple scattering needs its table on the CPU whichever tier (and whichever backend: the
   // ground ambient below reads it), and that table the transmittance table.
@@ -67,7 +69,7 @@ SkyEvaluator::SkyEvaluator(const Style& style, std::optional<ModelTier> tierOver
   // The clouds read the (unpatterned) ambient above as their skylight, so the pattern
   // layer is set up last.
   if (patternEnabled(style)) {
-    dbl::PatternParams q = makePatternParams(style);
+    dbl::PatternParams q = makePatternParams(used);
     if (q.cloudProjection == dbl::kCloudProjectionLayer) setCloudAmbient(q);
     pattern_ = std::make_shared<const dbl::PatternParams>(q);
     floatPattern_ = std::make_shared<const gpu::PatternParams>(toFloat(*pattern_));

@@ -310,6 +310,16 @@ bool cloudsEnabled(const Style& style) {
 
 bool patternEnabled(const Style& style) { return ambiguityEnabled(style) || cloudsEnabled(style); }
 
+CloudTierSettings cloudTierSettings(CloudTier tier) {
+  switch (tier) {
+    case CloudTier::Full: return {2.0, dbl::kCloudShadowSteps};
+    case CloudTier::Fast: return {0.5, 2};
+    case CloudTier::Balanced:
+    case CloudTier::Auto: break;
+  }
+  return {1.0, dbl::kCloudShadowSteps};
+}
+
 dbl::PatternParams makePatternParams(const Style& style, PatternPackingReport* report) {
   PatternPackingReport local;
   PatternPackingReport& r = report ? *report : local;
@@ -336,6 +346,14 @@ dbl::PatternParams makePatternParams(const Style& style, PatternPackingReport* r
                                               : dbl::kCloudTypeFbm;
   q.cloudBaseKm = bounded(c.layer.baseKm, 0.0, 1e3, 1.5);
   q.cloudThicknessKm = bounded(c.layer.thicknessKm, 0.01, 100.0, 1.5);
+  {
+    const CloudTierSettings t = cloudTierSettings(style.render.cloudTier);
+    q.cloudStepScale = t.stepScale;
+    q.cloudShadowSteps = t.shadowSteps;
+    q.cloudTier = style.render.cloudTier == CloudTier::Full   ? dbl::kCloudTierFull
+                  : style.render.cloudTier == CloudTier::Fast ? dbl::kCloudTierFast
+                                                              : dbl::kCloudTierBalanced;
+  }
   {
     // The layer's features appear scaleDeg wide overhead, seen from the ground: a feature of
     // (middle of the layer) x scale km. The noise is evaluated only within kCloudDetailFadeEnd
@@ -373,6 +391,9 @@ gpu::PatternParams toFloat(const dbl::PatternParams& d) {
   f.cloudType = d.cloudType;
   f.cloudBaseKm = float(d.cloudBaseKm);
   f.cloudThicknessKm = float(d.cloudThicknessKm);
+  f.cloudStepScale = float(d.cloudStepScale);
+  f.cloudShadowSteps = d.cloudShadowSteps;
+  f.cloudTier = d.cloudTier;
   f.cloudWind = glm::vec4(d.cloudWind);
   f.cloudAmbientTop = glm::vec4(d.cloudAmbientTop);
   f.cloudAmbientBottom = glm::vec4(d.cloudAmbientBottom);

@@ -24,6 +24,16 @@ const char* toString(ModelTier tier) {
   return "oneil";
 }
 
+const char* toString(CloudTier tier) {
+  switch (tier) {
+    case CloudTier::Full: return "full";
+    case CloudTier::Balanced: return "balanced";
+    case CloudTier::Fast: return "fast";
+    case CloudTier::Auto: return "auto";
+  }
+  return "full";
+}
+
 std::optional<ModelTier> parseModelTier(const std::string& s) {
   if (s == "oneil") return ModelTier::ONeil;
   if (s == "integrated") return ModelTier::Integrated;

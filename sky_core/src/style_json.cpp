@@ -174,6 +174,10 @@ constexpr EnumName<GroundMode> kGroundModes[] = {
     {"lit", GroundMode::Lit}, {"horizon", GroundMode::Horizon}, {"color", GroundMode::Color}};
 constexpr EnumName<ModelTier> kModelTiers[] = {
     {"oneil", ModelTier::ONeil}, {"integrated", ModelTier::Integrated}, {"lut", ModelTier::Lut}, {"auto", ModelTier::Auto}};
+constexpr EnumName<CloudTier> kCloudTiers[] = {{"full", CloudTier::Full},
+                                               {"balanced", CloudTier::Balanced},
+                                               {"fast", CloudTier::Fast},
+                                               {"auto", CloudTier::Auto}};
 constexpr EnumName<ToneOperator> kToneOperators[] = {{"exposure", ToneOperator::Exposure},
                                                       {"reinhard", ToneOperator::Reinhard},
                                                       {"aces", ToneOperator::Aces},
@@ -754,6 +758,7 @@ class StyleReader {
       if (o.take(key) && o.integer(key, samples, kMinSamples, kMaxSamples)) r.*field = samples;
     }
     o.number("maxErrorPercent", r.maxErrorPercent, kErrorBudgetPercent);
+    o.choice<CloudTier>("cloudTier", r.cloudTier, kCloudTiers);
     o.integer("transmittanceWidth", r.transmittanceWidth, kMinTransmittanceWidth, kMaxTransmittanceWidth);
     o.integer("transmittanceHeight", r.transmittanceHeight, kMinTransmittanceHeight, kMaxTransmittanceHeight);
     o.keepUnknownKeys();
@@ -1149,6 +1154,7 @@ nlohmann::ordered_json styleToJson(const Style& style) {
   if (style.render.viewSamples) render["viewSamples"] = *style.render.viewSamples;
   if (style.render.lightSamples) render["lightSamples"] = *style.render.lightSamples;
   render["maxErrorPercent"] = style.render.maxErrorPercent;
+  render["cloudTier"] = enumName<CloudTier>(kCloudTiers, style.render.cloudTier);
   render["transmittanceWidth"] = style.render.transmittanceWidth;
   render["transmittanceHeight"] = style.render.transmittanceHeight;
 
@@ -1188,6 +1194,7 @@ const Style& defaultStyle() {
     s.name = "AOAS default";
     s.render.model = ModelTier::Auto;  // new styles: the cheapest tier within the error budget
     s.clouds.projection = CloudProjection::Layer;  // new styles: clouds with perspective
+    s.render.cloudTier = CloudTier::Auto;          // and their cheapest tier within the budget
     s.description =
         "The built-in default: an Earth-like atmosphere (Bruneton's constants), the sun 30 degrees "
         "high straight ahead. Start here.";

@@ -76,6 +76,8 @@ for (let n = 0; n < count; ++n) {
   const raw = value(styleSchema);
   raw.format = 'aoas-style';
   raw.version = 1;
+  // So is the cloud tier's: here the packing of each tier.
+  if (raw.render?.cloudTier === 'auto') raw.render.cloudTier = 'full';
   const style = normalizeStyle(raw, `random style ${n}`);
   // auto's choice runs on the GPU (the browser test checks it); here the packing of a tier.
   const tier = style.render.model === 'auto' ? 'lut' : style.render.model;

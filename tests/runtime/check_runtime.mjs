@@ -276,6 +276,37 @@ for (const preset of presets) {
   console.log(`auto on ${count} random styles: the runtime chose ${Object.entries(chosen).map(([k, n]) => `${k} ${n}x`).join(', ')} as the tool did; slowest load ${slowest.toFixed(0)} ms`);
 }
 
+// The cloud tier's auto, runtime against tool: a cumulus layer at a budget between its balanced
+// and fast tiers' errors (about 4 % and 18 % against full), so the choice is balanced in both and
+// each tier's measured error agrees within 5 % of itself (float marches on two machines).
+{
+  const { writeFileSync } = await import('node:fs');
+  const style = JSON.parse(readFileSync(join(src, 'styles', 'cumulus-afternoon.json'), 'utf8'));
+  style.render = { ...style.render, cloudTier: 'auto', maxErrorPercent: 8 };
+  const file = join(work, 'cloud-auto.json');
+  writeFileSync(file, JSON.stringify(style));
+  const got = await tab.evaluate(async (style) => {
+    const renderer = new window.THREE.WebGLRenderer({ canvas: document.createElement('canvas') });
+    const sky = await window.AoasSky.load(style, { renderer, output: 'linear' });
+    const out = { choice: sky.cloudAutoChoice, tier: sky.cloudTier, packed: sky._pattern.cloudTier };
+    sky.dispose();
+    renderer.dispose();
+    return out;
+  }, style);
+  const tool = JSON.parse(execFileSync(aoas, ['params', file], { encoding: 'utf8', maxBuffer: 1 << 24 }));
+  const theirs = tool.cloudAuto;
+  if (!theirs || !got.choice) fail(`cloud auto: no choice (runtime ${JSON.stringify(got.choice)}, tool ${JSON.stringify(theirs)})`);
+  else {
+    if (got.choice.tier !== theirs.tier || got.tier !== theirs.tier)
+      fail(`cloud auto: the runtime chose ${got.choice.tier} ("${got.choice.reason}"), the tool ${theirs.tier} ("${theirs.reason}")`);
+    if (got.packed !== tool.pattern.cloudTier) fail(`cloud auto: the runtime packs cloud tier ${got.packed}, the tool ${tool.pattern.cloudTier}`);
+    for (const key of ['balancedPercent', 'fastPercent'])
+      if (!(Math.abs(got.choice[key] - theirs[key]) <= 0.05 * theirs[key] + 0.01))
+        fail(`cloud auto: ${key} ${got.choice[key]} in the runtime, ${theirs[key]} in the tool`);
+    console.log(`cloud auto: the runtime chose ${got.choice.tier} as the tool did (runtime: ${got.choice.reason}; tool: ${theirs.reason})`);
+  }
+}
+
 // The sidecar's irradiance SH against three's own LightProbeGenerator.fromCubeTexture on our
 // exported faces: PNG faces for target threejs (what fromCubeTexture reads: 8-bit, sRGB),
 // tone-mapped with the linear operator at an exposure that keeps every texel below 1, so the

@@ -7,7 +7,7 @@
 // the horizon band, x kProxyErrorScale, plus kProxyBoundPercent. The first within
 // render.maxErrorPercent is chosen; with none, lut at kProxySamples. No reference is run.
 import { autoRule as R } from '../generated/aoas-generated.js';
-import { directionFromAzimuthElevation } from './params.js';
+import { cloudsEnabled, directionFromAzimuthElevation, makePatternParams, makeSkyParams } from './params.js';
 
 const DEG = Math.PI / 180;
 
@@ -138,4 +138,114 @@ export function resolveAutoStyle(style, choice) {
   delete s.render.lightSamples;
   if (choice.viewSamples > 0) s.render.viewSamples = choice.viewSamples;
   return s;
+}
+
+// render.cloudTier "auto": the tool's rule (auto_tier.cpp's chooseAutoCloudTier, docs/model.md)
+// on this GPU's march of the same probe. The tiers full, balanced and fast march the layer
+// along kCloudProbeDirections directions that meet it, with the oneil atmosphere and no sun
+// disk; a tier's error is the RMS of |Y - Y_full| / max(Y_full, 1e-3 x mean Y_full) in
+// luminance; the cheapest within render.maxErrorPercent is chosen, else full. Dome clouds and
+// styles without clouds: full.
+
+// The same sphere crossing as sky_model.glsl's (in double, as the tool picks its probe).
+function sphereExitDistance(b, c) {
+  const disc = b * b - c;
+  if (disc < 0) return -1;
+  const s = Math.sqrt(disc);
+  const q = b >= 0 ? -(b + s) : s - b;
+  if (c <= 0) {
+    if (b >= 0) return q !== 0 ? c / q : 0;
+    return q;
+  }
+  return -1;
+}
+function sphereEntryDistance(b, c) {
+  if (c <= 0 || b >= 0) return -1;
+  const disc = b * b - c;
+  if (disc < 0) return -1;
+  return c / (Math.sqrt(disc) - b);
+}
+// pattern.glsl's cloudShellSegment: where a ray from altitude h (zenith cosine mu) is inside
+// the shell [R + base, R + top], as [t0, t1]; t1 <= t0 when it misses.
+export function cloudShellSegment(R, h, mu, base, top) {
+  const r = R + h;
+  const b = r * mu;
+  const cTop = (h - top) * (2 * R + h + top);
+  const cBase = (h - base) * (2 * R + h + base);
+  const none = [0, -1];
+  if (h < base) {
+    if (mu < 0 && b * b - h * (2 * R + h) >= 0) return none;
+    return [Math.max(sphereExitDistance(b, cBase), 0), Math.max(sphereExitDistance(b, cTop), 0)];
+  }
+  let t0 = 0;
+  let t1 = 0;
+  if (h > top) {
+    t0 = sphereEntryDistance(b, cTop);
+    if (t0 < 0) return none;
+    t1 = Math.sqrt(Math.max(b * b - cTop, 0)) - b;
+  } else {
+    t1 = Math.max(sphereExitDistance(b, cTop), 0);
+  }
+  const tBase = sphereEntryDistance(b, cBase);
+  if (tBase >= 0) t1 = Math.min(t1, tBase);
+  return [t0, t1];
+}
+
+// auto_tier.cpp's cloudProbeDirections: a Fibonacci lattice over the sphere, dense enough that
+// `count` of its directions meet the layer; those, in lattice order.
+export function cloudProbeDirections(style, count = R.kCloudProbeDirections) {
+  const p = makeSkyParams(style, 'oneil');
+  const q = makePatternParams(style);
+  const h = Math.max(p.viewerAltitude, 0);
+  const top = q.cloudBaseKm + Math.max(q.cloudThicknessKm, 1e-3);
+  const golden = Math.PI * (3 - Math.sqrt(5));
+  let out = [];
+  for (let n = count; out.length < count && n <= 16 * count; n *= 2) {
+    out = [];
+    for (let i = 0; i < n && out.length < count; ++i) {
+      const y = 1 - ((i + 0.5) * 2) / n;
+      const r = Math.sqrt(Math.max(1 - y * y, 0));
+      const seg = cloudShellSegment(p.planetRadius, h, y, q.cloudBaseKm, top);
+      if (seg[1] > seg[0]) out.push([r * Math.cos(golden * i), y, r * Math.sin(golden * i)]);
+    }
+  }
+  return out;
+}
+
+// The probe style of a cloud tier (what the tool marches it with).
+export function cloudProbeStyle(style, tier) {
+  const s = structuredClone(style);
+  s.render.model = 'oneil';
+  delete s.render.viewSamples;
+  delete s.render.lightSamples;
+  s.sun.disk.visible = false;
+  s.render.cloudTier = tier;
+  return s;
+}
+
+// `march(probeStyle)`: the radiance along cloudProbeDirections(probeStyle), drawn with its
+// cloud tier.
+export function chooseAutoCloudTier(style, march) {
+  if (!cloudsEnabled(style) || style.clouds.projection !== 'layer')
+    return { tier: 'full', measuredErrorPercent: 0, balancedPercent: 0, fastPercent: 0, reason: 'full: the style has no cloud layer' };
+  const luminance = (v) => 0.2126 * v[0] + 0.7152 * v[1] + 0.0722 * v[2];
+  const run = (tier) => march(cloudProbeStyle(style, tier)).map(luminance);
+  const full = run('full');
+  const mean = full.reduce((a, y) => a + y, 0) / Math.max(full.length, 1);
+  const floor = Math.max(1e-3 * mean, 1e-30);
+  const errorOf = (tier) => {
+    const y = run(tier);
+    let sum = 0;
+    for (let i = 0; i < full.length; ++i) sum += ((y[i] - full[i]) / Math.max(full[i], floor)) ** 2;
+    return 100 * Math.sqrt(sum / Math.max(full.length, 1));
+  };
+  const fastPercent = errorOf('fast');
+  const balancedPercent = errorOf('balanced');
+  const budget = style.render.maxErrorPercent;
+  const tier = fastPercent <= budget ? 'fast' : balancedPercent <= budget ? 'balanced' : 'full';
+  const measuredErrorPercent = tier === 'fast' ? fastPercent : tier === 'balanced' ? balancedPercent : 0;
+  const reason = tier === 'full'
+    ? `full: balanced ${g(balancedPercent, 2)}%, fast ${g(fastPercent, 2)}% over the ${g(budget, 3)}% budget`
+    : `${tier}: ${g(measuredErrorPercent, 2)}% <= ${g(budget, 3)}% against full (balanced ${g(balancedPercent, 2)}%, fast ${g(fastPercent, 2)}%)`;
+  return { tier, measuredErrorPercent, balancedPercent, fastPercent, reason };
 }

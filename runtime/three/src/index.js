@@ -20,7 +20,7 @@ import {
   kModelIntegrated,
   kModelLut,
 } from './params.js';
-import { chooseAutoTier, resolveAutoStyle, probeSkyDirections, probeBandDirections } from './auto.js';
+import { chooseAutoTier, resolveAutoStyle, probeSkyDirections, probeBandDirections, chooseAutoCloudTier, cloudProbeDirections } from './auto.js';
 import {
   skyFragmentShader,
   skyVertexShader,
@@ -118,6 +118,12 @@ export class AoasSky {
   // The tier the sky is drawn with (auto's choice for an auto style: see autoChoice).
   get tier() {
     return this._tier;
+  }
+
+  // The cloud tier the layer is marched with (auto's choice for an auto cloud tier: see
+  // cloudAutoChoice).
+  get cloudTier() {
+    return this._cloudTier;
   }
 
   get _params() {
@@ -338,10 +344,25 @@ export class AoasSky {
       });
       style = resolveAutoStyle(style, this.autoChoice);
     }
+    // And the cloud tier's, on this GPU's march of the cloud probe.
+    this.cloudAutoChoice = null;
+    if (style.render.cloudTier === 'auto') {
+      this.cloudAutoChoice = chooseAutoCloudTier(style, (probe) => {
+        const state = this._prepare(probe, 'oneil');
+        try {
+          return this._probe(state, cloudProbeDirections(probe), state.params, { pattern: true });
+        } finally {
+          this._release(state);
+        }
+      });
+      style = structuredClone(style);
+      style.render.cloudTier = this.cloudAutoChoice.tier;
+    }
     const state = this._prepare(style, style.render.model);
     this._release(this._state);
     this._state = state;
     this._tier = state.tier;
+    this._cloudTier = style.render.cloudTier;
     const { features, params } = state;
     // The sky box's program.
     const srgb = this.output === 'display';

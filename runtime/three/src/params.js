@@ -34,6 +34,9 @@ const kMinPatternAngleDeg = 1e-3;
 const kMaxLatticeCoordinate = 65536;
 const kSamePointChord = 1e-6;
 const kTierDefaults = table({ oneil: [5, 1], integrated: [32, 12], lut: [30, 1] });
+// The cloud tiers (sky_core/src/pattern.cpp's cloudTierSettings): [id, view step scale, shadow
+// steps]; "auto" is resolved before the parameters are made (auto.js), unresolved it is balanced.
+const kCloudTiers = table({ full: [0, 2, 3], balanced: [1, 1, 3], fast: [2, 0.5, 2] });
 
 export function toneOperatorId(name) {
   return kTone[name] ?? 0;
@@ -387,6 +390,10 @@ export function makePatternParams(style) {
     cloudType: 0,
     cloudBaseKm: 0,
     cloudThicknessKm: 0,
+    cloudStepScale: 0,
+    cloudShadowSteps: 0,
+    cloudTier: 0,
+    cloudPadding: 0,
     cloudWind: [0, 0, 0, 0],
     cloudAmbientTop: [0, 0, 0, 0],
     cloudAmbientBottom: [0, 0, 0, 0],
@@ -413,6 +420,10 @@ export function makePatternParams(style) {
   q.cloudType = c.type === 'cumulus' ? 1 : c.type === 'cirrus' ? 2 : 0;
   q.cloudBaseKm = bounded(c.layer.baseKm, 0, 1e3, 1.5);
   q.cloudThicknessKm = bounded(c.layer.thicknessKm, 0.01, 100, 1.5);
+  const tier = kCloudTiers[own(style.render, 'cloudTier')] ?? kCloudTiers.balanced;
+  q.cloudTier = tier[0];
+  q.cloudStepScale = tier[1];
+  q.cloudShadowSteps = tier[2];
   const featureKm = Math.max((q.cloudBaseKm + 0.5 * q.cloudThicknessKm) * angleRad(c.scaleDeg), 1e-3);
   const wind = bounded(c.windDeg, -360, 360, 0) * DEG;
   q.cloudWind = [Math.sin(wind), 0, -Math.cos(wind), 1 / featureKm];
@@ -454,8 +465,8 @@ function roundVerticesToFloat(q) {
   }
 }
 
-// The PatternParams block in std140 (the C++ layout, sky_core/pattern.h asserts it): 13952 bytes.
-export const kPatternBlockBytes = 13952;
+// The PatternParams block in std140 (the C++ layout, sky_core/pattern.h asserts it): 13968 bytes.
+export const kPatternBlockBytes = 13968;
 export function packPatternBlock(q, target = new ArrayBuffer(kPatternBlockBytes)) {
   const view = new DataView(target);
   let offset = 0;
@@ -489,6 +500,10 @@ export function packPatternBlock(q, target = new ArrayBuffer(kPatternBlockBytes)
   i(q.cloudType);
   f(q.cloudBaseKm);
   f(q.cloudThicknessKm);
+  f(q.cloudStepScale);
+  i(q.cloudShadowSteps);
+  i(q.cloudTier);
+  i(q.cloudPadding);
   v4(q.cloudWind);
   v4(q.cloudAmbientTop);
   v4(q.cloudAmbientBottom);

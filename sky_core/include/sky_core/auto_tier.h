@@ -11,6 +11,9 @@
 #pragma once
 
 #include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
 
 #include "sky_core/style.h"
 
@@ -48,8 +51,29 @@ struct AutoChoice {
 // What "auto" picks for the style (whatever its render.model says).
 AutoChoice chooseAutoTier(const Style& style);
 
-// `style` itself unless its render.model is auto; then the style with the chosen tier and
-// sample count written in (render.model and render.viewSamples).
+// render.cloudTier "auto": the cheapest cloud tier whose measured error against the top tier
+// (full) stays within render.maxErrorPercent. The three tiers march the layer along
+// kCloudProbeDirections probe directions that meet it (a Fibonacci lattice over the sphere,
+// so a viewer above the layer is covered too), with the oneil atmosphere (the clouds' error
+// barely depends on the air's tier, and its tables cost nothing); the error is the RMS over
+// them of |Y - Y_full| / max(Y_full, 1e-3 mean Y_full) in luminance, the sun disk left out.
+// Dome clouds and styles without clouds: full (the tiers differ only in the layer's march).
+inline constexpr int kCloudProbeDirections = 96;
+struct CloudAutoChoice {
+  CloudTier tier = CloudTier::Full;
+  double measuredErrorPercent = 0;  // the chosen tier's error on the probe directions
+  double balancedPercent = 0;       // each cheaper tier's, for the editor and the bench
+  double fastPercent = 0;
+  std::string reason;               // one line, for the editor
+};
+CloudAutoChoice chooseAutoCloudTier(const Style& style);
+// `count` probe directions of a style: those of the lattice whose ray meets the layer (fewer
+// only when the layer is out of sight).
+std::vector<glm::dvec3> cloudProbeDirections(const Style& style, int count = kCloudProbeDirections);
+
+// `style` itself unless its render.model or render.cloudTier is auto; then the style with
+// the chosen tiers and sample count written in (render.model and render.viewSamples,
+// render.cloudTier).
 Style resolveAutoStyle(const Style& style);
 
 }  // namespace sky

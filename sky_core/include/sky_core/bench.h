@@ -131,6 +131,31 @@ std::vector<CloudBenchRow> runCloudBench(const std::vector<std::pair<std::string
                                          const std::function<void(const std::string&)>& log = {});
 std::string formatCloudBench(const std::vector<CloudBenchRow>& rows, const CloudBenchOptions& options);
 
+// The cloud tiers against the top tier (full): for each preset with a cloud layer, its own sun
+// and the sun at 6 and 1 degrees from the ground, and its own sun from 2 km above the layer;
+// every tier's CPU cost per direction (median, one thread, the lut atmosphere) and its
+// luminance error against full, |Y - Y_full| / max(Y_full, 1e-3 x the mean), RMS and p99 over
+// `directions` directions that meet the layer (auto_tier.h's cloudProbeDirections); and what
+// auto picks at the style's budget, with its error on these directions.
+struct CloudTierBenchRow {
+  std::string sky;          // "cumulus-afternoon, sun 45°, below"
+  CloudTier tier = CloudTier::Full;
+  double ns = 0.0;          // CPU ns per direction
+  ErrorStats luminance;     // against full (0 for full itself)
+  bool autoChoice = false;  // auto picks this tier for the sky
+};
+struct CloudTierBenchOptions {
+  bool quick = false;      // one sky per preset, 64 directions (CI smoke test)
+  int directions = 1024;
+};
+std::vector<CloudTierBenchRow> runCloudTierBench(const std::vector<std::pair<std::string, Style>>& presets,
+                                                 const CloudTierBenchOptions& options,
+                                                 const std::function<void(const std::string&)>& log = {});
+std::string formatCloudTierBench(const std::vector<CloudTierBenchRow>& rows, const CloudTierBenchOptions& options);
+// Cost against error of the cloud tiers (one point per tier and sky, full at the error axis'
+// floor), as an SVG.
+std::string cloudTierPlotSvg(const std::vector<CloudTierBenchRow>& rows);
+
 // The speed/accuracy chart of a model bench as an SVG: ns/direction (log) against the RMS
 // error (log; the larger of the sky's and the horizon band's), one point per tier x samples x
 // sky, and the Pareto front (no point both cheaper and more exact) drawn through them.

@@ -33,6 +33,7 @@
   Real cloudAltitude(IN(Real3) x, Real R, Real rx);                                                  \
   Real2 cloudShellSegment(Real R, Real h, Real mu, Real base, Real top);                             \
   Real cloudLayerDensityAt(IN(PatternParams) q, IN(Real3) x, Real hf, Real h, Real lod);             \
+  Real cloudViewStepCountAt(IN(PatternParams) q, Real span, Real stepScale);                          \
   Real cloudViewDetailLod(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) d, IN(Real3) up);          \
   CloudVolume cloudLayerVolume(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) d, IN(Real3) up);     \
   Real3 compositeCloudVolume(IN(SkyParams) p, IN(Real3) d, IN(Real3) up, IN(Real3) sky, IN(CloudVolume) c); \
@@ -71,13 +72,14 @@ static_assert(offsetof(sky::gpu::PatternParams, cloudCoverage) == 16);
 static_assert(offsetof(sky::gpu::PatternParams, cloudSeed) == 32);
 static_assert(offsetof(sky::gpu::PatternParams, cloudTint) == 48);
 static_assert(offsetof(sky::gpu::PatternParams, cloudProjection) == 64);
-static_assert(offsetof(sky::gpu::PatternParams, cloudWind) == 80);
-static_assert(offsetof(sky::gpu::PatternParams, cloudBlobs) == 128);
-static_assert(offsetof(sky::gpu::PatternParams, cloudBlobStrengths) == 128 + 16 * sky::gpu::kMaxCloudBlobs);
-static_assert(offsetof(sky::gpu::PatternParams, cloudVertices) == 128 + 16 * (sky::gpu::kMaxCloudBlobs * 5 / 4));
+static_assert(offsetof(sky::gpu::PatternParams, cloudStepScale) == 80);
+static_assert(offsetof(sky::gpu::PatternParams, cloudWind) == 96);
+static_assert(offsetof(sky::gpu::PatternParams, cloudBlobs) == 144);
+static_assert(offsetof(sky::gpu::PatternParams, cloudBlobStrengths) == 144 + 16 * sky::gpu::kMaxCloudBlobs);
+static_assert(offsetof(sky::gpu::PatternParams, cloudVertices) == 144 + 16 * (sky::gpu::kMaxCloudBlobs * 5 / 4));
 static_assert(offsetof(sky::gpu::PatternParams, cloudSplineFill) + 16 * sky::gpu::kMaxCloudSplines ==
               sizeof(sky::gpu::PatternParams));
-static_assert(sizeof(sky::gpu::PatternParams) == 13952 && sizeof(sky::gpu::PatternParams) <= 16384,
+static_assert(sizeof(sky::gpu::PatternParams) == 13968 && sizeof(sky::gpu::PatternParams) <= 16384,
               "PatternParams must fit the smallest uniform block OpenGL 4.5 guarantees");
 
 namespace sky {
@@ -105,6 +107,19 @@ inline constexpr double kMinPatternAngleDeg = 1e-3; // grain, radii and widths a
 bool ambiguityEnabled(const Style& style);
 bool cloudsEnabled(const Style& style);
 bool patternEnabled(const Style& style);
+
+// What each cloud tier marches (PatternParams.cloudStepScale, cloudShadowSteps), the one table
+// of them. Balanced is the layer's march as it has always been (what a file without
+// render.cloudTier means); full, the top tier, takes twice its view steps, which resolves its
+// grain (the per-direction jitter of the steps); fast takes half of them and two shadow steps
+// of three. Every tier reads the same field (the detail level of balanced's steps). Their cost
+// and error against full: docs/performance.md. Auto is resolved before the parameters are made
+// (auto_tier.h); unresolved, it marches as balanced.
+struct CloudTierSettings {
+  double stepScale;
+  int shadowSteps;
+};
+CloudTierSettings cloudTierSettings(CloudTier tier);
 
 // The pattern layer's parameters for a style (double; toFloat for the GPU / CPU evaluator).
 dbl::PatternParams makePatternParams(const Style& style, PatternPackingReport* report = nullptr);

@@ -19,6 +19,11 @@ using Rgb = std::array<double, 3>;
 // quadrature (tests, bench, accuracy). Auto is a style's choice, resolved per style to the
 // cheapest tier predicted to meet render.maxErrorPercent (sky_core/auto_tier.h).
 enum class ModelTier { ONeil, Integrated, Reference, Lut, Auto };
+// How exactly the cloud layer is marched (render.cloudTier), the most exact first: full (the top
+// tier), balanced (what every file without the key means), fast; auto resolves per style to
+// the cheapest within render.maxErrorPercent of full (sky_core/auto_tier.h, sky_core/pattern.h's
+// cloudTierSettings).
+enum class CloudTier { Full, Balanced, Fast, Auto };
 enum class GroundMode { Lit, Horizon, Color };
 enum class ToneOperator { Exposure, Reinhard, Aces, Linear };
 
@@ -138,6 +143,7 @@ struct RenderSettings {
   int transmittanceWidth = 256;     // the lut tier's table (sky_core/lut.h has the limits)
   int transmittanceHeight = 64;
   double maxErrorPercent = 1.0;     // the error budget "auto" chooses a tier for
+  CloudTier cloudTier = CloudTier::Balanced;  // new styles: Auto (defaultStyle)
 };
 
 struct Tonemap {
@@ -174,6 +180,7 @@ inline constexpr int kMinSamples = 1;
 inline constexpr int kMaxSamples = 1024;
 
 const char* toString(ModelTier tier);
+const char* toString(CloudTier tier);
 std::optional<ModelTier> parseModelTier(const std::string& s);
 
 }  // namespace sky
