@@ -206,6 +206,7 @@ TEST_CASE("cloud tiers: auto picks the cheapest tier within the budget, the eval
   }
   // Dome clouds and clear skies: full, at no cost.
   Style dome = preset("sunset-clouds.json");
+  dome.clouds.projection = CloudProjection::Dome;
   dome.render.cloudTier = CloudTier::Auto;
   CHECK((chooseAutoCloudTier(dome).tier == CloudTier::Full));
   CHECK(chooseAutoCloudTier(defaultStyle()).reason == "full: the style has no cloud layer");

@@ -264,9 +264,10 @@ TEST_CASE("style: a file without render.model stays oneil, and auto and lut roun
 }
 
 // Clouds are lit by the tier's own sun transmittance: lut's, not oneil's (a third tier that fell
-// into oneil's branch was 54 % off on this preset; measured now 0.17 %).
+// into oneil's branch was 54 % off on this preset's dome clouds; measured now 0.17 %).
 TEST_CASE("lut tier: sunset clouds lit through lut's own transmittance, within 1 % RMS of the reference") {
   Style style = preset("sunset-clouds.json");
+  style.clouds.projection = CloudProjection::Dome;  // the dome's lighting reads the tier's transmittance
   style.sun.disk.visible = false;
   const std::vector<glm::dvec3> sky = skyDirections(48);
   const SkyEvaluator lut(style, ModelTier::Lut);

@@ -500,6 +500,7 @@ std::vector<CloudBenchRow> runCloudBench(const std::vector<std::pair<std::string
         style.sun.elevationDeg = sun;
         style.sun.disk.visible = false;
         style.viewer.altitudeKm = above ? top + 2.0 : 0.0;
+        style.render.cloudTier = CloudTier::Full;  // the top tier is what the reference measures
         Style clear = style;
         clear.clouds.coverage = 0.0;
         clear.clouds.shapes.clear();
@@ -573,7 +574,8 @@ std::vector<CloudBenchRow> runCloudBench(const std::vector<std::pair<std::string
 
 std::string formatCloudBench(const std::vector<CloudBenchRow>& rows, const CloudBenchOptions& options) {
   std::ostringstream out;
-  out << "The cloud layer's march (integrated tier) against the path-traced cloud reference: " << options.directions
+  out << "The cloud layer's march (integrated tier, full cloud tier) against the path-traced cloud reference: "
+      << options.directions
       << " probe directions per sky, paths per direction until every channel's SE is "
       << 100.0 * options.targetRelativeError << " % or " << options.maxPaths
       << "; luminance error |Y - Y_pt| / Y_pt, over every direction and over those the clouds change by > 10 %; "

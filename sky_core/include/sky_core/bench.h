@@ -104,8 +104,9 @@ std::string formatMultipleScatteringBench(const std::vector<MultipleScatteringBe
 // The cloud layer against the path-traced cloud reference (path_tracer.h, PathTracerOptions::
 // clouds): for each preset with a cloud layer, the sun at 45, 6 and 1 degrees, the viewer on the
 // ground below the layer and above it; probe directions (a Fibonacci set of the view's half of
-// the sphere, the horizon +-2 degrees left out), the march of the integrated tier (the sky's
-// multiple scattering on, the sun disk hidden) against the path tracer's mean. Luminance: the
+// the sphere, the horizon +-2 degrees left out), the march of the integrated tier and the full
+// cloud tier (the sky's multiple scattering on, the sun disk hidden) against the path tracer's
+// mean. Luminance: the
 // relative error per direction, |Y - Y_pt| / max(Y_pt, 1e-3 x the mean), its RMS and p99, and
 // the same over the directions the cloud changes by more than 10 % (the march with and without
 // it); colour: the RMS over directions of the largest channel's relative error of rgb / Y.
