@@ -82,7 +82,7 @@ Style randomLayer(std::uint32_t seed) {
 
 }  // namespace
 
-TEST_CASE("cloud tiers: the style field reads, writes and refuses as the others; a file without it is balanced") {
+TEST_CASE("cloud tiers: the style field reads, writes and refuses as the others, and a file without it is balanced") {
   for (CloudTier tier : {CloudTier::Full, CloudTier::Balanced, CloudTier::Fast, CloudTier::Auto}) {
     Style s = defaultStyle();
     s.render.cloudTier = tier;
