@@ -998,6 +998,38 @@ TEST_CASE("preview schedule: full when affordable, drafts while interacting, ref
   CHECK_FALSE(PreviewSchedule().work({1, PreviewView::Camera, {}, 0, 600}, false).renderScale);
 }
 
+TEST_CASE("preview schedule: drafts that march the clouds cheaper are costed apart from the full image") {
+  PreviewSchedule schedule(25.0);
+  const PreviewKey key{1, PreviewView::Camera, {}, 800, 600};
+  // Only a cheaper draft measured so far: the full image is estimated at 2.5x its cost per
+  // pixel, and refined in bands of that (never a frame over the budget on a guess).
+  schedule.measured(1.0, 100.0 * 75.0, true);  // 1 ms for a 100 x 75 draft
+  const double draftPerPixel = 1.0 / (100.0 * 75.0);
+  REQUIRE(schedule.estimatedFullMs(key));
+  CHECK(*schedule.estimatedFullMs(key) ==
+        doctest::Approx(PreviewSchedule::kFullOverCheaperDraft * draftPerPixel * 800.0 * 600.0));
+  // The draft is sized from the drafts' own cost: sqrt(25 / 64) of the size.
+  CHECK(schedule.draftScale(key) == doctest::Approx(std::sqrt(25.0 / (draftPerPixel * 800.0 * 600.0))));
+  PreviewWork w = schedule.work(key, true);
+  REQUIRE(w.renderScale);
+  CHECK(w.draft);
+  // A full pass measured: its own cost from then on; the drafts keep theirs.
+  schedule.measured(300.0, 800.0 * 600.0);
+  CHECK(*schedule.estimatedFullMs(key) == doctest::Approx(300.0));
+  CHECK(schedule.refinementRows(key) == 50);  // 25 ms of a 300 ms, 600-row image
+  CHECK(schedule.draftScale(key) == doctest::Approx(std::sqrt(25.0 / 64.0)));
+  w = schedule.work(key, false);
+  CHECK(w.refine);
+  CHECK(w.draft);  // the stale image is replaced by a draft at once, then refined
+  // Where the full image fits the budget there is no draft, cheaper or not.
+  PreviewSchedule cheap(25.0);
+  cheap.measured(5.0, 800.0 * 600.0);
+  cheap.measured(1.0, 800.0 * 600.0, true);
+  CHECK(cheap.draftScale(key) == 1.0);
+  CHECK_FALSE(cheap.work(key, true).draft);
+  CHECK_FALSE(cheap.work(key, false).draft);
+}
+
 TEST_CASE("preview schedule: an unmeasured first image is rendered once more to measure it") {
   PreviewSchedule schedule(25.0);
   const PreviewKey key{1, PreviewView::Camera, {}, 800, 600};

@@ -1130,6 +1130,43 @@ TEST_CASE("every cloud tier draws on the GPU what the CPU draws") {
   CHECK(compared == 2);
 }
 
+TEST_CASE("the GPU renderer's cloud tier override draws what a style of that tier draws, and says when it is cheaper") {
+  Style style = defaultStyle();
+  style.clouds.projection = CloudProjection::Layer;
+  style.clouds.type = CloudType::Cumulus;
+  style.clouds.coverage = 0.5;
+  style.clouds.density = 2.0;
+  style.render.cloudTier = CloudTier::Balanced;
+  Style fast = style;
+  fast.render.cloudTier = CloudTier::Fast;
+  std::string error;
+  auto g = GpuSkyRenderer::createHeadless(style, ModelTier::ONeil, &error);
+  REQUIRE_MESSAGE(g != nullptr, error);
+  auto f = GpuSkyRenderer::createHeadless(fast, ModelTier::ONeil, &error);
+  REQUIRE_MESSAGE(f != nullptr, error);
+  Camera camera;
+  camera.pitchDeg = 40.0;
+  const ViewBasis basis = cameraBasis(camera, 64, 40);
+  const RgbImage balancedImage = g->renderView(basis, 64, 40);
+  CHECK(g->setCloudTierOverride(CloudTier::Fast));
+  const RgbImage overridden = g->renderView(basis, 64, 40);
+  CHECK(overridden.pixels == f->renderView(basis, 64, 40).pixels);
+  CHECK_FALSE(overridden.pixels == balancedImage.pixels);
+  // Kept across an edit, and undone by nullopt.
+  style.sun.azimuthDeg += 1.0;
+  fast.sun.azimuthDeg += 1.0;
+  REQUIRE(g->setStyle(style, ModelTier::ONeil, &error));
+  REQUIRE(f->setStyle(fast, ModelTier::ONeil, &error));
+  CHECK(g->renderView(basis, 64, 40).pixels == f->renderView(basis, 64, 40).pixels);
+  CHECK_FALSE(g->setCloudTierOverride(std::nullopt));
+  CHECK_FALSE(g->renderView(basis, 64, 40).pixels == f->renderView(basis, 64, 40).pixels);
+  // Nothing to make cheaper: the style's own tier, or no cloud layer.
+  CHECK_FALSE(f->setCloudTierOverride(CloudTier::Fast));
+  auto clear = GpuSkyRenderer::createHeadless(defaultStyle(), ModelTier::ONeil, &error);
+  REQUIRE(clear != nullptr);
+  CHECK_FALSE(clear->setCloudTierOverride(CloudTier::Fast));
+}
+
 // Each ground mode is compiled into the GPU shader on its own (AOAS_GROUND_MODE); each must
 // draw what the CPU draws, for every tier, from noon into twilight (where the lut tier's export
 // draws the planet's shadow edge in its second, integrating pass).

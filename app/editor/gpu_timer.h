@@ -16,6 +16,7 @@ namespace sky::editor {
 struct TimedPass {
   double milliseconds = 0.0;
   double pixels = 0.0;  // what the pass shaded, for a cost per pixel
+  bool draft = false;   // a draft that marched the clouds at a cheaper tier than the style's
 };
 
 class GpuTimer {
@@ -30,7 +31,7 @@ class GpuTimer {
   const std::string& source() const { return source_; }
   // Around one pass; passes do not nest.
   void begin();
-  void end(double pixels);
+  void end(double pixels, bool draft = false);
   // Ends the pass without a measurement (it did work that later passes will not: a shader's
   // first draw, which a software rasteriser spends compiling it).
   void discard();

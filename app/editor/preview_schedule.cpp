@@ -22,12 +22,13 @@ double shadedFraction(PreviewView view) { return view == PreviewView::CubeCross 
 PreviewWork PreviewSchedule::work(const PreviewKey& key, bool interacting) const {
   if (key.width < 1 || key.height < 1) return {};
   const bool stale = !shown_ || !(*shown_ == key);
-  if (interacting) return stale ? PreviewWork{draftScale(key), false} : PreviewWork{};
+  const auto full = estimatedFullMs(key);
+  const bool fits = full && *full <= budgetMs_;
+  if (interacting) return stale ? PreviewWork{draftScale(key), false, !fits} : PreviewWork{};
   if (!stale && shownScale_ >= 1.0 && !remeasure_) return {};
   // An unknown cost is measured by rendering once in full.
-  const auto full = estimatedFullMs(key);
-  if (!full || *full <= budgetMs_) return {1.0, false};
-  return {stale ? std::optional<double>(draftScale(key)) : std::nullopt, true};
+  if (!full || fits) return {1.0, false, false};
+  return {stale ? std::optional<double>(draftScale(key)) : std::nullopt, true, stale};
 }
 
 void PreviewSchedule::rendered(const PreviewKey& key, double scale) {
@@ -36,31 +37,43 @@ void PreviewSchedule::rendered(const PreviewKey& key, double scale) {
   remeasure_ = false;
 }
 
-void PreviewSchedule::unmeasured() { remeasure_ = msPerPixel_ < 0.0; }
+void PreviewSchedule::unmeasured() { remeasure_ = msPerPixel_ < 0.0 && draftMsPerPixel_ < 0.0; }
 
-void PreviewSchedule::measured(double milliseconds, double pixels) {
+void PreviewSchedule::measured(double milliseconds, double pixels, bool draft) {
   if (!(milliseconds > 0.0) || !(pixels >= 1.0)) return;
   const double sample = milliseconds / pixels;
   // Smoothed so that one slow frame (the OS, another process) does not halve the draft (a
   // shader's first draw is not measured at all: SkyPreview drops it).
-  msPerPixel_ = msPerPixel_ < 0.0 ? sample : 0.7 * msPerPixel_ + 0.3 * sample;
+  double& cost = draft ? draftMsPerPixel_ : msPerPixel_;
+  cost = cost < 0.0 ? sample : 0.7 * cost + 0.3 * sample;
+}
+
+double PreviewSchedule::fullMsPerPixel() const {
+  if (msPerPixel_ >= 0.0) return msPerPixel_;
+  return draftMsPerPixel_ >= 0.0 ? draftMsPerPixel_ * kFullOverCheaperDraft : -1.0;
 }
 
 std::optional<double> PreviewSchedule::estimatedFullMs(const PreviewKey& key) const {
-  if (msPerPixel_ < 0.0) return std::nullopt;
-  return msPerPixel_ * double(key.width) * double(key.height) * shadedFraction(key.view);
+  const double cost = fullMsPerPixel();
+  if (cost < 0.0) return std::nullopt;
+  return cost * double(key.width) * double(key.height) * shadedFraction(key.view);
 }
 
 double PreviewSchedule::draftScale(const PreviewKey& key) const {
   const auto full = estimatedFullMs(key);
   if (!full) return 0.5;
   if (*full <= budgetMs_) return 1.0;
-  return std::clamp(std::sqrt(budgetMs_ / *full), kMinDraftScale, 1.0);
+  // A cheaper draft's own cost where it has been measured, else the full pass's.
+  const double draft = draftMsPerPixel_ >= 0.0
+                           ? draftMsPerPixel_ * double(key.width) * double(key.height) * shadedFraction(key.view)
+                           : *full;
+  return std::clamp(std::sqrt(budgetMs_ / draft), kMinDraftScale, 1.0);
 }
 
 int PreviewSchedule::refinementRows(const PreviewKey& key) const {
-  if (msPerPixel_ < 0.0 || key.width < 1) return std::max(key.height, 1);
-  const double rows = budgetMs_ / (msPerPixel_ * double(key.width) * shadedFraction(key.view));
+  const double cost = fullMsPerPixel();
+  if (cost < 0.0 || key.width < 1) return std::max(key.height, 1);
+  const double rows = budgetMs_ / (cost * double(key.width) * shadedFraction(key.view));
   return std::clamp(int(std::lround(rows)), std::min(kMinBandRows, std::max(key.height, 1)), std::max(key.height, 1));
 }
 

@@ -29,6 +29,7 @@ double shadedFraction(PreviewView view);
 struct PreviewWork {
   std::optional<double> renderScale;  // render the whole image now, at this scale (1 = full)
   bool refine = false;                // continue the full-resolution image in bands
+  bool draft = false;                 // the whole image is a draft: the clouds may march cheaper
 };
 
 class PreviewSchedule {
@@ -44,10 +45,15 @@ class PreviewSchedule {
   // The last whole image went unmeasured (its pass compiled a shader): with no cost measured
   // yet, the shown image is rendered once more, in full, to measure it.
   void unmeasured();
-  // A measured pass: its time and the pixels it shaded. Kept as a smoothed cost per pixel.
-  void measured(double milliseconds, double pixels);
+  // A measured pass: its time and the pixels it shaded. Kept as a smoothed cost per pixel, one
+  // for full passes and one for drafts that marched the clouds at a cheaper tier (`draft`).
+  void measured(double milliseconds, double pixels, bool draft = false);
+  // With only cheaper drafts measured, a full pass is estimated at this many times their cost
+  // per pixel: the fast cloud tier costs 0.43-0.72 of the others per direction (aoas bench
+  // --cloud-tiers-only), so 2.5 errs towards bands, never towards a frame over the budget.
+  static constexpr double kFullOverCheaperDraft = 2.5;
 
-  // The budget over the estimated full cost, as a scale of width and height.
+  // The budget over the estimated draft cost, as a scale of width and height.
   double draftScale(const PreviewKey& key) const;
   // How many rows of a full-resolution band fit the budget.
   int refinementRows(const PreviewKey& key) const;
@@ -56,10 +62,12 @@ class PreviewSchedule {
   double shownScale() const { return shownScale_; }
 
  private:
+  double fullMsPerPixel() const;  // measured, or estimated from cheaper drafts; < 0: unknown
   double budgetMs_;
   std::optional<PreviewKey> shown_;
   double shownScale_ = 0.0;
-  double msPerPixel_ = -1.0;
+  double msPerPixel_ = -1.0;       // full passes (and drafts at the style's own cost)
+  double draftMsPerPixel_ = -1.0;  // drafts at a cheaper cloud tier
   bool remeasure_ = false;  // unmeasured() with no cost known: render the shown image again
 };
 

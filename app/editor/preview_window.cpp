@@ -193,7 +193,7 @@ void PreviewWindow::handleKeys(StyleDocument& document, EditingTools& tools) {
 }
 
 void PreviewWindow::collectTimings(SkyPreview& preview) {
-  while (const auto pass = preview.pollTiming()) schedule_.measured(pass->milliseconds, pass->pixels);
+  while (const auto pass = preview.pollTiming()) schedule_.measured(pass->milliseconds, pass->pixels, pass->draft);
   stats_.timingSource = preview.timingSource();
 }
 
@@ -211,7 +211,7 @@ void PreviewWindow::refreshImage(const ViewProjection& projection, const StyleDo
   const bool moving = interacting(document, now);
   const PreviewWork work = styleError_.empty() ? schedule_.work(key, moving) : PreviewWork{};
   if (work.renderScale) {
-    preview.renderNow(projection, framebufferScale, *work.renderScale);
+    preview.renderNow(projection, framebufferScale, *work.renderScale, work.draft);
     schedule_.rendered(key, *work.renderScale);
     if (preview.lastRenderUntimed()) schedule_.unmeasured();
     refining_.reset();

@@ -127,12 +127,12 @@ glm::ivec2 SkyPreview::drawView(const ViewProjection& projection, double framebu
   return {0, 0};
 }
 
-bool SkyPreview::endTiming(int firstDrawsBefore, double pixels) {
+bool SkyPreview::endTiming(int firstDrawsBefore, double pixels, bool draft) {
   if (renderer_->firstDraws() != firstDrawsBefore) {
     timer_->discard();
     return false;
   }
-  timer_->end(pixels);
+  timer_->end(pixels, draft);
   return true;
 }
 
@@ -141,15 +141,19 @@ double SkyPreview::shadedPixels(const ViewProjection& projection, glm::ivec2 ima
   return projection.view() == PreviewView::CubeCross ? 0.5 * area : area;
 }
 
-void SkyPreview::renderNow(const ViewProjection& projection, double framebufferScale, double scale) {
+void SkyPreview::renderNow(const ViewProjection& projection, double framebufferScale, double scale, bool draft) {
   refinement_.reset();
+  // Drafts march the clouds at the fast tier (half the steps: more grain, which a draft's
+  // lower resolution hides) and so can be sharper within the same budget.
+  lastRenderCheaperClouds_ = renderer_->setCloudTierOverride(draft ? std::optional(CloudTier::Fast) : std::nullopt);
   Canvas& canvas = front();
   const CanvasBinding binding(canvas.fbo);
   prepare(canvas, projection, framebufferScale);
   const int firstDraws = renderer_->firstDraws();
   timer_->begin();
   canvas.rendered = drawView(projection, framebufferScale, scale);
-  lastRenderUntimed_ = !endTiming(firstDraws, shadedPixels(projection, canvas.rendered, canvas.rendered.y));
+  lastRenderUntimed_ = !endTiming(firstDraws, shadedPixels(projection, canvas.rendered, canvas.rendered.y),
+                                  lastRenderCheaperClouds_);
 }
 
 void SkyPreview::startRefinement(const ViewProjection& projection, double framebufferScale) {
@@ -162,6 +166,7 @@ void SkyPreview::startRefinement(const ViewProjection& projection, double frameb
 
 bool SkyPreview::refineRows(int rows) {
   if (!refinement_) return false;
+  renderer_->setCloudTierOverride(std::nullopt);  // the full image: the style's own tier
   Canvas& canvas = back();
   const CanvasBinding binding(canvas.fbo);
   // Each band draws the whole view; the scissor keeps the shading to the band's rows.

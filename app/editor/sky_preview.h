@@ -31,8 +31,9 @@ class SkyPreview {
   bool setStyle(const Style& style, std::string* error);
 
   // Draws the view laid out by `projection` (screen pixels) at `scale` of its full resolution
-  // and shows it (framebufferScale framebuffer pixels per screen pixel). Stops a refinement.
-  void renderNow(const ViewProjection& projection, double framebufferScale, double scale);
+  // and shows it (framebufferScale framebuffer pixels per screen pixel). Stops a refinement. A
+  // draft marches a cloud layer at the fast tier; the full image at the style's.
+  void renderNow(const ViewProjection& projection, double framebufferScale, double scale, bool draft = false);
   // Starts the full-resolution image of this view behind the one shown.
   void startRefinement(const ViewProjection& projection, double framebufferScale);
   bool refining() const { return refinement_.has_value(); }
@@ -51,6 +52,8 @@ class SkyPreview {
   bool lastRenderUntimed() const { return lastRenderUntimed_; }
   const std::string& timingSource() const { return timer_->source(); }
   std::string description() const { return renderer_->description(); }
+  // Whether the last renderNow marched the clouds at a cheaper tier than the style's.
+  bool lastRenderCheaperClouds() const { return lastRenderCheaperClouds_; }
 
  private:
   struct Canvas {
@@ -76,7 +79,7 @@ class SkyPreview {
   // Ends the timed pass begun when the renderer's firstDraws() was `firstDrawsBefore`: measured,
   // or dropped when it drew a shader for the first time (its time was the compiler's). True
   // when measured.
-  bool endTiming(int firstDrawsBefore, double pixels);
+  bool endTiming(int firstDrawsBefore, double pixels, bool draft = false);
 
   std::unique_ptr<GpuSkyRenderer> renderer_;
   std::unique_ptr<GpuTimer> timer_;
@@ -84,6 +87,7 @@ class SkyPreview {
   int front_ = 0;
   std::optional<Refinement> refinement_;
   bool lastRenderUntimed_ = false;
+  bool lastRenderCheaperClouds_ = false;
 };
 
 }  // namespace sky::editor

@@ -10,6 +10,7 @@
 #include <epoxy/gl.h>
 
 #include "sky_core/camera.h"
+#include "sky_core/pattern.h"
 #include "sky_export/exporter.h"
 #include "sky_export/gpu_renderer.h"
 
@@ -103,46 +104,61 @@ std::vector<PreviewBenchRow> runPreviewBench(const Style& style, const ExportBen
       {"sun elevation", [](Style& s, int k) { s.sun.elevationDeg += (k % 2 ? -0.5 : 0.5); }},
       {"Rayleigh scale height", [](Style& s, int k) { s.atmosphere.rayleighScaleHeightKm += (k % 2 ? -0.1 : 0.1); }},
   };
+  // One row: the style at this tier, `edit` applied before each timed frame.
+  const auto measure = [&](Style s, ModelTier tier, const Edit& edit, const std::string& what, const std::string& tierName) {
+    std::string error;
+    auto r = GpuSkyRenderer::createHeadless(s, tier, &error);
+    if (!r) return;
+    r->setViewTableSize(kPreviewViewTableWidth, kPreviewViewTableHeight, true);  // as the editor's preview
+    if (!r->setStyle(s, tier, &error)) return;
+    Camera camera;
+    camera.pitchDeg = 10.0;
+    const ViewBasis basis = cameraBasis(camera, w, h);
+    // The editor's canvas: an RGBA8 texture the preview draws into and ImGui shows, no
+    // readback (renderView's RGBA32F tiles read back to the CPU are the export's path).
+    const Rgba8Canvas canvas(w, h);
+    const auto frame = [&] {
+      canvas.bind();
+      r->draw(GpuProjection::View, basis, 0.0, 0, 0, w, h);
+      glFinish();
+    };
+    frame();  // warm: shaders compiled and cached
+    std::vector<double> editMs, frameMs;
+    for (int k = 0; k < repeats; ++k) {
+      edit.apply(s, k);
+      const auto t0 = std::chrono::steady_clock::now();
+      r->setStyle(s, tier, &error);
+      glFinish();
+      const auto t1 = std::chrono::steady_clock::now();
+      frame();
+      const auto t2 = std::chrono::steady_clock::now();
+      editMs.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+      frameMs.push_back(std::chrono::duration<double, std::milli>(t2 - t1).count());
+    }
+    rows.push_back({what, tierName, median(editMs), median(frameMs)});
+  };
   for (ModelTier tier : {ModelTier::ONeil, ModelTier::Lut}) {
     for (double elevation : {30.0, 4.0, -4.0}) {
       for (const Edit& edit : edits) {
         if (tier == ModelTier::ONeil && &edit != &edits[0]) continue;  // oneil has no tables: every edit alike
         Style s = style;
         s.sun.elevationDeg = elevation;
-        std::string error;
-        auto r = GpuSkyRenderer::createHeadless(s, tier, &error);
-        if (!r) continue;
-        r->setViewTableSize(kPreviewViewTableWidth, kPreviewViewTableHeight, true);  // as the editor's preview
-        if (!r->setStyle(s, tier, &error)) continue;
-        Camera camera;
-        camera.pitchDeg = 10.0;
-        const ViewBasis basis = cameraBasis(camera, w, h);
-        // The editor's canvas: an RGBA8 texture the preview draws into and ImGui shows, no
-        // readback (renderView's RGBA32F tiles read back to the CPU are the export's path).
-        const Rgba8Canvas canvas(w, h);
-        const auto frame = [&] {
-          canvas.bind();
-          r->draw(GpuProjection::View, basis, 0.0, 0, 0, w, h);
-          glFinish();
-        };
-        frame();  // warm: shaders compiled and cached
-        std::vector<double> editMs, frameMs;
-        for (int k = 0; k < repeats; ++k) {
-          edit.apply(s, k);
-          const auto t0 = std::chrono::steady_clock::now();
-          r->setStyle(s, tier, &error);
-          glFinish();
-          const auto t1 = std::chrono::steady_clock::now();
-          frame();
-          const auto t2 = std::chrono::steady_clock::now();
-          editMs.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
-          frameMs.push_back(std::chrono::duration<double, std::milli>(t2 - t1).count());
-        }
         char what[128];
         std::snprintf(what, sizeof what, "%dx%d camera view, sun %g°, edit: %s", w, h, elevation,
                       tier == ModelTier::ONeil ? "any" : edit.what);
-        rows.push_back({what, toString(tier), median(editMs), median(frameMs)});
+        measure(s, tier, edit, what, toString(tier));
       }
+    }
+  }
+  // A cloud layer: each cloud tier, in the same run (oneil, sun 30°: the march is the frame).
+  if (cloudsEnabled(style) && style.clouds.projection == CloudProjection::Layer) {
+    for (CloudTier cloudTier : {CloudTier::Full, CloudTier::Balanced, CloudTier::Fast}) {
+      Style s = style;
+      s.sun.elevationDeg = 30.0;
+      s.render.cloudTier = cloudTier;
+      char what[128];
+      std::snprintf(what, sizeof what, "%dx%d camera view, sun 30°, edit: any", w, h);
+      measure(s, ModelTier::ONeil, edits[0], what, std::string("oneil, clouds ") + toString(cloudTier));
     }
   }
   return rows;

@@ -654,11 +654,38 @@ void GpuSkyRenderer::uploadSkyParams(unsigned program) {
     constexpr GLuint kPatternBinding = 1;
     if (!patternUbo_) glGenBuffers(1, &patternUbo_);
     glBindBuffer(GL_UNIFORM_BUFFER, patternUbo_);
-    glBufferData(GL_UNIFORM_BUFFER, sizeof(gpu::PatternParams), sky_->floatPattern(), GL_STATIC_DRAW);
+    const gpu::PatternParams q = patternBlock();
+    glBufferData(GL_UNIFORM_BUFFER, sizeof(gpu::PatternParams), &q, GL_STATIC_DRAW);
     glBindBuffer(GL_UNIFORM_BUFFER, 0);
     glUniformBlockBinding(program, block, kPatternBinding);
     glBindBufferBase(GL_UNIFORM_BUFFER, kPatternBinding, patternUbo_);
   }
+}
+
+gpu::PatternParams GpuSkyRenderer::patternBlock() const {
+  gpu::PatternParams q = *sky_->floatPattern();
+  if (cloudTierOverride_) {
+    const CloudTierSettings t = cloudTierSettings(*cloudTierOverride_);
+    q.cloudStepScale = float(t.stepScale);
+    q.cloudShadowSteps = t.shadowSteps;
+    q.cloudTier = cloudTierId(*cloudTierOverride_);
+  }
+  return q;
+}
+
+bool GpuSkyRenderer::setCloudTierOverride(std::optional<CloudTier> tier) {
+  if (tier == CloudTier::Auto) tier.reset();
+  cloudTierOverride_ = tier;
+  const gpu::PatternParams* style = sky_ ? sky_->floatPattern() : nullptr;
+  if (!style) return false;
+  const gpu::PatternParams q = patternBlock();
+  if (patternUbo_) {
+    glBindBuffer(GL_UNIFORM_BUFFER, patternUbo_);
+    glBufferSubData(GL_UNIFORM_BUFFER, 0, sizeof(gpu::PatternParams), &q);
+    glBindBuffer(GL_UNIFORM_BUFFER, 0);
+  }
+  return style->cloudsEnabled != 0 && style->cloudProjection == gpu::kCloudProjectionLayer &&
+         (q.cloudStepScale != style->cloudStepScale || q.cloudShadowSteps != style->cloudShadowSteps);
 }
 
 bool GpuSkyRenderer::groundInView(GpuProjection projection, const ViewBasis& b) const {

@@ -320,6 +320,10 @@ CloudTierSettings cloudTierSettings(CloudTier tier) {
   return {1.0, dbl::kCloudShadowSteps};
 }
 
+int cloudTierId(CloudTier tier) {
+  return tier == CloudTier::Full ? dbl::kCloudTierFull : tier == CloudTier::Fast ? dbl::kCloudTierFast : dbl::kCloudTierBalanced;
+}
+
 dbl::PatternParams makePatternParams(const Style& style, PatternPackingReport* report) {
   PatternPackingReport local;
   PatternPackingReport& r = report ? *report : local;
@@ -350,9 +354,7 @@ dbl::PatternParams makePatternParams(const Style& style, PatternPackingReport* r
     const CloudTierSettings t = cloudTierSettings(style.render.cloudTier);
     q.cloudStepScale = t.stepScale;
     q.cloudShadowSteps = t.shadowSteps;
-    q.cloudTier = style.render.cloudTier == CloudTier::Full   ? dbl::kCloudTierFull
-                  : style.render.cloudTier == CloudTier::Fast ? dbl::kCloudTierFast
-                                                              : dbl::kCloudTierBalanced;
+    q.cloudTier = cloudTierId(style.render.cloudTier);
   }
   {
     // The layer's features appear scaleDeg wide overhead, seen from the ground: a feature of

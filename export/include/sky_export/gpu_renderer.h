@@ -55,6 +55,11 @@ class GpuSkyRenderer final : public SkyRenderer {
     viewTableOnly_ = previewOnly;
   }
   bool drawsFromViewTable() const { return features_.viewTable; }
+  // Marches the cloud layer at this tier instead of the style's (the editor's drafts: fast), or
+  // at the style's own with nullopt, from the next draw on; the tiers are uniforms, so nothing
+  // is rebuilt. Kept across setStyle. True when the layer is now marched at another tier than
+  // the style's (a style with a cloud layer whose own tier differs).
+  bool setCloudTierOverride(std::optional<CloudTier> tier);
   // Previews draw the sun disk in a second pass over its pixels (draw()); false: in one pass
   // (for tests: both must draw the same pixels).
   void setSunDiskPass(bool on) { sunDiskPass_ = on; }
@@ -119,6 +124,8 @@ class GpuSkyRenderer final : public SkyRenderer {
   // A baked RGB table read back (empty when not baked).
   TransmittanceTable readTable(bool baked, unsigned texture, int unit, int width, int height);
   void uploadSkyParams(unsigned program);
+  // The pattern block the passes read: the style's, at the override's cloud tier if any.
+  gpu::PatternParams patternBlock() const;
   int uniform(const char* name) const;
   int uniformOf(unsigned program, const char* name) const;
   void setViewUniforms(const ViewBasis& basis, double yawRadians);
@@ -150,6 +157,7 @@ class GpuSkyRenderer final : public SkyRenderer {
   int viewTableWidth_ = kViewTableWidth, viewTableHeight_ = kViewTableHeight;  // asked for
   bool viewTableOnly_ = false;
   bool sunDiskPass_ = true;
+  std::optional<CloudTier> cloudTierOverride_;
   unsigned viewProgram_ = 0, viewFbo_ = 0, viewTextures_[4] = {0, 0, 0, 0};  // the lut tier's view table
   // The multiple-scattering table's two bake passes, its planes (lut.h) and its first pass's
   // second order.

@@ -120,6 +120,8 @@ struct CloudTierSettings {
   int shadowSteps;
 };
 CloudTierSettings cloudTierSettings(CloudTier tier);
+// PatternParams.cloudTier's id of a tier (kCloudTier*; auto: balanced's).
+int cloudTierId(CloudTier tier);
 
 // The pattern layer's parameters for a style (double; toFloat for the GPU / CPU evaluator).
 dbl::PatternParams makePatternParams(const Style& style, PatternPackingReport* report = nullptr);
