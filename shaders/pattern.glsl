@@ -725,7 +725,9 @@ Real3 cloudAirTransmittance(IN(SkyParams) p, Real h, Real mu, Real t) {
 // inscatter(viewer -> cloud) = S(viewer) - T S(cloud). So
 //   L = (1 - alpha) L_sky + alpha (S(viewer) - T S(cloud)) + T alpha L_cloud,
 // and distant clouds fade into the horizon's haze.
-Real3 compositeCloudVolume(IN(SkyParams) p, IN(Real3) d, IN(Real3) up, IN(Real3) sky, IN(CloudVolume) c) {
+// `fromViewer`: the tier's in-scattering along d from the viewer, S(viewer) (skyRadianceAndInscatter's).
+Real3 compositeCloudVolumeFrom(IN(SkyParams) p, IN(Real3) d, IN(Real3) up, IN(Real3) sky, IN(Real3) fromViewer,
+                               IN(CloudVolume) c) {
   Real R = p.planetRadius;
   Real h = max(p.viewerAltitude, Real(0));
   Real mu = clamp(dot(d, up), Real(-1), Real(1));
@@ -733,10 +735,17 @@ Real3 compositeCloudVolume(IN(SkyParams) p, IN(Real3) d, IN(Real3) up, IN(Real3)
   Real nu = clamp(dot(d, p.sunDirection), Real(-1), Real(1));
   RayPoint at = rayPointAt(R, h, mu, mu_s, nu, c.distance);
   Real3 air = cloudAirTransmittance(p, h, mu, c.distance);
-  Real3 fromViewer = skySample(p, h, mu, mu_s, nu).inscatter;
   Real3 fromCloud = skySample(p, at.h, at.mu, at.mu_s, nu).inscatter;
   Real3 inFront = max(fromViewer - air * fromCloud, Real3(0));
   return max(sky * (Real(1) - c.alpha) + c.alpha * (inFront + air * c.radiance), Real3(0));
+}
+
+Real3 compositeCloudVolume(IN(SkyParams) p, IN(Real3) d, IN(Real3) up, IN(Real3) sky, IN(CloudVolume) c) {
+  Real h = max(p.viewerAltitude, Real(0));
+  Real3 fromViewer = skySample(p, h, clamp(dot(d, up), Real(-1), Real(1)), clamp(dot(p.sunDirection, up), Real(-1), Real(1)),
+                               clamp(dot(d, p.sunDirection), Real(-1), Real(1)))
+                         .inscatter;
+  return compositeCloudVolumeFrom(p, d, up, sky, fromViewer, c);
 }
 
 // ---------------------------------------------------------------------------------------
@@ -788,18 +797,26 @@ Real3 ambiguousSkyRadiance(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) d, IN
 // bit for bit.
 Real3 patternedSkyRadiance(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) d, IN(Real3) up) {
   Real3 L;
+  // The sky's own in-scattering along d, for the cloud layer's composite (unless perturbed).
+  Real3 inscatter = Real3(0);
+  bool unperturbed = true;
 #if AOAS_ENABLE_AMBIGUITY
-  if (q.ambiguityRadius > Real(0)) L = ambiguousSkyRadiance(p, q, d, up);
-  else L = skyRadiance(p, d, up);
+  if (q.ambiguityRadius > Real(0)) {
+    L = ambiguousSkyRadiance(p, q, d, up);
+    unperturbed = false;
+  } else {
+    L = skyRadianceAndInscatter(p, d, up, inscatter);
+  }
 #else
-  L = skyRadiance(p, d, up);
+  L = skyRadianceAndInscatter(p, d, up, inscatter);
 #endif
 #if AOAS_ENABLE_CLOUDS
   if (q.cloudsEnabled != 0) {
 #if AOAS_CLOUD_LAYER
     if (q.cloudProjection == kCloudProjectionLayer) {
       CloudVolume v = cloudLayerVolume(p, q, d, up);
-      if (v.alpha > Real(0)) L = compositeCloudVolume(p, d, up, L, v);
+      if (v.alpha > Real(0))
+        L = unperturbed ? compositeCloudVolumeFrom(p, d, up, L, inscatter, v) : compositeCloudVolume(p, d, up, L, v);
       return L;
     }
 #endif

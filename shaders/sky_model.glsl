@@ -1488,18 +1488,26 @@ Real3 composeRadiance(IN(SkyParams) p, IN(Real3) d, IN(SkySample) s, IN(Real3) h
 }
 
 // Radiance reaching the viewer from direction d (unit) with local up `up` (unit).
-Real3 skyRadiance(IN(SkyParams) p, IN(Real3) d, IN(Real3) up) {
+// skyRadiance, and the in-scattering along d from the viewer that it composed (the cloud
+// layer's composite reads it rather than sampling the sky along d a second time).
+Real3 skyRadianceAndInscatter(IN(SkyParams) p, IN(Real3) d, IN(Real3) up, OUT(Real3) inscatter) {
   Real h = max(p.viewerAltitude, Real(0));
   Real mu = clampCosine(dot(d, up));
   Real mu_s = clampCosine(dot(p.sunDirection, up));
   Real nu = clampCosine(dot(d, p.sunDirection));
   SkySample s = skySample(p, h, mu, mu_s, nu);
+  inscatter = s.inscatter;
   Real3 horizonInscatter = Real3(0);
   if (s.hitsGround && groundModeOf(p) == kGroundHorizon) {
     Real3 dh = horizonDirection(d, up, horizonCosine(tierPlanetRadius(p), h));
     horizonInscatter = skySample(p, h, clampCosine(dot(dh, up)), mu_s, clampCosine(dot(dh, p.sunDirection))).inscatter;
   }
   return composeRadiance(p, d, s, horizonInscatter);
+}
+
+Real3 skyRadiance(IN(SkyParams) p, IN(Real3) d, IN(Real3) up) {
+  Real3 inscatter = Real3(0);
+  return skyRadianceAndInscatter(p, d, up, inscatter);
 }
 
 // ---------------------------------------------------------------------------------------

@@ -94,6 +94,7 @@
   bool groundInView();                                                                      \
   bool planetShadowInView();                                                                \
   Real3 composeRadiance(IN(SkyParams) p, IN(Real3) d, IN(SkySample) s, IN(Real3) horizonInscatter); \
+  Real3 skyRadianceAndInscatter(IN(SkyParams) p, IN(Real3) d, IN(Real3) up, OUT(Real3) inscatter); \
   Real3 skyRadiance(IN(SkyParams) p, IN(Real3) d, IN(Real3) up);                            \
   Real toneCurve(Real x, int op);                                                           \
   Real srgbEncode(Real c);                                                                  \

@@ -36,6 +36,8 @@
   Real cloudViewStepCountAt(IN(PatternParams) q, Real span, Real stepScale);                          \
   Real cloudViewDetailLod(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) d, IN(Real3) up);          \
   CloudVolume cloudLayerVolume(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) d, IN(Real3) up);     \
+  Real3 compositeCloudVolumeFrom(IN(SkyParams) p, IN(Real3) d, IN(Real3) up, IN(Real3) sky, IN(Real3) fromViewer, \
+                                 IN(CloudVolume) c);                                                 \
   Real3 compositeCloudVolume(IN(SkyParams) p, IN(Real3) d, IN(Real3) up, IN(Real3) sky, IN(CloudVolume) c); \
   Real cloudSplineMask(IN(PatternParams) q, IN(Real3) d);                                            \
   Real cloudShapeMask(IN(PatternParams) q, IN(Real3) d);                                             \
