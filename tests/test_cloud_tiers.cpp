@@ -184,6 +184,9 @@ TEST_CASE("cloud tiers: auto picks the cheapest tier within the budget, the eval
   s.render.maxErrorPercent = 0.01;
   const CloudAutoChoice strict = chooseAutoCloudTier(s);
   CHECK((strict.tier == CloudTier::Full));
+  CHECK(strict.probeDirections == kCloudProbeDirections);
+  CHECK(strict.balancedPercent > 0.0);
+  CHECK(strict.fastPercent > strict.balancedPercent);
   CHECK(strict.reason.rfind("full: balanced ", 0) == 0);
   // Between: the choice's error on a denser set of directions than auto's probe stays within
   // the budget (with the probe's sampling margin, 1.5x).
@@ -210,6 +213,7 @@ TEST_CASE("cloud tiers: auto picks the cheapest tier within the budget, the eval
   dome.render.cloudTier = CloudTier::Auto;
   CHECK((chooseAutoCloudTier(dome).tier == CloudTier::Full));
   CHECK(chooseAutoCloudTier(defaultStyle()).reason == "full: the style has no cloud layer");
+  CHECK(chooseAutoCloudTier(defaultStyle()).probeDirections == 0);
 }
 
 TEST_CASE("cloud tiers: every tier finite and non-negative at the extremes") {

@@ -1058,6 +1058,8 @@ TEST_CASE("accuracy: every tier against the reference, and auto's choice, on a b
   CHECK((direct.autoChoice.tier == ModelTier::Lut));
   CHECK(direct.tiers[1].error.rms < 0.01);
   CHECK(direct.autoChoice.reason.rfind("lut", 0) == 0);
+  // and no cloud layer to measure the cloud tiers on.
+  CHECK(direct.cloudAutoChoice.probeDirections == 0);
   for (const TierAccuracy& t : direct.tiers) {
     CHECK(t.error.count > 40);  // 48 sky directions, a few near the sun skipped at most
     CHECK(std::isfinite(t.error.rms));

@@ -287,6 +287,11 @@ bool renderSection(RenderSettings& r, const RenderReadout& readout) {
                             {CloudTier::Full, "full (twice the steps: no grain)"},
                             {CloudTier::Balanced, "balanced"},
                             {CloudTier::Fast, "fast (half the steps: grainy)"}});
+  if (readout.accuracy && readout.accuracy->cloudAutoChoice.probeDirections > 0) {
+    const CloudAutoChoice& c = readout.accuracy->cloudAutoChoice;
+    ImGui::TextDisabled("clouds against full: balanced %.2g %%, fast %.2g %% (%d directions)", c.balancedPercent,
+                        c.fastPercent, c.probeDirections);
+  }
   if (r.cloudTier == CloudTier::Auto) {
     if (tier != ModelTier::Auto)
       changed |= ui::sliderDouble("error budget", r.maxErrorPercent, 0.01, 100.0, "%.2f %%", Scale::Logarithmic);

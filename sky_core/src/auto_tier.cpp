@@ -119,6 +119,7 @@ CloudAutoChoice chooseAutoCloudTier(const Style& style) {
   probe.render.lightSamples.reset();
   probe.sun.disk.visible = false;
   const std::vector<glm::dvec3> dirs = cloudProbeDirections(probe);
+  c.probeDirections = int(dirs.size());
   auto luminance = [](const glm::dvec3& v) { return 0.2126 * v.x + 0.7152 * v.y + 0.0722 * v.z; };
   auto march = [&](CloudTier tier, const SkyEvaluator* previous) {
     Style s = probe;

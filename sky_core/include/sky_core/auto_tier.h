@@ -64,6 +64,7 @@ struct CloudAutoChoice {
   double measuredErrorPercent = 0;  // the chosen tier's error on the probe directions
   double balancedPercent = 0;       // each cheaper tier's, for the editor and the bench
   double fastPercent = 0;
+  int probeDirections = 0;          // how many the errors are over (0: no cloud layer, nothing measured)
   std::string reason;               // one line, for the editor
 };
 CloudAutoChoice chooseAutoCloudTier(const Style& style);
