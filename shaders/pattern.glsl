@@ -792,6 +792,14 @@ Real3 ambiguousSkyRadiance(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) d, IN
   return composeRadiance(p, perturbed, s, horizonInscatter) + unperturbedSunDisk(p, d, up);
 }
 
+#if defined(AOAS_CLOUD_PANORAMA) && AOAS_CLOUD_PANORAMA
+// A host's cloud panorama (the three.js runtime's): the layer along d composited over a black
+// sky, premultiplied (compositeCloudVolume with sky 0), and its opacity, filtered from a table the
+// host filled with cloudLayerVolume; w < 0 where the table has no texel for d yet (the layer is
+// then marched). The aoas tool's renderers define no panorama: they always march.
+Real4 cloudPanoramaLookup(IN(Real3) d);
+#endif
+
 // The entry point: radiance from direction d (unit, style frame) with local up `up`,
 // with the pattern layer. With no ambiguity and no clouds it is skyRadiance(p, d, up),
 // bit for bit.
@@ -814,6 +822,10 @@ Real3 patternedSkyRadiance(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) d, IN
   if (q.cloudsEnabled != 0) {
 #if AOAS_CLOUD_LAYER
     if (q.cloudProjection == kCloudProjectionLayer) {
+#if defined(AOAS_CLOUD_PANORAMA) && AOAS_CLOUD_PANORAMA
+      Real4 panorama = cloudPanoramaLookup(d);
+      if (panorama.w >= Real(0)) return max(L * (Real(1) - panorama.w) + Real3(panorama), Real3(0));
+#endif
       CloudVolume v = cloudLayerVolume(p, q, d, up);
       if (v.alpha > Real(0))
         L = unperturbed ? compositeCloudVolumeFrom(p, d, up, L, inscatter, v) : compositeCloudVolume(p, d, up, L, v);

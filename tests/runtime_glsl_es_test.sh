@@ -26,6 +26,10 @@ for (const tier of [0, 1, 2])
       write(`sky_${n}.frag`, skyFragmentShader(f, { srgb: pattern, toneOperator: 2 }));
       write(`probe_${n}.frag`, skyFragmentShader({ ...f, ambiguity: false, clouds: false, cloudLayer: false }, { directions: true }));
       write(`sample_${n}.frag`, skyFragmentShader(f, { directions: true }));
+      if (layer) {
+        write(`panorama_${n}.frag`, skyFragmentShader(f, { srgb: true, toneOperator: 2, panorama: true }));
+        write(`panorama_bake_${n}.frag`, skyFragmentShader(f, { panoramaBake: true }));
+      }
       ++n;
     }
 write('transmittance.frag', transmittanceBakeShader());

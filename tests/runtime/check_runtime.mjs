@@ -276,6 +276,85 @@ for (const preset of presets) {
   console.log(`auto on ${count} random styles: the runtime chose ${Object.entries(chosen).map(([k, n]) => `${k} ${n}x`).join(', ')} as the tool did; slowest load ${slowest.toFixed(0)} ms`);
 }
 
+// The cloud panorama (cloudPanorama): a cumulus layer's sky box drawn before the panorama is
+// filled is the march itself (the same pixels as a sky without a panorama: nothing is read from an
+// empty table), and so is the first frame after an edit (its rows start again: nothing stale);
+// filled, it agrees with the march within the panorama's bound at this size (256 x 128 texels,
+// 1.4 degrees each, against 24 x 24 pixels of 2.1 degrees looking 55 degrees up; measured 23 %
+// RMS in luminance, p99 75 %, at the clouds' edges and in the march's own grain) and correlates
+// with it pixel by pixel (measured 0.985; a table read the wrong way round would not). Its frame
+// cost against the march's is printed.
+{
+  const got = await tab.evaluate(async () => {
+    const THREE = window.THREE;
+    const renderer = new THREE.WebGLRenderer({ canvas: document.createElement('canvas') });
+    const url = '/styles/cumulus-afternoon.json';
+    const sky = await window.AoasSky.load(url, { renderer, output: 'linear', cloudPanorama: { width: 256, rowsPerUpdate: 32 } });
+    const plain = await window.AoasSky.load(url, { renderer, output: 'linear' });
+    const n = 24;
+    const target = new THREE.WebGLRenderTarget(n, n, { type: THREE.FloatType, depthBuffer: true });
+    const camera = new THREE.PerspectiveCamera(50, 1, 0.1, 10);
+    camera.lookAt(Math.sin(0.4) * Math.cos(0.96), Math.sin(0.96), -Math.cos(0.4) * Math.cos(0.96));
+    camera.updateMatrixWorld();
+    const frame = (s) => {
+      const scene = new THREE.Scene();
+      scene.add(s.mesh);
+      const t = performance.now();
+      renderer.setRenderTarget(target);
+      renderer.render(scene, camera);
+      const pixels = new Float32Array(n * n * 4);
+      renderer.readRenderTargetPixels(target, 0, 0, n, n, pixels);
+      renderer.setRenderTarget(null);
+      scene.remove(s.mesh);
+      return { pixels: Array.from(pixels), ms: performance.now() - t };
+    };
+    frame(sky);  // compile the programs
+    frame(plain);
+    const empty = frame(sky);
+    const marched = frame(plain);
+    const updates = [];
+    let share = 0;
+    while (share < 1 && updates.length < 64) updates.push((share = sky.update()));
+    frame(sky);
+    const filled = frame(sky);
+    const info = sky.cloudPanorama;
+    sky.setSun(sky.style.sun.azimuthDeg + 1, sky.style.sun.elevationDeg);
+    plain.setSun(plain.style.sun.azimuthDeg + 1, plain.style.sun.elevationDeg);
+    const afterEdit = frame(sky);
+    const marchedAfter = frame(plain);
+    const rowsAfter = sky.cloudPanorama.rows;
+    sky.dispose();
+    plain.dispose();
+    renderer.dispose();
+    return { empty: empty.pixels, marched: marched.pixels, filled: filled.pixels, marchMs: marched.ms, lookupMs: filled.ms,
+             updates, info, afterEdit: afterEdit.pixels, marchedAfter: marchedAfter.pixels, rowsAfter };
+  });
+  const lum = (p) => Array.from({ length: p.length / 4 }, (_, k) => luminance(p.slice(4 * k, 4 * k + 3)));
+  const worst = (a, b) => lum(a).reduce((w, y, k) => Math.max(w, Math.abs(y - lum(b)[k]) / Math.max(lum(b)[k], 1e-30)), 0);
+  const [yp, ym] = [lum(got.filled), lum(got.marched)];
+  const mean = ym.reduce((a, y) => a + y, 0) / ym.length;
+  const e = yp.map((y, k) => Math.abs(y - ym[k]) / Math.max(ym[k], 1e-3 * mean)).sort((a, b) => a - b);
+  const rms = Math.sqrt(e.reduce((a, x) => a + x * x, 0) / e.length);
+  const p99 = e[Math.floor(0.99 * (e.length - 1))];
+  const mp = yp.reduce((a, y) => a + y, 0) / yp.length;
+  let sxy = 0, sxx = 0, syy = 0;
+  for (let k = 0; k < yp.length; ++k) {
+    sxy += (yp[k] - mp) * (ym[k] - mean);
+    sxx += (yp[k] - mp) ** 2;
+    syy += (ym[k] - mean) ** 2;
+  }
+  const correlation = sxy / Math.sqrt(sxx * syy);
+  const before = worst(got.empty, got.marched);
+  const after = worst(got.afterEdit, got.marchedAfter);
+  if (!(before <= 1e-4)) fail(`cloud panorama: before it is filled the sky box is not the march (worst ${(100 * before).toFixed(4)} %)`);
+  if (got.updates.length !== 4 || got.updates[3] !== 1) fail(`cloud panorama: 128 rows in 4 updates of 32 expected, got ${JSON.stringify(got.updates)}`);
+  if (got.info.width !== 256 || got.info.height !== 128 || got.info.rows !== 128) fail(`cloud panorama: ${JSON.stringify(got.info)}`);
+  if (!got.filled.some((v, k) => v !== got.empty[k])) fail('cloud panorama: the filled sky box is the march to the bit: the table was not read');
+  if (!(rms <= 0.35 && correlation >= 0.95)) fail(`cloud panorama: filled, ${(100 * rms).toFixed(2)} % RMS (p99 ${(100 * p99).toFixed(2)} %), correlation ${correlation.toFixed(3)} with the march`);
+  if (got.rowsAfter !== 0 || !(after <= 1e-4)) fail(`cloud panorama: after an edit, rows ${got.rowsAfter} and the sky box ${(100 * after).toFixed(4)} % from the march (a stale table drawn)`);
+  console.log(`cloud panorama 256 x 128: filled in ${got.updates.length} updates; the sky box ${(100 * rms).toFixed(2)} % RMS, p99 ${(100 * p99).toFixed(2)} % from the march, correlation ${correlation.toFixed(3)}; a 24 x 24 frame ${got.lookupMs.toFixed(1)} ms from the table against ${got.marchMs.toFixed(1)} ms marched`);
+}
+
 // The cloud tier's auto, runtime against tool: a cumulus layer at a budget between its balanced
 // and fast tiers' errors (about 4 % and 18 % against full), so the choice is balanced in both and
 // each tier's measured error agrees within 5 % of itself (float marches on two machines).

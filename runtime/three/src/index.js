@@ -71,13 +71,19 @@ export class AoasSky {
     return new AoasSky(style, options);
   }
 
-  constructor(style, { renderer, output = 'display' } = {}) {
+  // cloudPanorama: false, or { width = 2048, rowsPerUpdate = 16 }: a cloud layer is drawn from a
+  // panorama of the layer (width x width / 2 texels over the whole sphere) that update() fills,
+  // rowsPerUpdate rows a call, after every change of style; where it is not filled yet the layer
+  // is marched, so nothing stale is ever drawn. Once filled, a frame costs a lookup, not a march.
+  constructor(style, { renderer, output = 'display', cloudPanorama = false } = {}) {
     if (!renderer) throw new Error('AoasSky needs { renderer } (a THREE.WebGLRenderer): the tables are baked on its GPU');
     // Render targets with several textures (the multiple-scattering bake) came in r162.
     if (Number.parseInt(THREE.REVISION, 10) < kMinThreeRevision)
       throw new Error(`AoasSky needs three r${kMinThreeRevision} or newer (this page has r${THREE.REVISION})`);
     this.renderer = renderer;
     this.output = output;  // 'display': the style's own tone map to sRGB; 'linear': radiance
+    this._panoramaOptions = cloudPanorama ? { width: 2048, rowsPerUpdate: 16, ...cloudPanorama } : null;
+    this._panorama = null;  // { target, width, height, rows, bake }: the cloud panorama, when drawn from one
     this._passes = new Map();  // fragment source -> its material (_pass)
     this._state = null;  // the prepared sky: tier, parameters, tables, pattern block
     this._bound = null;  // the pattern block the next draw binds
@@ -367,18 +373,82 @@ export class AoasSky {
     // The sky box's program.
     const srgb = this.output === 'display';
     this.mesh.material.dispose();
+    const panorama = this._startPanorama(state);
     this.mesh.material = this._material(
-      skyFragmentShader(features, { srgb, toneOperator: toneOperatorId(style.tonemap.operator) }),
+      skyFragmentShader(features, { srgb, toneOperator: toneOperatorId(style.tonemap.operator), panorama: !!panorama }),
       {
         uSky: { value: skyUniformValue(params) },
         uUp: { value: new THREE.Vector3(0, 1, 0) },
         uExposure: { value: style.tonemap.exposure },
         uToneOperator: { value: toneOperatorId(style.tonemap.operator) },
         ...this._tableUniforms(state),
+        ...(panorama ? this._panoramaUniforms(panorama) : {}),
       },
       { vertexShader: skyVertexShader, options: { side: THREE.BackSide, depthTest: true, depthWrite: false } },
     );
     this._updateSunLight(params);
+  }
+
+  // A new style's cloud panorama, empty (its rows are filled by update()); null when the style
+  // has no cloud layer or the sky was made without cloudPanorama. The table is kept across
+  // styles of the same size.
+  _startPanorama(state) {
+    const o = this._panoramaOptions;
+    if (!o || !state.features.cloudLayer) {
+      this._panorama?.target.dispose();
+      this._panorama = null;
+      return null;
+    }
+    const width = Math.max(8, Math.round(o.width));
+    const height = Math.max(4, Math.round(width / 2));
+    if (!this._panorama || this._panorama.width !== width) {
+      this._panorama?.target.dispose();
+      this._panorama = { target: floatTarget(width, height), width, height, rows: 0, uniforms: null };
+    }
+    this._panorama.rows = 0;
+    this._panorama.state = state;
+    this._panorama.bake = skyFragmentShader(state.features, { panoramaBake: true });
+    return this._panorama;
+  }
+
+  _panoramaUniforms(panorama) {
+    panorama.uniforms = {
+      uCloudPanorama: { value: panorama.target.texture },
+      uPanoramaSize: { value: new THREE.Vector2(panorama.width, panorama.height) },
+      uPanoramaRows: { value: 0 },
+    };
+    return panorama.uniforms;
+  }
+
+  // Fills the next rows of the cloud panorama (call it once a frame, before rendering); the sky
+  // draws each filled row from the table at once. Returns the share filled, 1 when complete (or
+  // when there is no panorama to fill).
+  update() {
+    const p = this._panorama;
+    if (!p) return 1;
+    if (p.rows >= p.height) return 1;
+    const rows = Math.min(Math.max(1, Math.round(this._panoramaOptions.rowsPerUpdate)), p.height - p.rows);
+    const material = this._pass(p.bake, {
+      uSky: { value: skyUniformValue(p.state.params) },
+      uUp: { value: new THREE.Vector3(0, 1, 0) },
+      uExposure: { value: 1 },
+      uToneOperator: { value: 0 },
+      uPanoramaSize: { value: new THREE.Vector2(p.width, p.height) },
+      ...this._tableUniforms(p.state),
+    });
+    p.target.scissor.set(0, p.rows, p.width, rows);
+    p.target.scissorTest = true;
+    this._draw(material, p.target, p.state);
+    p.target.scissorTest = false;
+    p.rows += rows;
+    if (p.uniforms) p.uniforms.uPanoramaRows.value = p.rows;
+    return p.rows / p.height;
+  }
+
+  // The cloud panorama's size and how many of its rows are filled (null without one).
+  get cloudPanorama() {
+    const p = this._panorama;
+    return p ? { width: p.width, height: p.height, rows: p.rows } : null;
   }
 
   // The sun as a DirectionalLight: its direction, and its colour and intensity as seen from the
@@ -426,6 +496,8 @@ export class AoasSky {
   }
 
   dispose() {
+    this._panorama?.target.dispose();
+    this._panorama = null;
     this.mesh.material.dispose();
     this.mesh.geometry.dispose();
     this._quad.dispose();

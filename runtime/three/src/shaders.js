@@ -6,7 +6,8 @@ import { shaderSources as S } from '../generated/aoas-generated.js';
 const PRECISION = 'precision highp float;\nprecision highp int;\nprecision highp sampler2D;\n';
 const flag = (name, on) => `#define ${name} ${on ? 1 : 0}\n`;
 
-// features: params.js's shaderFeatures(); options: { srgb, toneOperator, directions }.
+// features: params.js's shaderFeatures(); options: { srgb, toneOperator, directions, panorama,
+// panoramaBake }.
 export function skyFragmentShader(features, options = {}) {
   let src = PRECISION;
   src += `#define AOAS_TIER ${features.tier}\n`;
@@ -26,6 +27,9 @@ export function skyFragmentShader(features, options = {}) {
   src += flag('AOAS_OUTPUT_SRGB', options.srgb);
   src += `#define AOAS_TONE_OPERATOR ${options.srgb ? options.toneOperator : -1}\n`;
   src += flag('AOAS_WEB_DIRECTIONS', options.directions);
+  // The cloud panorama: read by the sky (options.panorama), filled by its bake (options.panoramaBake).
+  src += flag('AOAS_CLOUD_PANORAMA', options.panorama && features.cloudLayer);
+  src += flag('AOAS_CLOUD_PANORAMA_BAKE', options.panoramaBake && features.cloudLayer);
   for (const part of ['prelude', 'skyTypes', 'skyModel', 'gpuTables', 'tonemap', 'projection', 'patternTypes', 'pattern', 'webSky'])
     src += S[part] + '\n';
   return src;
