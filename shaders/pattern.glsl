@@ -796,7 +796,8 @@ Real3 ambiguousSkyRadiance(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) d, IN
 // A host's cloud panorama (the three.js runtime's): the layer along d composited over a black
 // sky, premultiplied (compositeCloudVolume with sky 0), and its opacity, filtered from a table the
 // host filled with cloudLayerVolume; w < 0 where the table has no texel for d yet (the layer is
-// then marched). The aoas tool's renderers define no panorama: they always march.
+// then marched). AOAS_CLOUD_PANORAMA 2: the table is complete, and the march is left out. The
+// aoas tool's renderers define no panorama: they always march.
 Real4 cloudPanoramaLookup(IN(Real3) d);
 #endif
 
@@ -822,7 +823,11 @@ Real3 patternedSkyRadiance(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) d, IN
   if (q.cloudsEnabled != 0) {
 #if AOAS_CLOUD_LAYER
     if (q.cloudProjection == kCloudProjectionLayer) {
-#if defined(AOAS_CLOUD_PANORAMA) && AOAS_CLOUD_PANORAMA
+#if defined(AOAS_CLOUD_PANORAMA) && AOAS_CLOUD_PANORAMA == 2
+      // The table is complete: the march is not compiled in at all.
+      Real4 complete = cloudPanoramaLookup(d);
+      return max(L * (Real(1) - complete.w) + Real3(complete), Real3(0));
+#elif defined(AOAS_CLOUD_PANORAMA) && AOAS_CLOUD_PANORAMA
       Real4 panorama = cloudPanoramaLookup(d);
       if (panorama.w >= Real(0)) return max(L * (Real(1) - panorama.w) + Real3(panorama), Real3(0));
 #endif

@@ -29,6 +29,7 @@ for (const tier of [0, 1, 2])
       if (layer) {
         write(`panorama_${n}.frag`, skyFragmentShader(f, { srgb: true, toneOperator: 2, panorama: true }));
         write(`panorama_bake_${n}.frag`, skyFragmentShader(f, { panoramaBake: true }));
+        write(`panorama_complete_${n}.frag`, skyFragmentShader(f, { srgb: true, toneOperator: 2, panorama: 'complete' }));
       }
       ++n;
     }

@@ -318,6 +318,31 @@ for (const preset of presets) {
     frame(sky);
     const filled = frame(sky);
     const info = sky.cloudPanorama;
+    // What a 160 x 90 frame costs: the table read, the march, and the same sky without clouds
+    // (the faster of two, each waited for by a read-back).
+    const big = new THREE.WebGLRenderTarget(160, 90, { type: THREE.FloatType, depthBuffer: true });
+    const one = new Float32Array(4);
+    const timeFrame = (s) => {
+      const scene = new THREE.Scene();
+      scene.add(s.mesh);
+      const times = [];
+      for (let k = 0; k < 3; ++k) {
+        const t = performance.now();
+        renderer.setRenderTarget(big);
+        renderer.render(scene, camera);
+        renderer.readRenderTargetPixels(big, 0, 0, 1, 1, one);
+        renderer.setRenderTarget(null);
+        if (k > 0) times.push(performance.now() - t);
+      }
+      scene.remove(s.mesh);
+      return Math.min(...times);
+    };
+    const clearStyle = structuredClone(plain.style);
+    clearStyle.clouds.coverage = 0;
+    const clear = new window.AoasSky(clearStyle, { renderer, output: 'linear' });
+    const bigMs = { table: timeFrame(sky), march: timeFrame(plain), clear: timeFrame(clear) };
+    clear.dispose();
+    big.dispose();
     sky.setSun(sky.style.sun.azimuthDeg + 1, sky.style.sun.elevationDeg);
     plain.setSun(plain.style.sun.azimuthDeg + 1, plain.style.sun.elevationDeg);
     const afterEdit = frame(sky);
@@ -327,7 +352,7 @@ for (const preset of presets) {
     plain.dispose();
     renderer.dispose();
     return { empty: empty.pixels, marched: marched.pixels, filled: filled.pixels, marchMs: marched.ms, lookupMs: filled.ms,
-             updates, info, afterEdit: afterEdit.pixels, marchedAfter: marchedAfter.pixels, rowsAfter };
+             updates, info, afterEdit: afterEdit.pixels, marchedAfter: marchedAfter.pixels, rowsAfter, bigMs };
   });
   const lum = (p) => Array.from({ length: p.length / 4 }, (_, k) => luminance(p.slice(4 * k, 4 * k + 3)));
   const worst = (a, b) => lum(a).reduce((w, y, k) => Math.max(w, Math.abs(y - lum(b)[k]) / Math.max(lum(b)[k], 1e-30)), 0);
@@ -352,7 +377,7 @@ for (const preset of presets) {
   if (!got.filled.some((v, k) => v !== got.empty[k])) fail('cloud panorama: the filled sky box is the march to the bit: the table was not read');
   if (!(rms <= 0.35 && correlation >= 0.95)) fail(`cloud panorama: filled, ${(100 * rms).toFixed(2)} % RMS (p99 ${(100 * p99).toFixed(2)} %), correlation ${correlation.toFixed(3)} with the march`);
   if (got.rowsAfter !== 0 || !(after <= 1e-4)) fail(`cloud panorama: after an edit, rows ${got.rowsAfter} and the sky box ${(100 * after).toFixed(4)} % from the march (a stale table drawn)`);
-  console.log(`cloud panorama 256 x 128: filled in ${got.updates.length} updates; the sky box ${(100 * rms).toFixed(2)} % RMS, p99 ${(100 * p99).toFixed(2)} % from the march, correlation ${correlation.toFixed(3)}; a 24 x 24 frame ${got.lookupMs.toFixed(1)} ms from the table against ${got.marchMs.toFixed(1)} ms marched`);
+  console.log(`cloud panorama 256 x 128: filled in ${got.updates.length} updates; the sky box ${(100 * rms).toFixed(2)} % RMS, p99 ${(100 * p99).toFixed(2)} % from the march, correlation ${correlation.toFixed(3)}; a 160 x 90 frame ${got.bigMs.table.toFixed(1)} ms from the table, ${got.bigMs.march.toFixed(1)} ms marched, ${got.bigMs.clear.toFixed(1)} ms without clouds (${(got.bigMs.table / got.bigMs.clear).toFixed(2)}x and ${(got.bigMs.march / got.bigMs.clear).toFixed(1)}x clear)`);
 }
 
 // The cloud tier's auto, runtime against tool: a cumulus layer at a budget between its balanced

@@ -374,18 +374,24 @@ export class AoasSky {
     const srgb = this.output === 'display';
     this.mesh.material.dispose();
     const panorama = this._startPanorama(state);
-    this.mesh.material = this._material(
-      skyFragmentShader(features, { srgb, toneOperator: toneOperatorId(style.tonemap.operator), panorama: !!panorama }),
-      {
-        uSky: { value: skyUniformValue(params) },
-        uUp: { value: new THREE.Vector3(0, 1, 0) },
-        uExposure: { value: style.tonemap.exposure },
-        uToneOperator: { value: toneOperatorId(style.tonemap.operator) },
-        ...this._tableUniforms(state),
-        ...(panorama ? this._panoramaUniforms(panorama) : {}),
-      },
-      { vertexShader: skyVertexShader, options: { side: THREE.BackSide, depthTest: true, depthWrite: false } },
-    );
+    const skyMaterial = (panoramaMode) =>
+      this._material(
+        skyFragmentShader(features, { srgb, toneOperator: toneOperatorId(style.tonemap.operator), panorama: panoramaMode }),
+        {
+          uSky: { value: skyUniformValue(params) },
+          uUp: { value: new THREE.Vector3(0, 1, 0) },
+          uExposure: { value: style.tonemap.exposure },
+          uToneOperator: { value: toneOperatorId(style.tonemap.operator) },
+          ...this._tableUniforms(state),
+          ...(panorama ? this._panoramaUniforms(panorama) : {}),
+        },
+        { vertexShader: skyVertexShader, options: { side: THREE.BackSide, depthTest: true, depthWrite: false } },
+      );
+    this.mesh.material = skyMaterial(!!panorama);
+    if (panorama) {
+      panorama.complete?.dispose();
+      panorama.complete = skyMaterial('complete');
+    }
     this._updateSunLight(params);
   }
 
@@ -395,6 +401,7 @@ export class AoasSky {
   _startPanorama(state) {
     const o = this._panoramaOptions;
     if (!o || !state.features.cloudLayer) {
+      this._panorama?.complete?.dispose();
       this._panorama?.target.dispose();
       this._panorama = null;
       return null;
@@ -402,21 +409,23 @@ export class AoasSky {
     const width = Math.max(8, Math.round(o.width));
     const height = Math.max(4, Math.round(width / 2));
     if (!this._panorama || this._panorama.width !== width) {
+      this._panorama?.complete?.dispose();
       this._panorama?.target.dispose();
       this._panorama = { target: floatTarget(width, height), width, height, rows: 0, uniforms: null };
     }
     this._panorama.rows = 0;
     this._panorama.state = state;
+    this._panorama.uniforms = {
+      uCloudPanorama: { value: this._panorama.target.texture },
+      uPanoramaSize: { value: new THREE.Vector2(width, height) },
+      uPanoramaRows: { value: 0 },
+    };
     this._panorama.bake = skyFragmentShader(state.features, { panoramaBake: true });
     return this._panorama;
   }
 
+  // The sky programs' panorama uniforms: one set per style, shared by both (update() moves the rows).
   _panoramaUniforms(panorama) {
-    panorama.uniforms = {
-      uCloudPanorama: { value: panorama.target.texture },
-      uPanoramaSize: { value: new THREE.Vector2(panorama.width, panorama.height) },
-      uPanoramaRows: { value: 0 },
-    };
     return panorama.uniforms;
   }
 
@@ -442,6 +451,12 @@ export class AoasSky {
     p.target.scissorTest = false;
     p.rows += rows;
     if (p.uniforms) p.uniforms.uPanoramaRows.value = p.rows;
+    // Complete: the sky's program without the march (smaller, and no march left to branch over).
+    if (p.rows >= p.height && p.complete) {
+      this.mesh.material.dispose();
+      this.mesh.material = p.complete;
+      p.complete = null;
+    }
     return p.rows / p.height;
   }
 
@@ -496,6 +511,7 @@ export class AoasSky {
   }
 
   dispose() {
+    this._panorama?.complete?.dispose();
     this._panorama?.target.dispose();
     this._panorama = null;
     this.mesh.material.dispose();

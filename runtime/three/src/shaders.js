@@ -28,7 +28,8 @@ export function skyFragmentShader(features, options = {}) {
   src += `#define AOAS_TONE_OPERATOR ${options.srgb ? options.toneOperator : -1}\n`;
   src += flag('AOAS_WEB_DIRECTIONS', options.directions);
   // The cloud panorama: read by the sky (options.panorama), filled by its bake (options.panoramaBake).
-  src += flag('AOAS_CLOUD_PANORAMA', options.panorama && features.cloudLayer);
+  // panorama: true (read where filled, marched elsewhere) or 'complete' (read everywhere, no march).
+  src += `#define AOAS_CLOUD_PANORAMA ${features.cloudLayer && options.panorama ? (options.panorama === 'complete' ? 2 : 1) : 0}\n`;
   src += flag('AOAS_CLOUD_PANORAMA_BAKE', options.panoramaBake && features.cloudLayer);
   for (const part of ['prelude', 'skyTypes', 'skyModel', 'gpuTables', 'tonemap', 'projection', 'patternTypes', 'pattern', 'webSky'])
     src += S[part] + '\n';
