@@ -595,6 +595,47 @@ std::string formatCloudBench(const std::vector<CloudBenchRow>& rows, const Cloud
   return out.str();
 }
 
+namespace {
+
+// A log-log chart's frame, as both bench charts draw it: the SVG header and title, a grid line
+// and label at every decade of x (lx0..lx1) and of the error (ly0..ly1, in per cent; the lowest
+// marked "<= " when it is a floor the points are clamped to), and the axis titles.
+void writeLogChartFrame(std::ostringstream& o, double W, double H, double left, double right, double top, double bottom,
+                        double lx0, double lx1, double ly0, double ly1, const std::function<double(double)>& px,
+                        const std::function<double(double)>& py, const char* title, const char* xTitle, const char* yTitle,
+                        bool floorMarked) {
+  char b[512];
+  std::snprintf(b, sizeof b,
+                "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.0f\" height=\"%.0f\" viewBox=\"0 0 %.0f %.0f\" "
+                "font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n",
+                W, H, W, H);
+  o << b << "<title>" << title << "</title>\n";
+  for (double d = lx0; d <= lx1; ++d) {
+    std::snprintf(b, sizeof b,
+                  "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#ddd\"/><text x=\"%.1f\" y=\"%.1f\" "
+                  "text-anchor=\"middle\">%g</text>\n",
+                  px(std::pow(10, d)), top, px(std::pow(10, d)), H - bottom, px(std::pow(10, d)), H - bottom + 16,
+                  std::pow(10, d));
+    o << b;
+  }
+  for (double d = ly0; d <= ly1; ++d) {
+    std::snprintf(b, sizeof b,
+                  "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#ddd\"/><text x=\"%.1f\" y=\"%.1f\" "
+                  "text-anchor=\"end\">%s%g%%</text>\n",
+                  left, py(std::pow(10, d)), W - right, py(std::pow(10, d)), left - 6, py(std::pow(10, d)) + 4,
+                  floorMarked && d == ly0 ? "≤ " : "", std::pow(10, d));
+    o << b;
+  }
+  std::snprintf(b, sizeof b,
+                "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">%s</text>\n"
+                "<text x=\"16\" y=\"%.1f\" text-anchor=\"middle\" transform=\"rotate(-90 16 %.1f)\">%s</text>\n",
+                left + (W - left - right) / 2, H - 16, xTitle, top + (H - top - bottom) / 2, top + (H - top - bottom) / 2,
+                yTitle);
+  o << b;
+}
+
+}  // namespace
+
 // ---------------------------------------------------------------------------------------------
 // The cloud tiers against the top tier.
 
@@ -691,34 +732,10 @@ std::string cloudTierPlotSvg(const std::vector<CloudTierBenchRow>& rows) {
   const char* colours[] = {"#7570b3", "#1b9e77", "#d95f02"};  // full, balanced, fast
   std::ostringstream o;
   char b[512];
-  std::snprintf(b, sizeof b,
-                "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.0f\" height=\"%.0f\" viewBox=\"0 0 %.0f %.0f\" "
-                "font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n"
-                "<title>aoas bench: the cloud tiers, CPU cost per direction against the luminance error versus full</title>\n",
-                W, H, W, H);
-  o << b;
-  for (double d = lx0; d <= lx1; ++d) {
-    std::snprintf(b, sizeof b,
-                  "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#ddd\"/><text x=\"%.1f\" y=\"%.1f\" "
-                  "text-anchor=\"middle\">%g</text>\n",
-                  px(std::pow(10, d)), top, px(std::pow(10, d)), H - bottom, px(std::pow(10, d)), H - bottom + 16,
-                  std::pow(10, d));
-    o << b;
-  }
-  for (double d = ly0; d <= ly1; ++d) {
-    std::snprintf(b, sizeof b,
-                  "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#ddd\"/><text x=\"%.1f\" y=\"%.1f\" "
-                  "text-anchor=\"end\">%s%g%%</text>\n",
-                  left, py(std::pow(10, d)), W - right, py(std::pow(10, d)), left - 6, py(std::pow(10, d)) + 4,
-                  d == ly0 ? "≤ " : "", std::pow(10, d));
-    o << b;
-  }
-  std::snprintf(b, sizeof b,
-                "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">CPU ns per direction through the layer (one thread, "
-                "log)</text>\n<text x=\"16\" y=\"%.1f\" text-anchor=\"middle\" transform=\"rotate(-90 16 %.1f)\">luminance "
-                "RMS error vs full (log; full on the floor)</text>\n",
-                left + (W - left - right) / 2, H - 16, top + (H - top - bottom) / 2, top + (H - top - bottom) / 2);
-  o << b;
+  writeLogChartFrame(o, W, H, left, right, top, bottom, lx0, lx1, ly0, ly1, px, py,
+                     "aoas bench: the cloud tiers, CPU cost per direction against the luminance error versus full",
+                     "CPU ns per direction through the layer (one thread, log)",
+                     "luminance RMS error vs full (log; full on the floor)", true);
   // One polyline per sky through its three tiers.
   std::vector<std::string> skies;
   for (const CloudTierBenchRow& r : rows)
@@ -803,34 +820,10 @@ std::string benchPlotSvg(const BenchReport& report) {
   };
   std::ostringstream o;
   char b[512];
-  std::snprintf(b, sizeof b,
-                "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.0f\" height=\"%.0f\" viewBox=\"0 0 %.0f %.0f\" "
-                "font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n",
-                W, H, W, H);
-  o << b;
-  o << "<title>aoas bench: CPU cost per direction against RMS error versus the reference</title>\n";
-  for (double d = lx0; d <= lx1; ++d) {
-    std::snprintf(b, sizeof b,
-                  "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#ddd\"/><text x=\"%.1f\" y=\"%.1f\" "
-                  "text-anchor=\"middle\">%g</text>\n",
-                  px(std::pow(10, d)), top, px(std::pow(10, d)), H - bottom, px(std::pow(10, d)), H - bottom + 16,
-                  std::pow(10, d));
-    o << b;
-  }
-  for (double d = ly0; d <= ly1; ++d) {
-    std::snprintf(b, sizeof b,
-                  "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#ddd\"/><text x=\"%.1f\" y=\"%.1f\" "
-                  "text-anchor=\"end\">%g%%</text>\n",
-                  left, py(std::pow(10, d)), W - right, py(std::pow(10, d)), left - 6, py(std::pow(10, d)) + 4,
-                  std::pow(10, d));
-    o << b;
-  }
-  std::snprintf(b, sizeof b,
-                "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">CPU ns per direction (one thread, log)</text>\n"
-                "<text x=\"16\" y=\"%.1f\" text-anchor=\"middle\" transform=\"rotate(-90 16 %.1f)\">RMS error vs "
-                "reference (larger of sky and ±5° band, log)</text>\n",
-                left + (W - left - right) / 2, H - 16, top + (H - top - bottom) / 2, top + (H - top - bottom) / 2);
-  o << b;
+  writeLogChartFrame(o, W, H, left, right, top, bottom, lx0, lx1, ly0, ly1, px, py,
+                     "aoas bench: CPU cost per direction against RMS error versus the reference",
+                     "CPU ns per direction (one thread, log)",
+                     "RMS error vs reference (larger of sky and ±5° band, log)", false);
   // The Pareto front: sorted by cost, each point more exact than every cheaper one.
   std::vector<const BenchRow*> sorted = rows;
   std::sort(sorted.begin(), sorted.end(),
