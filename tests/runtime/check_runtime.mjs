@@ -54,6 +54,23 @@ import * as THREE from 'three';
 import { AoasSky } from '/runtime/three/src/index.js';
 window.THREE = THREE;
 window.AoasSky = AoasSky;
+// What a frame costs: the scene drawn into a float target of this size, the faster of 2 frames
+// after a warm-up, each waited for by reading a pixel back (software GL: seconds with clouds).
+window.frameMs = (renderer, scene, camera, width, height) => {
+  const target = new THREE.WebGLRenderTarget(width, height, { type: THREE.FloatType });
+  const one = new Float32Array(4);
+  const times = [];
+  for (let k = 0; k < 3; ++k) {
+    const t = performance.now();
+    renderer.setRenderTarget(target);
+    renderer.render(scene, camera);
+    renderer.readRenderTargetPixels(target, 0, 0, 1, 1, one);
+    renderer.setRenderTarget(null);
+    if (k > 0) times.push(performance.now() - t);
+  }
+  target.dispose();
+  return Math.min(...times);
+};
 window.ready = true;
 </script></body></html>`;
 const server = createServer((req, res) => {
@@ -160,22 +177,8 @@ for (const preset of presets) {
         }
       const boxSamples = sky.sample(boxDirs);
       const light = { dir: sky.sunLight.position.toArray(), color: sky.sunLight.color.toArray(), intensity: sky.sunLight.intensity };
-      // What a frame costs: the sky box filling a 160 x 90 view, the faster of 2 frames after a
-      // warm-up, each waited for by reading a pixel back (software GL: seconds with clouds).
-      const frame = new THREE.WebGLRenderTarget(160, 90, { type: THREE.FloatType });
-      const one = new Float32Array(4);
-      const times = [];
-      for (let k = 0; k < 3; ++k) {
-        const t = performance.now();
-        renderer.setRenderTarget(frame);
-        renderer.render(scene, camera);
-        renderer.readRenderTargetPixels(frame, 0, 0, 1, 1, one);
-        renderer.setRenderTarget(null);
-        if (k > 0) times.push(performance.now() - t);
-      }
-      times.sort((a, b) => a - b);
-      frame.dispose();
-      const frameMs = times[0];
+      // What a frame costs: the sky box filling a 160 x 90 view.
+      const frameMs = window.frameMs(renderer, scene, camera, 160, 90);
       const packed = { sky: sky._params, pattern: sky._pattern };
       sky.dispose();
       renderer.dispose();
@@ -318,31 +321,19 @@ for (const preset of presets) {
     frame(sky);
     const filled = frame(sky);
     const info = sky.cloudPanorama;
-    // What a 160 x 90 frame costs: the table read, the march, and the same sky without clouds
-    // (the faster of two, each waited for by a read-back).
-    const big = new THREE.WebGLRenderTarget(160, 90, { type: THREE.FloatType, depthBuffer: true });
-    const one = new Float32Array(4);
+    // What a 160 x 90 frame costs: the table read, the march, and the same sky without clouds.
     const timeFrame = (s) => {
       const scene = new THREE.Scene();
       scene.add(s.mesh);
-      const times = [];
-      for (let k = 0; k < 3; ++k) {
-        const t = performance.now();
-        renderer.setRenderTarget(big);
-        renderer.render(scene, camera);
-        renderer.readRenderTargetPixels(big, 0, 0, 1, 1, one);
-        renderer.setRenderTarget(null);
-        if (k > 0) times.push(performance.now() - t);
-      }
+      const ms = window.frameMs(renderer, scene, camera, 160, 90);
       scene.remove(s.mesh);
-      return Math.min(...times);
+      return ms;
     };
     const clearStyle = structuredClone(plain.style);
     clearStyle.clouds.coverage = 0;
     const clear = new window.AoasSky(clearStyle, { renderer, output: 'linear' });
     const bigMs = { table: timeFrame(sky), march: timeFrame(plain), clear: timeFrame(clear) };
     clear.dispose();
-    big.dispose();
     sky.setSun(sky.style.sun.azimuthDeg + 1, sky.style.sun.elevationDeg);
     plain.setSun(plain.style.sun.azimuthDeg + 1, plain.style.sun.elevationDeg);
     const afterEdit = frame(sky);
