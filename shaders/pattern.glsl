@@ -48,20 +48,27 @@ Real perlinGradient(Uint hash, Real x, Real y, Real z) {
   return u * Real(1 - 2 * (h & 1)) + v * Real(1 - (h & 2));
 }
 
+// The hashes' lattice index of cell c: c itself, or c wrapped into [0, period) for a tiled field
+// (period a power of two; 0: untiled). Uint(c + bias) + 1u is latticeIndex(c + 1, 0) bit for bit.
+Uint latticeIndex(int c, int period) { return Uint(((period > 0) ? (c & (period - 1)) : c) + kLatticeBias); }
+
 // Improved Perlin noise (Perlin 2002) in 3-D, range about [-1, 1], 0 at lattice points.
 // Perlin's 256-entry permutation table is replaced by a hash of the lattice coordinates
 // and the seed (a C++ aggregate cannot be written as a GLSL array constructor, and a hash
-// has no period): hash(x + hash(y + hash(z + seed))), the way the table is indexed.
-Real improvedPerlinNoise(IN(Real3) x, Uint seed) {
+// has no period): hash(x + hash(y + hash(z + seed))), the way the table is indexed. With a
+// period (> 0, a power of two) the lattice wraps: the noise repeats every `period` cells.
+Real improvedPerlinNoiseTiled(IN(Real3) x, Uint seed, int period) {
   Real3 cell = floor(x);
   Real3 f = x - cell;
-  Uint x0 = Uint(int(cell.x) + kLatticeBias);
-  Uint y0 = Uint(int(cell.y) + kLatticeBias);
-  Uint z0 = Uint(int(cell.z) + kLatticeBias);
-  Uint x1 = x0 + 1u;
-  Uint y1 = y0 + 1u;
-  Uint hz0 = pcgHash(z0 + seed);
-  Uint hz1 = pcgHash(z0 + 1u + seed);
+  int cx = int(cell.x);
+  int cy = int(cell.y);
+  int cz = int(cell.z);
+  Uint x0 = latticeIndex(cx, period);
+  Uint x1 = latticeIndex(cx + 1, period);
+  Uint y0 = latticeIndex(cy, period);
+  Uint y1 = latticeIndex(cy + 1, period);
+  Uint hz0 = pcgHash(latticeIndex(cz, period) + seed);
+  Uint hz1 = pcgHash(latticeIndex(cz + 1, period) + seed);
   Uint h00 = pcgHash(y0 + hz0);
   Uint h10 = pcgHash(y1 + hz0);
   Uint h01 = pcgHash(y0 + hz1);
@@ -80,13 +87,16 @@ Real improvedPerlinNoise(IN(Real3) x, Uint seed) {
   return mix(mix(mix(g000, g100, u), mix(g010, g110, u), v),
              mix(mix(g001, g101, u), mix(g011, g111, u), v), w);
 }
+Real improvedPerlinNoise(IN(Real3) x, Uint seed) { return improvedPerlinNoiseTiled(x, seed, 0); }
 
 // Fractional Brownian motion: octaves of improved Perlin noise, each at twice the
 // frequency and half the amplitude of the previous one, with its own seed and a shift
 // that keeps the octaves' lattice points apart. Divided by the sum's standard deviation
 // (sigma sqrt(sum a_k^2)), so the result is close to a unit normal variable for any
 // octave count: coverage means the same fraction of sky at every complexity.
-Real fbmNoise(IN(Real3) x, int octaves, Uint seed) {
+// With a period (> 0) the sum repeats every `period` cells of x (octave k's lattice wraps every
+// period x 2^k of its own cells).
+Real fbmNoiseTiled(IN(Real3) x, int octaves, Uint seed, int period) {
   Real sum = Real(0);
   Real amplitude = Real(1);
   Real sumSquares = Real(0);
@@ -94,14 +104,15 @@ Real fbmNoise(IN(Real3) x, int octaves, Uint seed) {
   int count = clamp(octaves, 1, kMaxCloudOctaves);
   for (int octave = 0; octave < count; ++octave) {
     Real shift = Real(octave) * Real(0.37);
-    sum += amplitude * improvedPerlinNoise(p + Real3(shift, Real(2) * shift, Real(3) * shift),
-                                           pcgHash(seed + Uint(octave)));
+    sum += amplitude * improvedPerlinNoiseTiled(p + Real3(shift, Real(2) * shift, Real(3) * shift),
+                                                pcgHash(seed + Uint(octave)), period << octave);
     sumSquares += amplitude * amplitude;
     amplitude *= Real(0.5);
     p = p * Real(2);
   }
   return sum / (sqrt(max(sumSquares, Real(1))) * kPerlinNoiseStdDev);
 }
+Real fbmNoise(IN(Real3) x, int octaves, Uint seed) { return fbmNoiseTiled(x, octaves, seed, 0); }
 
 // Maps a roughly unit-normal value to (0, 1), roughly uniformly: the logistic
 // approximation of the normal CDF, 1 / (1 + exp(-1.702 z)) (error < 0.01).
@@ -341,19 +352,20 @@ Real3 compositeCloudLayer(IN(Real3) behind, IN(CloudLayer) c) {
 // lattice cell, in [0, ~1]. Each cell is hashed like the Perlin lattice, hash(x + hash(y +
 // hash(z + seed))), the inner hashes shared along the 3 x 3 x 3 neighbourhood's rows; the
 // feature's offset in its cell is three bit fields of that one hash (11, 11 and 10 bits).
-Real worleyNoise(IN(Real3) x, Uint seed) {
+// With a period (> 0) the cells wrap: the noise repeats every `period` cells.
+Real worleyNoiseTiled(IN(Real3) x, Uint seed, int period) {
   Real3 cell = floor(x);
-  Uint cx = Uint(int(cell.x) + kLatticeBias);
-  Uint cy = Uint(int(cell.y) + kLatticeBias);
-  Uint cz = Uint(int(cell.z) + kLatticeBias);
+  int cx = int(cell.x);
+  int cy = int(cell.y);
+  int cz = int(cell.z);
   Real3 f = x - cell;
   Real nearest = Real(8);
   for (int k = -1; k <= 1; ++k) {
-    Uint hz = pcgHash(cz + Uint(k + 3) - 3u + seed);
+    Uint hz = pcgHash(latticeIndex(cz + k, period) + seed);
     for (int j = -1; j <= 1; ++j) {
-      Uint hyz = pcgHash(cy + Uint(j + 3) - 3u + hz);
+      Uint hyz = pcgHash(latticeIndex(cy + j, period) + hz);
       for (int i = -1; i <= 1; ++i) {
-        Uint hash = pcgHash(cx + Uint(i + 3) - 3u + hyz);
+        Uint hash = pcgHash(latticeIndex(cx + i, period) + hyz);
         Real3 feature = Real3(Real(i) + Real(hash & 2047u) * Real(1.0 / 2048.0),
                               Real(j) + Real((hash >> 11u) & 2047u) * Real(1.0 / 2048.0),
                               Real(k) + Real(hash >> 22u) * Real(1.0 / 1024.0));
@@ -364,6 +376,7 @@ Real worleyNoise(IN(Real3) x, Uint seed) {
   }
   return sqrt(nearest);
 }
+Real worleyNoise(IN(Real3) x, Uint seed) { return worleyNoiseTiled(x, seed, 0); }
 
 // The altitude of x (km from the ground point below the viewer, +Y up there) over a planet of
 // radius R, rx = |x + (0, R, 0)| its distance from the centre, without subtracting two
@@ -402,15 +415,77 @@ Real3 cloudBodyCoordinates(IN(PatternParams) q, IN(Real3) x, Real alt) {
   return y;
 }
 
-// The body at lattice coordinates y, roughly uniform in (0, 1) (fbmNoise's first octaves).
-Real cloudBodyNoise(IN(PatternParams) q, IN(Real3) y) {
-  Real u = uniformizeNoise(fbmNoise(y, min(q.cloudOctaves, kCloudShapeOctaves), q.cloudSeed));
+// The body at lattice coordinates y, roughly uniform in (0, 1) (fbmNoise's first octaves); with a
+// period (> 0), the tiled field the baked volume holds.
+Real cloudBodyNoiseTiled(IN(PatternParams) q, IN(Real3) y, int period) {
+  Real u = uniformizeNoise(fbmNoiseTiled(y, min(q.cloudOctaves, kCloudShapeOctaves), q.cloudSeed, period));
   if (q.cloudType == kCloudTypeCumulus) {
-    Real cells = Real(1) - worleyNoise(y, pcgHash(q.cloudSeed + 211u));
+    Real cells = Real(1) - worleyNoiseTiled(y, pcgHash(q.cloudSeed + 211u), period);
     u = clamp(remapRange(u, cells - Real(1), Real(1), Real(0), Real(1)), Real(0), Real(1));
     u = mix(u, cells, Real(0.35));
   }
   return u;
+}
+Real cloudBodyNoise(IN(PatternParams) q, IN(Real3) y) { return cloudBodyNoiseTiled(q, y, 0); }
+
+// The baked body (clouds.noise "baked"): texel (ax, ay) of the volume's atlas holds the tiled body
+// at the centre of volume texel (x, y, z) = (ax mod n, ay mod n, ax / n + columns (ay / n)), n =
+// kCloudNoiseTexels; hosts bake every texel with this function (sky_core/pattern.h on the CPU,
+// the three.js runtime on its GPU) and read it back through cloudNoiseTexel.
+Real cloudNoiseBakeTexel(IN(PatternParams) q, int ax, int ay) {
+  int n = kCloudNoiseTexels;
+  Real3 texel = Real3(Real(ax % n), Real(ay % n), Real(ax / n + kCloudNoiseAtlasColumns * (ay / n)));
+  return cloudBodyNoiseTiled(q, (texel + Real(0.5)) / Real(kCloudNoiseTexelsPerUnit), kCloudNoisePeriod);
+}
+
+#ifndef AOAS_CLOUD_NOISE_VOLUME
+#define AOAS_CLOUD_NOISE_VOLUME 1
+#endif
+#if AOAS_CLOUD_NOISE_VOLUME
+// The host's texels of the baked volume's atlas for q's seed, type and octaves, in one slice
+// whose corner is (sx, sy): texels (x0 | x1, y0 | y1) mixed bilinearly by (fx, fy). The CPU's
+// (sky_core/pattern.h) reads a cache of volumes baked on first use; the GPU's, the atlas texture.
+#ifdef __cplusplus
+Real cloudNoiseBilinear(IN(PatternParams) q, int sx, int sy, int x0, int x1, int y0, int y1, Real fx, Real fy);
+#else
+uniform highp sampler2D uCloudNoise;  // the atlas, one float per texel (.r)
+Real cloudNoiseBilinear(IN(PatternParams) q, int sx, int sy, int x0, int x1, int y0, int y1, Real fx, Real fy) {
+  return mix(mix(texelFetch(uCloudNoise, ivec2(sx + x0, sy + y0), 0).r, texelFetch(uCloudNoise, ivec2(sx + x1, sy + y0), 0).r, fx),
+             mix(texelFetch(uCloudNoise, ivec2(sx + x0, sy + y1), 0).r, texelFetch(uCloudNoise, ivec2(sx + x1, sy + y1), 0).r, fx),
+             fy);
+}
+#endif
+
+// The baked body at lattice coordinates y: the volume's texels, wrapped, filtered trilinearly here
+// (not by a texture unit) so that every backend computes the same value.
+Real cloudNoiseVolume(IN(PatternParams) q, IN(Real3) y) {
+  Real3 g = y * Real(kCloudNoiseTexelsPerUnit) - Real(0.5);
+  Real3 c = floor(g);
+  Real3 f = g - c;
+  int m = kCloudNoiseTexels - 1;
+  int n = kCloudNoiseTexels;
+  int x0 = int(c.x) & m;
+  int y0 = int(c.y) & m;
+  int z0 = int(c.z) & m;
+  int z1 = (z0 + 1) & m;
+  // Slice z's corner in the atlas.
+  Real a = cloudNoiseBilinear(q, (z0 % kCloudNoiseAtlasColumns) * n, (z0 / kCloudNoiseAtlasColumns) * n, x0, (x0 + 1) & m, y0,
+                              (y0 + 1) & m, f.x, f.y);
+  Real b = cloudNoiseBilinear(q, (z1 % kCloudNoiseAtlasColumns) * n, (z1 / kCloudNoiseAtlasColumns) * n, x0, (x0 + 1) & m, y0,
+                              (y0 + 1) & m, f.x, f.y);
+  return mix(a, b, f.z);
+}
+#endif
+
+// The body the layer reads: baked or computed (clouds.noise). A GPU program is built for one or
+// the other (AOAS_CLOUD_NOISE_VOLUME 1: the style's noise is baked), the CPU switches.
+Real cloudBody(IN(PatternParams) q, IN(Real3) y) {
+#if AOAS_CLOUD_NOISE_VOLUME && !defined(__cplusplus)
+  return cloudNoiseVolume(q, y);
+#elif AOAS_CLOUD_NOISE_VOLUME
+  if (q.cloudNoise == kCloudNoiseBaked) return cloudNoiseVolume(q, y);
+#endif
+  return cloudBodyNoise(q, y);
 }
 
 // How much the detail at lattice coordinates z erodes a body's density, in [0, kCloudDetailErosion]:
@@ -479,17 +554,19 @@ Real cloudLayerDensityAt(IN(PatternParams) q, IN(Real3) x, Real hf, Real h, Real
   if (!(profile > Real(0))) return Real(0);
   Real shapes = cloudShapeMask(q, fromViewer / max(distance, Real(1e-6)));
   if (!(q.cloudCoverage > Real(0)) && !(shapes > Real(0))) return Real(0);
-  // Far away the features look many times smaller than overhead (their apparent size goes as
-  // the layer's height over the distance): the noise fades to the mean density it would
+  // Far away the features look many times smaller than straight above or below (their apparent
+  // size goes as the viewer's height from the layer's middle over the distance, at least half
+  // the layer's thickness for a viewer inside it): the noise fades to the mean density it would
   // average to (coverage x kCloudMeanMask), so the layer thins into a haze of its own.
   Real fade = smoothstep(kCloudDetailFadeStart, kCloudDetailFadeEnd,
-                         distance / max(q.cloudBaseKm + Real(0.5) * q.cloudThicknessKm - h, Real(0.05)));
+                         distance / max(abs(q.cloudBaseKm + Real(0.5) * q.cloudThicknessKm - h),
+                                        max(Real(0.5) * q.cloudThicknessKm, Real(0.05))));
   Real alt = q.cloudBaseKm + hf * q.cloudThicknessKm;
   Real3 y = Real3(0);
   Real u = Real(0.5);
   if (fade < Real(1)) {
     y = cloudBodyCoordinates(q, x, alt);
-    u = cloudBodyNoise(q, y);
+    u = cloudBody(q, y);
   }
   // How much higher the coverage cut sits at this height: cumulus towers narrow as they rise;
   // an fbm layer's bodies are lenses, thinning towards its base and its top (without it an

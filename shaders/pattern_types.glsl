@@ -104,6 +104,19 @@ const Real kCloudDetailLodBias = Real(0.5);   // detail octaves kept beyond two 
 const Real kCloudDetailErosion = Real(0.6);   // the most the detail takes off a body's density
 const Real kCloudDetailMinLateral = Real(0.25);  // a near-vertical ray's steps count this much across
 
+// Where the layer's body noise comes from (clouds.noise): computed at every sample (a field that
+// never repeats; every file without the key), or read from a baked volume of a tiled field
+// (every kCloudNoisePeriod features), kCloudNoiseTexelsPerUnit texels per feature, stored as an
+// atlas of its kCloudNoiseTexels slices (kCloudNoiseAtlasColumns across, the rest down).
+const int kCloudNoiseProcedural = 0;
+const int kCloudNoiseBaked = 1;
+const int kCloudNoisePeriod = 16;           // lattice units (features); a power of two
+const int kCloudNoiseTexelsPerUnit = 8;
+const int kCloudNoiseTexels = 128;          // per axis: kCloudNoisePeriod x kCloudNoiseTexelsPerUnit
+const int kCloudNoiseAtlasColumns = 16;     // slices side by side: the atlas is 2048 x 1024
+const int kCloudNoiseAtlasWidth = 2048;     // kCloudNoiseTexels x kCloudNoiseAtlasColumns
+const int kCloudNoiseAtlasHeight = 1024;    // kCloudNoiseTexels x (kCloudNoiseTexels / kCloudNoiseAtlasColumns)
+
 // Every parameter the pattern layer reads. Angles in radians, frequencies in lattice
 // cells per radian of arc (the noise is evaluated at direction * frequency).
 struct PatternParams {
@@ -135,7 +148,7 @@ struct PatternParams {
   Real cloudStepScale;      // [kCloudMinStepScale, kCloudMaxStepScale]
   int cloudShadowSteps;     // [1, kCloudShadowSteps]
   int cloudTier;            // kCloudTier*: which tier the two above are (for readouts)
-  int cloudPadding;         // std140: the group of four
+  int cloudNoise;           // kCloudNoiseProcedural or kCloudNoiseBaked
 
   Real4 cloudWind;          // xyz: the wind's unit direction (horizontal, style frame); w: 1 / feature size (1/km)
   Real4 cloudAmbientTop;    // rgb: the sky's mean radiance over the upper hemisphere at the layer (host)

@@ -13,6 +13,7 @@ add_executable(aoas_core_tests
   test_cloud_layer.cpp
   test_cloud_reference.cpp
   test_cloud_tiers.cpp
+  test_cloud_noise.cpp
   test_style_json.cpp
   test_lut.cpp
   test_property.cpp

@@ -157,28 +157,39 @@ for cx, cy in centres:
 PY
 echo "$bench" | grep -q "^auto on [0-9]* styles: budget met " && pass || fail "bench --auto: $bench"
 rm -rf "$plotdir"
-# The clouds against the path tracer: one row per preset with a cloud layer, each finite.
-layers=$(grep -l '"projection": "layer"' "$SRC"/styles/*.json | wc -l)
+# The clouds against the path tracer: one row per preset with a cloud layer (clouds on a layer
+# that covers some of the sky), each finite.
+layers=$(python3 -c '
+import json, sys
+def layer(c):
+    return c.get("projection") == "layer" and (c.get("coverage", 0) > 0 or len(c.get("shapes", [])) > 0)
+print(sum(layer(json.load(open(f)).get("clouds", {})) for f in sys.argv[1:] if not f.endswith("schema.json")))
+' "$SRC"/styles/*.json)
 bench=$(cd "$SRC" && "$AOAS" bench --quick --clouds-only 2>/dev/null)
 rows=$(echo "$bench" | grep -c '^| [a-z-]*\.json, sun 45°, below | [0-9.]* % | ')
 [ "$layers" -ge 3 ] && [ "$rows" -eq "$layers" ] && ! echo "$bench" | grep -Eqiw 'nan|-?inf' && pass || fail "bench --clouds-only: $bench"
-# The cloud tiers: three rows per layer preset (full first, at no error), auto's choice marked
-# once per sky, each cheaper tier cheaper than full; the chart has a point per row.
+# The cloud tiers: three rows per layer preset and noise (full first, at no error), auto's choice
+# marked once per sky, each cheaper tier cheaper than full; the baked noise's full tier cheaper
+# than the computed noise's; the chart has a point per row, the baked ones hollow.
 plotdir=$(mktemp -d)
 bench=$(cd "$SRC" && "$AOAS" bench --quick --cloud-tiers-only --plot "$plotdir/tiers.svg" 2>/dev/null)
 if echo "$bench" | LAYERS="$layers" SVG="$plotdir/tiers.svg" python3 -c '
 import os, re, sys
 rows = [l.split("|")[1:-1] for l in sys.stdin.read().splitlines() if re.match(r"^\| [a-z-]+\.json, sun ", l)]
 layers = int(os.environ["LAYERS"])
-assert len(rows) == 3 * layers, len(rows)
+assert len(rows) == 6 * layers, len(rows)
 for i in range(0, len(rows), 3):
     full, balanced, fast = rows[i:i + 3]
     assert [r[1].strip() for r in (full, balanced, fast)] == ["full", "balanced", "fast"], rows[i]
+    assert full[0].strip().endswith("baked noise") == (i % 6 == 3), full
     assert full[4].strip() == "0.00 %", full
     assert float(full[2]) > float(balanced[2]) > float(fast[2]) > 0, rows[i]
     assert sum(r[6].strip() == "chosen" for r in (full, balanced, fast)) == 1, rows[i]
+    if i % 6 == 3:
+        assert float(full[3]) < 1.0, (rows[i - 3], full)
 svg = open(os.environ["SVG"]).read()
-assert svg.count("class=\"point\"") == 3 * layers, svg.count("class=\"point\"")
+assert svg.count("class=\"point\"") == 6 * layers, svg.count("class=\"point\"")
+assert svg.count("fill=\"#fff\" stroke=") == 3 * layers
 assert not re.search(r"\b(nan|-?inf(inity)?)\b", svg, re.I)
 '; then pass; else fail "bench --cloud-tiers-only: $bench"; fi
 rm -rf "$plotdir"

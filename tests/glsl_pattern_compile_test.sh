@@ -32,7 +32,7 @@ GLSL
 count=0
 for version in 450 330; do
   for tier in -1 0 1 2; do
-    for defines in "" "#define AOAS_ENABLE_AMBIGUITY 0\n" "#define AOAS_ENABLE_CLOUDS 0\n"; do
+    for defines in "" "#define AOAS_ENABLE_AMBIGUITY 0\n" "#define AOAS_ENABLE_CLOUDS 0\n" "#define AOAS_CLOUD_NOISE_VOLUME 0\n"; do
       file="$work/pattern_${count}.frag"
       assemble "$version" "$tier" "$defines" > "$file"
       glslangValidator "$file" > "$work/log" || { echo "GLSL $version, AOAS_TIER $tier, '$defines':"; cat "$work/log"; exit 1; }

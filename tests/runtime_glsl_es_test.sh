@@ -13,16 +13,16 @@ trap 'rm -rf "$work"' EXIT
 runtime_copy "$src" "$work/runtime"
 cat > "$work/runtime/emit.mjs" <<'JS'
 import { writeFileSync } from 'node:fs';
-import { skyFragmentShader, skyVertexShader, fullScreenVertexShader, transmittanceBakeShader, multipleScatteringBakeShader, multipleScatteringOrderBakeShader } from './src/shaders.js';
+import { skyFragmentShader, skyVertexShader, fullScreenVertexShader, transmittanceBakeShader, multipleScatteringBakeShader, multipleScatteringOrderBakeShader, cloudNoiseBakeShader } from './src/shaders.js';
 const out = process.argv[2];
 const write = (name, text) => writeFileSync(`${out}/${name}`, '#version 300 es\n' + text);
 let n = 0;
 for (const tier of [0, 1, 2])
   for (const pattern of [false, true])
-    for (const layer of [false, true]) {
+    for (const [layer, noise] of [[false, false], [true, false], [true, true]]) {
       if (layer && !pattern) continue;
-      const f = { tier, ambiguity: pattern, clouds: pattern, cloudLayer: layer, mie: true, ozone: true, planetShadow: tier !== 0,
-                  multipleScattering: true, groundMode: 0 };
+      const f = { tier, ambiguity: pattern, clouds: pattern, cloudLayer: layer, cloudNoise: noise, mie: true, ozone: true,
+                  planetShadow: tier !== 0, multipleScattering: true, groundMode: 0 };
       write(`sky_${n}.frag`, skyFragmentShader(f, { srgb: pattern, toneOperator: 2 }));
       write(`probe_${n}.frag`, skyFragmentShader({ ...f, ambiguity: false, clouds: false, cloudLayer: false }, { directions: true }));
       write(`sample_${n}.frag`, skyFragmentShader(f, { directions: true }));
@@ -34,6 +34,7 @@ for (const tier of [0, 1, 2])
       ++n;
     }
 write('transmittance.frag', transmittanceBakeShader());
+write('cloud_noise.frag', cloudNoiseBakeShader());
 write('multiple.frag', multipleScatteringBakeShader({ mie: true, ozone: false }));
 write('multiple_order.frag', multipleScatteringOrderBakeShader({ mie: true, ozone: false }));
 write('box.vert', skyVertexShader);

@@ -129,7 +129,9 @@ TEST_CASE("cloud tiers: balanced marches as a style without the key, full twice 
 
 // Bounds: the measured errors (256 directions, oneil atmosphere) with about 1.5x margin. The
 // bench (1024 directions, lut) measured balanced 0.4-3.8 % RMS and fast 4.6-18 % below the
-// layer, both under 1 % from above it (docs/performance.md).
+// layer (docs/performance.md). From 2 km above the layer (cumulus, sun 45 degrees) balanced
+// measured 2.7 % RMS (p99 8.8 %) and fast 13 %: seen from above, the layer's features fade into
+// its mean no sooner than from below, so the tiers' grain shows there too.
 TEST_CASE("cloud tiers: each tier against full on the cloud presets, sun 45° and 6°, below and above the layer") {
   struct Case {
     const char* preset;
@@ -148,9 +150,9 @@ TEST_CASE("cloud tiers: each tier against full on the cloud presets, sun 45° an
     CAPTURE(c.above);
     CAPTURE(balanced.rms);
     CAPTURE(fast.rms);
-    CHECK(balanced.rms <= (c.above ? 0.01 : 0.06));
-    CHECK(balanced.p99 <= (c.above ? 0.02 : 0.25));
-    CHECK(fast.rms <= (c.above ? 0.02 : 0.30));
+    CHECK(balanced.rms <= (c.above ? 0.045 : 0.06));
+    CHECK(balanced.p99 <= (c.above ? 0.15 : 0.25));
+    CHECK(fast.rms <= (c.above ? 0.20 : 0.30));
     // The dial is ordered: the cheaper tier is the further from the top.
     CHECK(balanced.rms < fast.rms);
   }

@@ -1077,7 +1077,8 @@ static void checkFaceMatchesCpu(GpuSkyRenderer& gpu, SkyRenderer& cpu, int face,
 
 // The cloud layer with perspective (AOAS_CLOUD_LAYER) draws on the GPU what the CPU draws: each
 // cloud type, every tier, by day and at golden hour; the top face (overhead clouds) and a side
-// face (the layer foreshortened into the horizon, with its haze).
+// face (the layer foreshortened into the horizon, with its haze); from the baked noise (the
+// default's: the GPU reads the CPU's texels through its own filter) and from the computed one.
 TEST_CASE("the cloud layer draws on the GPU what the CPU draws, every type and tier") {
   int compared = 0;
   for (CloudType type : {CloudType::Fbm, CloudType::Cumulus, CloudType::Cirrus}) {
@@ -1094,6 +1095,7 @@ TEST_CASE("the cloud layer draws on the GPU what the CPU draws, every type and t
         CAPTURE(int(type));
         CAPTURE(elevation);
         CHECK(shaderFeaturesFor(style, tier).cloudLayer);
+        CHECK(shaderFeaturesFor(style, tier).cloudNoise);
         std::string error;
         auto g = GpuSkyRenderer::createHeadless(style, tier, &error);
         REQUIRE_MESSAGE(g != nullptr, error);
@@ -1106,6 +1108,22 @@ TEST_CASE("the cloud layer draws on the GPU what the CPU draws, every type and t
     }
   }
   CHECK(compared == 36);
+  // The default style's noise is baked: the computed noise too, each type, on one tier.
+  for (CloudType type : {CloudType::Fbm, CloudType::Cumulus, CloudType::Cirrus}) {
+    Style style = defaultStyle();
+    style.clouds.projection = CloudProjection::Layer;
+    style.clouds.noise = CloudNoise::Procedural;
+    style.clouds.type = type;
+    style.clouds.coverage = 0.5;
+    style.clouds.density = 2.0;
+    CAPTURE(int(type));
+    CHECK_FALSE(shaderFeaturesFor(style, ModelTier::ONeil).cloudNoise);
+    std::string error;
+    auto g = GpuSkyRenderer::createHeadless(style, ModelTier::ONeil, &error);
+    REQUIRE_MESSAGE(g != nullptr, error);
+    auto c = makeCpuRenderer(style, ModelTier::ONeil, 0);
+    checkFaceMatchesCpu(*g, *c, 2, ModelTier::ONeil, style.sun.elevationDeg);
+  }
 }
 
 TEST_CASE("every cloud tier draws on the GPU what the CPU draws") {

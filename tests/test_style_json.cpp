@@ -131,6 +131,12 @@ std::vector<std::string> differences(const sky::Style& a, const sky::Style& b) {
   number("ambiguity.grainDeg", a.ambiguity.grainDeg, b.ambiguity.grainDeg);
   same("ambiguity.seed", a.ambiguity.seed == b.ambiguity.seed);
   const auto &ac = a.clouds, &bc = b.clouds;
+  same("clouds.projection", ac.projection == bc.projection);
+  same("clouds.type", ac.type == bc.type);
+  same("clouds.noise", ac.noise == bc.noise);
+  number("clouds.layer.baseKm", ac.layer.baseKm, bc.layer.baseKm);
+  number("clouds.layer.thicknessKm", ac.layer.thicknessKm, bc.layer.thicknessKm);
+  number("clouds.windDeg", ac.windDeg, bc.windDeg);
   number("clouds.coverage", ac.coverage, bc.coverage);
   number("clouds.density", ac.density, bc.density);
   same("clouds.complexity", ac.complexity == bc.complexity);
@@ -257,6 +263,13 @@ TEST_CASE("style: the built-in default is styles/default.json and Style{}") {
   // means, which stays "oneil" so that version-1 files keep their look.
   CHECK((plain.render.model == sky::ModelTier::ONeil));
   plain.render.model = sky::ModelTier::Auto;
+  // ... and the clouds on the layer, marched at the cheapest tier within the budget, from the
+  // baked noise (a file without those keys keeps the dome, balanced and the computed noise).
+  CHECK((plain.clouds.projection == sky::CloudProjection::Dome));
+  CHECK((plain.clouds.noise == sky::CloudNoise::Procedural));
+  plain.clouds.projection = sky::CloudProjection::Layer;
+  plain.render.cloudTier = sky::CloudTier::Auto;
+  plain.clouds.noise = sky::CloudNoise::Baked;
   CHECK_SAME_STYLE(plain, sky::defaultStyle());
 }
 

@@ -205,6 +205,10 @@ bool cloudsSection(Clouds& c) {
                              {{CloudType::Cumulus, "cumulus (billows)"},
                               {CloudType::Cirrus, "cirrus (streaks along the wind)"},
                               {CloudType::Fbm, "fBm"}});
+    changed |= ui::enumCombo("noise", c.noise,
+                             {{CloudNoise::Baked, "baked (about half the cost, repeats every 16 clouds)"},
+                              {CloudNoise::Procedural, "procedural (computed, never repeats)"}});
+    ui::helpMarker("Where the clouds' bodies come from. Switching it draws other clouds from the same seed.");
     changed |= ui::sliderDouble("base", c.layer.baseKm, 0.0, 20.0, "%.2f km");
     ui::helpMarker("The layer's base above the ground; a viewer above the layer sees it below the horizon.");
     changed |= ui::sliderDouble("thickness", c.layer.thicknessKm, 0.01, 20.0, "%.2f km", Scale::Logarithmic);

@@ -30,6 +30,8 @@ constexpr const char* kMsSamplers[kMsPlaneCount] = {"uMultipleScattering", "uMul
                                                      "uMultipleScatteringSpread", "uMultipleScatteringSunward"};
 constexpr int kMsOrderUnit = 4;
 static_assert(kMsPlaneCount == 4, "the first bake pass writes the second order and three moments: four targets");
+// The baked cloud noise's atlas (clouds.noise "baked") on unit 3.
+constexpr int kCloudNoiseUnit = 3;
 // Previews: the preview table's two planes (sky_model.glsl, previewTableTexel) on units 12, 13.
 constexpr int kPreviewUnit = 12;
 constexpr const char* kPreviewSamplers[2] = {"uPreviewLight", "uPreviewMie"};
@@ -165,6 +167,7 @@ GpuSkyRenderer::~GpuSkyRenderer() {
   if (texture_) glDeleteTextures(1, &texture_);
   if (vao_) glDeleteVertexArrays(1, &vao_);
   if (patternUbo_) glDeleteBuffers(1, &patternUbo_);
+  if (cloudNoiseTexture_) glDeleteTextures(1, &cloudNoiseTexture_);
   if (bakeProgram_) glDeleteProgram(bakeProgram_);
   if (tableFbo_) glDeleteFramebuffers(1, &tableFbo_);
   if (tableTexture_) glDeleteTextures(1, &tableTexture_);
@@ -301,6 +304,7 @@ bool GpuSkyRenderer::setStyle(const Style& style, std::optional<ModelTier> tier,
     if (features_.multipleScattering && !keepMultiple && !bakeMultipleScattering(error)) return false;
   }
   if (features_.viewTable && !keepView && !bakeViewTable(error)) return false;
+  if (features_.cloudNoise) uploadCloudNoise();
   // A preview's table holds the ground, the phase and the sun's illuminance too: re-made at
   // every edit from the view table (one pass over its texels, ~1 ms on llvmpipe).
   if (features_.viewTableOnly && !bakePreviewTable(error)) return false;
@@ -523,7 +527,30 @@ void GpuSkyRenderer::uploadMultipleScattering(const MultipleScatteringTable& tab
                   table.texels.data() + size_t(i) * size_t(kMsTableWidth), size_t(table.width));
 }
 
+// The style's baked cloud noise, the CPU's texels as they are (the CPU's cloudNoiseTexel reads the
+// same volume): uploaded when its key (seed, cells, octaves) differs from the one uploaded.
+void GpuSkyRenderer::uploadCloudNoise() {
+  const CloudNoiseKey key = cloudNoiseKey(*sky_->floatPattern());
+  if (cloudNoiseTexture_ && key == cloudNoiseKey_) return;
+  const std::shared_ptr<const CloudNoiseVolume> volume = cloudNoiseVolumeFor(key);
+  if (!cloudNoiseTexture_) glGenTextures(1, &cloudNoiseTexture_);
+  glActiveTexture(GLenum(GL_TEXTURE0 + kCloudNoiseUnit));
+  glBindTexture(GL_TEXTURE_2D, cloudNoiseTexture_);
+  GLint previousAlignment = 4;
+  glGetIntegerv(GL_UNPACK_ALIGNMENT, &previousAlignment);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_R32F, gpu::kCloudNoiseAtlasWidth, gpu::kCloudNoiseAtlasHeight, 0, GL_RED, GL_FLOAT,
+               volume->texels.data());
+  glPixelStorei(GL_UNPACK_ALIGNMENT, previousAlignment);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);  // fetched, filtered in the shader
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, 0);
+  glActiveTexture(GL_TEXTURE0);
+  cloudNoiseKey_ = key;
+}
+
 void GpuSkyRenderer::bindTables() {
+  if (features_.cloudNoise && cloudNoiseTexture_) bindOnUnits({{kCloudNoiseUnit, cloudNoiseTexture_}});
   if (!tableTexture_ || (features_.tier != gpu::kModelLut && !features_.multipleScattering)) return;
   bindOnUnits({{kTableUnit, tableTexture_}});
   if (features_.multipleScattering) bindMultipleScattering();
@@ -637,6 +664,7 @@ void GpuSkyRenderer::uploadSkyParams(unsigned program) {
   f1("uSky.viewTableMuS", std::clamp(p.sunDirection.y, -1.0f, 1.0f));
   // The tables' samplers (absent, -1, where a pass does not read them).
   i1("uTransmittance", kTableUnit);
+  i1("uCloudNoise", kCloudNoiseUnit);
   for (int i = 0; i < kViewPlanes; ++i) i1(kViewSamplers[i], kViewUnit + i);
   for (int i = 0; i < 2; ++i) i1(kPreviewSamplers[i], kPreviewUnit + i);
   f3("uSunTransmittance", previewSunTransmittance_);

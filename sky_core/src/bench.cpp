@@ -651,46 +651,50 @@ std::vector<CloudTierBenchRow> runCloudTierBench(const std::vector<std::pair<std
                                                : std::vector<Sky>{{-100.0, false}, {6.0, false}, {1.0, false}, {-100.0, true}};
   for (const auto& [name, preset] : presets) {
     if (!cloudsEnabled(preset) || preset.clouds.projection != CloudProjection::Layer) continue;
-    for (const Sky& k : skies) {
-      Style style = preset;
-      if (k.sunDeg > -90.0) style.sun.elevationDeg = k.sunDeg;
-      style.sun.disk.visible = false;
-      if (k.above) style.viewer.altitudeKm = style.clouds.layer.baseKm + style.clouds.layer.thicknessKm + 2.0;
-      style.render.model = ModelTier::Lut;
-      style.render.viewSamples.reset();
-      char label[160];
-      std::snprintf(label, sizeof label, "%s, sun %g°, %s", name.c_str(), style.sun.elevationDeg, k.above ? "above" : "below");
-      if (log) log(label);
-      const std::vector<glm::dvec3> dirs = cloudProbeDirections(style, options.quick ? 64 : options.directions);
-      const std::vector<glm::dvec3> timed(dirs.begin(), dirs.begin() + std::min<std::ptrdiff_t>(dirs.size(), 256));
-      Style autoStyle = style;
-      autoStyle.render.cloudTier = CloudTier::Auto;
-      const CloudTier picked = chooseAutoCloudTier(autoStyle).tier;
-      std::vector<double> full;
-      double floor = 0.0;
-      for (CloudTier tier : {CloudTier::Full, CloudTier::Balanced, CloudTier::Fast}) {
-        Style s = style;
-        s.render.cloudTier = tier;
-        const SkyEvaluator e(s, ModelTier::Lut);
-        std::vector<double> y;
-        for (const glm::dvec3& d : dirs) y.push_back(luminanceOf(e.radiance(d)));
-        CloudTierBenchRow r;
-        r.sky = label;
-        r.tier = tier;
-        r.autoChoice = tier == picked;
-        if (tier == CloudTier::Full) {
-          full = y;
-          double mean = 0.0;
-          for (double v : y) mean += v / double(std::max<std::size_t>(y.size(), 1));
-          floor = std::max(1e-3 * mean, 1e-30);
+    for (const Sky& k : skies)
+      for (CloudNoise noise : {CloudNoise::Procedural, CloudNoise::Baked}) {
+        Style style = preset;
+        style.clouds.noise = noise;
+        if (k.sunDeg > -90.0) style.sun.elevationDeg = k.sunDeg;
+        style.sun.disk.visible = false;
+        if (k.above) style.viewer.altitudeKm = style.clouds.layer.baseKm + style.clouds.layer.thicknessKm + 2.0;
+        style.render.model = ModelTier::Lut;
+        style.render.viewSamples.reset();
+        char label[160];
+        std::snprintf(label, sizeof label, "%s, sun %g°, %s%s", name.c_str(), style.sun.elevationDeg,
+                      k.above ? "above" : "below", noise == CloudNoise::Baked ? ", baked noise" : "");
+        if (log) log(label);
+        const std::vector<glm::dvec3> dirs = cloudProbeDirections(style, options.quick ? 64 : options.directions);
+        const std::vector<glm::dvec3> timed(dirs.begin(), dirs.begin() + std::min<std::ptrdiff_t>(dirs.size(), 256));
+        Style autoStyle = style;
+        autoStyle.render.cloudTier = CloudTier::Auto;
+        const CloudTier picked = chooseAutoCloudTier(autoStyle).tier;
+        std::vector<double> full;
+        double floor = 0.0;
+        for (CloudTier tier : {CloudTier::Full, CloudTier::Balanced, CloudTier::Fast}) {
+          Style s = style;
+          s.render.cloudTier = tier;
+          const SkyEvaluator e(s, ModelTier::Lut);
+          std::vector<double> y;
+          for (const glm::dvec3& d : dirs) y.push_back(luminanceOf(e.radiance(d)));
+          CloudTierBenchRow r;
+          r.sky = label;
+          r.noise = noise;
+          r.tier = tier;
+          r.autoChoice = tier == picked;
+          if (tier == CloudTier::Full) {
+            full = y;
+            double mean = 0.0;
+            for (double v : y) mean += v / double(std::max<std::size_t>(y.size(), 1));
+            floor = std::max(1e-3 * mean, 1e-30);
+          }
+          std::vector<double> errors;
+          for (std::size_t i = 0; i < y.size(); ++i) errors.push_back(std::abs(y[i] - full[i]) / std::max(full[i], floor));
+          r.luminance = statsOf(errors);
+          r.ns = medianNsPerDirection(e, timed, options.quick ? 3 : 7);
+          rows.push_back(r);
         }
-        std::vector<double> errors;
-        for (std::size_t i = 0; i < y.size(); ++i) errors.push_back(std::abs(y[i] - full[i]) / std::max(full[i], floor));
-        r.luminance = statsOf(errors);
-        r.ns = medianNsPerDirection(e, timed, options.quick ? 3 : 7);
-        rows.push_back(r);
       }
-    }
   }
   return rows;
 }
@@ -699,12 +703,14 @@ std::string formatCloudTierBench(const std::vector<CloudTierBenchRow>& rows, con
   std::ostringstream out;
   out << "The cloud tiers against the top tier (full), the lut atmosphere: " << (options.quick ? 64 : options.directions)
       << " directions through the layer per sky; luminance error |Y - Y_full| / Y_full; CPU ns per direction (median, "
-         "one thread); auto: the tier auto picks at the style's budget\n\n"
+         "one thread); × full: against the full tier of the computed noise (clouds.noise \"procedural\") on the same sky; "
+         "errors: against the full tier of the same noise (the baked field is another sky); auto: the tier auto picks at "
+         "the style's budget\n\n"
          "| sky | tier | ns/direction | × full | luminance RMS | p99 | auto |\n|---|---|---:|---:|---:|---:|---|\n";
   char line[300];
   double fullNs = 0.0;
   for (const CloudTierBenchRow& r : rows) {
-    if (r.tier == CloudTier::Full) fullNs = r.ns;
+    if (r.tier == CloudTier::Full && r.noise == CloudNoise::Procedural) fullNs = r.ns;
     std::snprintf(line, sizeof line, "| %s | %s | %.0f | %.2f | %.2f %% | %.2f %% | %s |\n", r.sky.c_str(),
                   toString(r.tier), r.ns, fullNs > 0.0 ? r.ns / fullNs : 0.0, 100 * r.luminance.rms,
                   100 * r.luminance.p99, r.autoChoice ? "chosen" : "");
@@ -752,9 +758,13 @@ std::string cloudTierPlotSvg(const std::vector<CloudTierBenchRow>& rows) {
   for (const CloudTierBenchRow& r : rows) {
     if (!(r.ns > 0)) continue;
     std::snprintf(b, sizeof b,
-                  "<circle class=\"point\" cx=\"%.1f\" cy=\"%.1f\" r=\"%d\" fill=\"%s\"%s><title>%s, %s: %.0f ns, %.3g%% "
+                  "<circle class=\"point\" cx=\"%.1f\" cy=\"%.1f\" r=\"%d\" %s%s><title>%s, %s: %.0f ns, %.3g%% "
                   "RMS, %.3g%% p99%s</title></circle>\n",
-                  px(r.ns), py(errorOf(r)), r.autoChoice ? 7 : 4, colours[int(r.tier) % 3],
+                  px(r.ns), py(errorOf(r)), r.autoChoice ? 7 : 4,
+                  (r.noise == CloudNoise::Baked ? std::string("fill=\"#fff\" stroke=\"") + colours[int(r.tier) % 3] +
+                                                      "\" stroke-width=\"2\""
+                                                : std::string("fill=\"") + colours[int(r.tier) % 3] + "\"")
+                      .c_str(),
                   r.autoChoice ? " stroke=\"#000\" stroke-width=\"1.5\"" : "", r.sky.c_str(), toString(r.tier), r.ns,
                   100 * r.luminance.rms, 100 * r.luminance.p99, r.autoChoice ? " (auto's choice)" : "");
     o << b;
@@ -768,8 +778,8 @@ std::string cloudTierPlotSvg(const std::vector<CloudTierBenchRow>& rows) {
   }
   std::snprintf(b, sizeof b,
                 "<text x=\"%.1f\" y=\"%.1f\">large, outlined: auto's choice</text>\n<text x=\"%.1f\" y=\"%.1f\">grey "
-                "lines: one sky's tiers (%zu skies)</text>\n",
-                W - right + 14, ly + 4, W - right + 14, ly + 22, skies.size());
+                "lines: one sky's tiers (%zu skies)</text>\n<text x=\"%.1f\" y=\"%.1f\">hollow: baked noise</text>\n",
+                W - right + 14, ly + 4, W - right + 14, ly + 22, skies.size(), W - right + 14, ly + 40);
   o << b << "</svg>\n";
   return o.str();
 }

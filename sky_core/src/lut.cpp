@@ -5,6 +5,8 @@
 #include <functional>
 #include <thread>
 
+#include "on_every_core.h"
+
 namespace sky {
 namespace {
 glm::vec3 finiteOrZero(glm::vec3 v) {
@@ -13,15 +15,7 @@ glm::vec3 finiteOrZero(glm::vec3 v) {
   return v;
 }
 
-// Runs rows(first, step) on every core (first = 0 .. step - 1): the bakes' rows, interleaved.
-template <class Rows>
-void onEveryCore(Rows& rows) {
-  const int threads = int(std::clamp(std::thread::hardware_concurrency(), 1u, 16u));
-  std::vector<std::thread> pool;
-  for (int k = 1; k < threads; ++k) pool.emplace_back(std::ref(rows), k, threads);
-  rows(0, threads);
-  for (auto& t : pool) t.join();
-}
+using detail::onEveryCore;
 }  // namespace
 
 bool sameTransmittanceInputs(const gpu::SkyParams& a, const gpu::SkyParams& b) {

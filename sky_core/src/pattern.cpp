@@ -5,8 +5,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <condition_variable>
+#include <deque>
+#include <mutex>
 
 #include "sky_core/sky_params.h"
+#include "on_every_core.h"
 
 namespace sky {
 namespace {
@@ -348,6 +352,7 @@ dbl::PatternParams makePatternParams(const Style& style, PatternPackingReport* r
   q.cloudType = c.type == CloudType::Cumulus  ? dbl::kCloudTypeCumulus
                 : c.type == CloudType::Cirrus ? dbl::kCloudTypeCirrus
                                               : dbl::kCloudTypeFbm;
+  q.cloudNoise = c.noise == CloudNoise::Baked ? dbl::kCloudNoiseBaked : dbl::kCloudNoiseProcedural;
   q.cloudBaseKm = bounded(c.layer.baseKm, 0.0, 1e3, 1.5);
   q.cloudThicknessKm = bounded(c.layer.thicknessKm, 0.01, 100.0, 1.5);
   {
@@ -396,6 +401,7 @@ gpu::PatternParams toFloat(const dbl::PatternParams& d) {
   f.cloudStepScale = float(d.cloudStepScale);
   f.cloudShadowSteps = d.cloudShadowSteps;
   f.cloudTier = d.cloudTier;
+  f.cloudNoise = d.cloudNoise;
   f.cloudWind = glm::vec4(d.cloudWind);
   f.cloudAmbientTop = glm::vec4(d.cloudAmbientTop);
   f.cloudAmbientBottom = glm::vec4(d.cloudAmbientBottom);
@@ -422,6 +428,56 @@ gpu::PatternParams toFloat(const dbl::PatternParams& d) {
     f.cloudSplineFill[i] = glm::vec4(d.cloudSplineFill[i]);
   }
   return f;
+}
+
+CloudNoiseVolume bakeCloudNoiseVolume(const CloudNoiseKey& key) {
+  gpu::PatternParams q{};
+  q.cloudSeed = key.seed;
+  q.cloudType = key.cells ? gpu::kCloudTypeCumulus : gpu::kCloudTypeFbm;
+  q.cloudOctaves = key.octaves;
+  CloudNoiseVolume v{key, std::vector<float>(size_t(kCloudNoiseAtlasTexels))};
+  auto rows = [&](int first, int step) {
+    for (int y = first; y < gpu::kCloudNoiseAtlasHeight; y += step)
+      for (int x = 0; x < gpu::kCloudNoiseAtlasWidth; ++x) {
+        const float t = gpu::cloudNoiseBakeTexel(q, x, y);
+        v.texels[size_t(y) * size_t(gpu::kCloudNoiseAtlasWidth) + size_t(x)] = std::isfinite(t) ? t : 0.0f;
+      }
+  };
+  detail::onEveryCore(rows);
+  return v;
+}
+
+namespace {
+// The cache: the last kCloudNoiseCached volumes used (8 MiB each), the newest first.
+constexpr size_t kCloudNoiseCached = 4;
+std::mutex cloudNoiseMutex;
+std::condition_variable cloudNoiseBaked;
+std::deque<std::shared_ptr<const CloudNoiseVolume>> cloudNoiseCache;
+std::vector<CloudNoiseKey> cloudNoiseBaking;
+}  // namespace
+
+std::shared_ptr<const CloudNoiseVolume> cloudNoiseVolumeFor(const CloudNoiseKey& key) {
+  std::unique_lock lock(cloudNoiseMutex);
+  for (;;) {
+    for (auto it = cloudNoiseCache.begin(); it != cloudNoiseCache.end(); ++it)
+      if ((*it)->key == key) {
+        std::shared_ptr<const CloudNoiseVolume> v = *it;
+        cloudNoiseCache.erase(it);
+        cloudNoiseCache.push_front(v);
+        return v;
+      }
+    if (std::find(cloudNoiseBaking.begin(), cloudNoiseBaking.end(), key) == cloudNoiseBaking.end()) break;
+    cloudNoiseBaked.wait(lock);  // another thread bakes this one
+  }
+  cloudNoiseBaking.push_back(key);
+  lock.unlock();
+  auto v = std::make_shared<const CloudNoiseVolume>(bakeCloudNoiseVolume(key));
+  lock.lock();
+  cloudNoiseBaking.erase(std::find(cloudNoiseBaking.begin(), cloudNoiseBaking.end(), key));
+  cloudNoiseCache.push_front(v);
+  if (cloudNoiseCache.size() > kCloudNoiseCached) cloudNoiseCache.pop_back();
+  cloudNoiseBaked.notify_all();
+  return v;
 }
 
 }  // namespace sky

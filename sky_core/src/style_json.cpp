@@ -188,6 +188,7 @@ constexpr EnumName<CloudProjection> kCloudProjections[] = {{"dome", CloudProject
                                                            {"layer", CloudProjection::Layer}};
 constexpr EnumName<CloudType> kCloudTypes[] = {
     {"fbm", CloudType::Fbm}, {"cumulus", CloudType::Cumulus}, {"cirrus", CloudType::Cirrus}};
+constexpr EnumName<CloudNoise> kCloudNoises[] = {{"procedural", CloudNoise::Procedural}, {"baked", CloudNoise::Baked}};
 
 template <typename E>
 std::string enumChoices(std::span<const EnumName<E>> names) {
@@ -645,6 +646,7 @@ class StyleReader {
     Clouds& c = style_.clouds;
     o.choice<CloudProjection>("projection", c.projection, kCloudProjections);
     o.choice<CloudType>("type", c.type, kCloudTypes);
+    o.choice<CloudNoise>("noise", c.noise, kCloudNoises);
     if (const json* v = o.object("layer")) readCloudLayer(section(*v, o.at("layer")));
     o.number("windDeg", c.windDeg, kAzimuthDeg);
     o.number("coverage", c.coverage, kUnit);
@@ -1130,6 +1132,7 @@ nlohmann::ordered_json styleToJson(const Style& style) {
   ordered_json& clouds = j["clouds"] = ordered_json::object();
   clouds["projection"] = enumName<CloudProjection>(kCloudProjections, c.projection);
   clouds["type"] = enumName<CloudType>(kCloudTypes, c.type);
+  clouds["noise"] = enumName<CloudNoise>(kCloudNoises, c.noise);
   clouds["layer"] = ordered_json{{"baseKm", c.layer.baseKm}, {"thicknessKm", c.layer.thicknessKm}};
   clouds["windDeg"] = c.windDeg;
   clouds["coverage"] = c.coverage;
@@ -1195,6 +1198,7 @@ const Style& defaultStyle() {
     s.render.model = ModelTier::Auto;  // new styles: the cheapest tier within the error budget
     s.clouds.projection = CloudProjection::Layer;  // new styles: clouds with perspective
     s.render.cloudTier = CloudTier::Auto;          // and their cheapest tier within the budget
+    s.clouds.noise = CloudNoise::Baked;            // and the baked noise
     s.description =
         "The built-in default: an Earth-like atmosphere (Bruneton's constants), the sun 30 degrees "
         "high straight ahead. Start here.";

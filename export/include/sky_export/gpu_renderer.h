@@ -124,6 +124,7 @@ class GpuSkyRenderer final : public SkyRenderer {
   // A baked RGB table read back (empty when not baked).
   TransmittanceTable readTable(bool baked, unsigned texture, int unit, int width, int height);
   void uploadSkyParams(unsigned program);
+  void uploadCloudNoise();
   // The pattern block the passes read: the style's, at the override's cloud tier if any.
   gpu::PatternParams patternBlock() const;
   int uniform(const char* name) const;
@@ -163,6 +164,8 @@ class GpuSkyRenderer final : public SkyRenderer {
   // second order.
   unsigned msProgram_ = 0, msOrderProgram_ = 0, msFbo_ = 0, msTextures_[4] = {0, 0, 0, 0}, msSecondTexture_ = 0;
   unsigned previewProgram_ = 0, previewFbo_ = 0, previewTextures_[2] = {0, 0};  // previews: the preview table
+  unsigned cloudNoiseTexture_ = 0;  // the baked cloud noise's atlas (pattern.h), as uploaded for cloudNoiseKey_
+  CloudNoiseKey cloudNoiseKey_;
   int previewWidth_ = 0, previewHeight_ = 0;  // as allocated
   glm::vec3 previewSunTransmittance_{0.0f}, previewSunTransmittanceSlope_{0.0f};  // previews: the sun disk's
   int viewWidth_ = 0, viewHeight_ = 0;                                      // as allocated

@@ -15,6 +15,7 @@ struct ShaderFeatures {
   bool ambiguity = false;
   bool clouds = false;
   bool cloudLayer = false;  // the clouds lie on the layer with perspective (else the dome's code only)
+  bool cloudNoise = false;  // ... and read their body from the baked noise volume (clouds.noise "baked")
   bool mie = true;    // false: the style has no Mie scattering or absorption (compiled out)
   bool ozone = true;  // false: no ozone layer (compiled out)
   int groundMode = -1;  // the style's gpu::kGround* compiled in; -1: switched by SkyParams.groundMode

@@ -28,7 +28,9 @@ import {
   transmittanceBakeShader,
   multipleScatteringBakeShader,
   multipleScatteringOrderBakeShader,
+  cloudNoiseBakeShader,
 } from './shaders.js';
+import { cloudNoise as kCloudNoise } from '../generated/aoas-generated.js';
 
 export { StyleError, loadStyle, normalizeStyle, defaultStyle, decodePointer };
 
@@ -207,7 +209,30 @@ export class AoasSky {
       uMultipleScatteringAnisotropic: { value: state.multiple?.textures[1] ?? null },
       uMultipleScatteringSpread: { value: state.multiple?.textures[2] ?? null },
       uMultipleScatteringSunward: { value: state.multiple?.textures[3] ?? null },
+      uCloudNoise: { value: state.cloudNoise?.texture ?? null },
     };
+  }
+
+  // The baked cloud noise's atlas for the state's pattern (pattern.glsl, cloudNoiseBakeTexel), one
+  // float per texel, baked by the tool's own texel function; kept while its key (seed, whether the
+  // body has Worley cells, the body's octaves; sky_core/pattern.h's cloudNoiseKey) is unchanged.
+  _cloudNoiseFor(state) {
+    const q = state.pattern;
+    const octaves = Math.min(Math.max(q.cloudOctaves, 1), kCloudNoise.kCloudShapeOctaves);
+    const key = `${q.cloudSeed}/${q.cloudType === kCloudNoise.kCloudTypeCumulus ? 1 : 0}/${octaves}`;
+    if (this._cloudNoise?.key === key) return this._cloudNoise.target;
+    this._cloudNoise?.target.dispose();
+    const target = new THREE.WebGLRenderTarget(kCloudNoise.kCloudNoiseAtlasWidth, kCloudNoise.kCloudNoiseAtlasHeight, {
+      type: THREE.FloatType,
+      format: THREE.RedFormat,
+      minFilter: THREE.NearestFilter,
+      magFilter: THREE.NearestFilter,
+      depthBuffer: false,
+      generateMipmaps: false,
+    });
+    this._draw(this._pass(cloudNoiseBakeShader(), {}), target, state);
+    this._cloudNoise = { key, target };
+    return target;
   }
 
   // Radiance along each of `directions` ([x, y, z] arrays, style frame) of the prepared sky
@@ -290,6 +315,7 @@ export class AoasSky {
     const q = makePatternParams(style);
     state.pattern = q;
     this._uploadPattern(state);
+    if (features.cloudNoise) state.cloudNoise = this._cloudNoiseFor(state);
     // The ground's ambient light: pi x the zenith radiance without the sun disk (the host's
     // evaluator; the lut tier's zenith integrated with 128 sun samples).
     const zenith = { ...params, sunDiskRadiance: [0, 0, 0] };
@@ -514,6 +540,8 @@ export class AoasSky {
     this._panorama?.complete?.dispose();
     this._panorama?.target.dispose();
     this._panorama = null;
+    this._cloudNoise?.target.dispose();
+    this._cloudNoise = null;
     this.mesh.material.dispose();
     this.mesh.geometry.dispose();
     this._quad.dispose();

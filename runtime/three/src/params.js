@@ -393,7 +393,7 @@ export function makePatternParams(style) {
     cloudStepScale: 0,
     cloudShadowSteps: 0,
     cloudTier: 0,
-    cloudPadding: 0,
+    cloudNoise: 0,
     cloudWind: [0, 0, 0, 0],
     cloudAmbientTop: [0, 0, 0, 0],
     cloudAmbientBottom: [0, 0, 0, 0],
@@ -418,6 +418,7 @@ export function makePatternParams(style) {
   q.cloudTint = [bounded(c.color[0], 0, 1e6, 0), bounded(c.color[1], 0, 1e6, 0), bounded(c.color[2], 0, 1e6, 0), 1];
   q.cloudProjection = c.projection === 'layer' ? 1 : 0;
   q.cloudType = c.type === 'cumulus' ? 1 : c.type === 'cirrus' ? 2 : 0;
+  q.cloudNoise = c.noise === 'baked' ? 1 : 0;
   q.cloudBaseKm = bounded(c.layer.baseKm, 0, 1e3, 1.5);
   q.cloudThicknessKm = bounded(c.layer.thicknessKm, 0.01, 100, 1.5);
   const tier = kCloudTiers[own(style.render, 'cloudTier')] ?? kCloudTiers.balanced;
@@ -503,7 +504,7 @@ export function packPatternBlock(q, target = new ArrayBuffer(kPatternBlockBytes)
   f(q.cloudStepScale);
   i(q.cloudShadowSteps);
   i(q.cloudTier);
-  i(q.cloudPadding);
+  i(q.cloudNoise);
   v4(q.cloudWind);
   v4(q.cloudAmbientTop);
   v4(q.cloudAmbientBottom);
@@ -527,6 +528,7 @@ export function shaderFeatures(style, tier) {
     ambiguity: ambiguityEnabled(style),
     clouds,
     cloudLayer: clouds && style.clouds.projection === 'layer',
+    cloudNoise: clouds && style.clouds.projection === 'layer' && style.clouds.noise === 'baked',
     mie: [0, 1, 2].some((k) => s.miePerKm[k] !== 0 || s.mieAbsorptionPerKm[k] !== 0),
     ozone: a.ozone.enabled && a.ozone.widthKm > 0,
     planetShadow: tier !== 'oneil' && !((R + h) * muS >= 1.001 * longest + 1e-3),

@@ -14,6 +14,7 @@ export function skyFragmentShader(features, options = {}) {
   src += flag('AOAS_ENABLE_AMBIGUITY', features.ambiguity);
   src += flag('AOAS_ENABLE_CLOUDS', features.clouds);
   src += flag('AOAS_CLOUD_LAYER', features.cloudLayer);
+  src += flag('AOAS_CLOUD_NOISE_VOLUME', features.cloudNoise);
   src += flag('AOAS_ENABLE_MIE', features.mie);
   src += flag('AOAS_ENABLE_OZONE', features.ozone);
   src += `#define AOAS_GROUND_MODE ${features.groundMode}\n`;
@@ -51,6 +52,15 @@ export function multipleScatteringBakeShader(features) {
 
 export function multipleScatteringOrderBakeShader(features) {
   return bakeShader(flag('AOAS_ENABLE_MIE', features.mie) + flag('AOAS_ENABLE_OZONE', features.ozone), 'multipleScatteringOrderBake');
+}
+
+// The baked cloud noise's atlas (pattern.glsl, cloudNoiseBakeTexel), one texel per fragment.
+export function cloudNoiseBakeShader() {
+  return (
+    PRECISION +
+    '#define AOAS_TIER 2\n#define AOAS_CLOUD_LAYER 1\n#define AOAS_CLOUD_NOISE_VOLUME 0\n#define AOAS_CLOUD_PANORAMA 0\n' +
+    ['prelude', 'skyTypes', 'skyModel', 'gpuTables', 'patternTypes', 'pattern', 'cloudNoiseBake'].map((p) => S[p]).join('\n')
+  );
 }
 
 // The sky box: a unit cube around the camera whatever its position (the view's rotation only),

@@ -137,9 +137,11 @@ std::string formatCloudBench(const std::vector<CloudBenchRow>& rows, const Cloud
 // every tier's CPU cost per direction (median, one thread, the lut atmosphere) and its
 // luminance error against full, |Y - Y_full| / max(Y_full, 1e-3 x the mean), RMS and p99 over
 // `directions` directions that meet the layer (auto_tier.h's cloudProbeDirections); and what
-// auto picks at the style's budget, with its error on these directions.
+// auto picks at the style's budget, with its error on these directions. Each sky is measured
+// with the computed noise and with the baked one (clouds.noise), each against its own full tier.
 struct CloudTierBenchRow {
-  std::string sky;          // "cumulus-afternoon, sun 45°, below"
+  std::string sky;          // "cumulus-afternoon, sun 45°, below" (", baked noise": clouds.noise "baked")
+  CloudNoise noise = CloudNoise::Procedural;  // each sky with its preset's noise, then with the other
   CloudTier tier = CloudTier::Full;
   double ns = 0.0;          // CPU ns per direction
   ErrorStats luminance;     // against full (0 for full itself)

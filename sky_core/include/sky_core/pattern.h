@@ -8,6 +8,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -30,6 +31,12 @@
                  IN(Real3) abNormal);                                                                \
   Real cloudBlobMask(IN(PatternParams) q, IN(Real3) d);                                              \
   Real worleyNoise(IN(Real3) x, Uint seed);                                                          \
+  Real improvedPerlinNoiseTiled(IN(Real3) x, Uint seed, int period);                                 \
+  Real worleyNoiseTiled(IN(Real3) x, Uint seed, int period);                                         \
+  Real cloudBodyNoiseTiled(IN(PatternParams) q, IN(Real3) y, int period);                            \
+  Real cloudNoiseBakeTexel(IN(PatternParams) q, int ax, int ay);                                     \
+  Real cloudNoiseVolume(IN(PatternParams) q, IN(Real3) y);                                           \
+  Real cloudBody(IN(PatternParams) q, IN(Real3) y);                                                  \
   Real cloudAltitude(IN(Real3) x, Real R, Real rx);                                                  \
   Real2 cloudShellSegment(Real R, Real h, Real mu, Real base, Real top);                             \
   Real cloudLayerDensityAt(IN(PatternParams) q, IN(Real3) x, Real hf, Real h, Real lod);             \
@@ -128,6 +135,49 @@ int cloudTierId(CloudTier tier);
 // The pattern layer's parameters for a style (double; toFloat for the GPU / CPU evaluator).
 dbl::PatternParams makePatternParams(const Style& style, PatternPackingReport* report = nullptr);
 gpu::PatternParams toFloat(const dbl::PatternParams& q);
+
+// The baked body noise of a cloud layer (clouds.noise "baked"; pattern.glsl, cloudNoiseBakeTexel):
+// the atlas of the volume's kCloudNoiseTexels slices, one float per texel, row-major
+// (kCloudNoiseAtlasWidth texels a row). What it depends on: the seed, whether the body has
+// Worley cells (cumulus; fbm and cirrus bodies are the same fBm), and the body's octaves.
+struct CloudNoiseKey {
+  std::uint32_t seed = 0;
+  int cells = 0;
+  int octaves = 0;
+  friend bool operator==(const CloudNoiseKey&, const CloudNoiseKey&) = default;
+};
+struct CloudNoiseVolume {
+  CloudNoiseKey key;
+  std::vector<float> texels;
+};
+inline constexpr int kCloudNoiseAtlasTexels = gpu::kCloudNoiseAtlasWidth * gpu::kCloudNoiseAtlasHeight;
+template <class Q>
+inline CloudNoiseKey cloudNoiseKey(const Q& q) {
+  return {q.cloudSeed, q.cloudType == gpu::kCloudTypeCumulus ? 1 : 0,
+          q.cloudOctaves < gpu::kCloudShapeOctaves ? (q.cloudOctaves < 1 ? 1 : q.cloudOctaves) : gpu::kCloudShapeOctaves};
+}
+// Every texel through gpu::cloudNoiseBakeTexel (float, the GPU's arithmetic), on every core;
+// non-finite texels (none are expected) are stored as 0.
+CloudNoiseVolume bakeCloudNoiseVolume(const CloudNoiseKey& key);
+// The volume for a key, from a cache of the last few used (baked on first use; a thread that
+// asks for one being baked waits for that bake). The CPU's cloudNoiseTexel reads it, so every
+// CPU path (renderers, the path tracer, the bench) reads the same texels the GPU is given.
+std::shared_ptr<const CloudNoiseVolume> cloudNoiseVolumeFor(const CloudNoiseKey& key);
+
+namespace detail {
+// The volume this thread read last: the texel hook's one check per read.
+inline thread_local std::shared_ptr<const CloudNoiseVolume> lastCloudNoise;
+// The texels of the volume for `key` (the hook's, pattern.glsl's cloudNoiseBilinear); indices are
+// in range (the shader wraps them), so they are only checked in debug builds.
+inline const float* cloudNoiseTexelsOf(const CloudNoiseKey& key) {
+  const CloudNoiseVolume* v = lastCloudNoise.get();
+  if (!v || !(v->key == key)) {
+    lastCloudNoise = cloudNoiseVolumeFor(key);
+    v = lastCloudNoise.get();
+  }
+  return v->texels.data();
+}
+}  // namespace detail
 
 // A centripetal (alpha = 0.5) Catmull-Rom curve through unit vectors, evaluated in 3-D
 // (Barry-Goldman pyramid) and projected back onto the sphere, sampled segmentsPerSpan

@@ -105,6 +105,11 @@ enum class CloudProjection { Dome, Layer };
 // The noise the layer's coverage cuts: fBm (every file without the key), cumulus billows
 // (Perlin-Worley), cirrus streaks (stretched along the wind, domain-warped).
 enum class CloudType { Fbm, Cumulus, Cirrus };
+// Where the layer's body noise comes from: computed at every sample (a field that never repeats;
+// every file without the key), or read from a volume baked once per seed and type (a field that
+// repeats every 16 features: a different sky from the same seed, and about half the cost;
+// docs/model.md, "Baked noise").
+enum class CloudNoise { Procedural, Baked };
 
 struct CloudLayerGeometry {
   double baseKm = 1.5;       // above the ground
@@ -115,6 +120,7 @@ struct CloudLayerGeometry {
 struct Clouds {
   CloudProjection projection = CloudProjection::Dome;  // new styles: Layer (defaultStyle)
   CloudType type = CloudType::Fbm;
+  CloudNoise noise = CloudNoise::Procedural;  // new styles: Baked (defaultStyle)
   CloudLayerGeometry layer;
   double windDeg = 0.0;     // the azimuth the cirrus streaks run along (and the layer drifts)
   double coverage = 0.0;    // [0, 1]
