@@ -544,6 +544,37 @@ Real cloudHeightProfile(IN(PatternParams) q, Real hf) {
   return smoothstep(Real(0), Real(0.2), hf) * smoothstep(Real(1), Real(0.8), hf);
 }
 
+// How much higher the coverage cut sits at height fraction hf: cumulus towers narrow as they
+// rise; an fbm layer's bodies are lenses, thinning towards its base and its top (without it an
+// outline that barely changes with height extrudes through the layer as a column, and seen
+// upwards the columns' sides converge on the zenith as streaks), the less so the more of the
+// sky the layer covers (a deck keeps its flat base) and the thinner it is than a feature (a
+// sheet has no room for lenses).
+Real cloudCoverageErosion(IN(PatternParams) q, Real hf) {
+  Real lens = Real(2) * hf - Real(1);
+  return (q.cloudType == kCloudTypeCumulus) ? Real(0.35) * hf
+         : (q.cloudType == kCloudTypeFbm)   ? kCloudLensErosion * (Real(1) - q.cloudCoverage) *
+                                                min(q.cloudThicknessKm * q.cloudWind.w, Real(1)) * lens * lens
+                                            : Real(0);
+}
+
+// The share of the layer's body above t, P(u > t): what the coverage cut at t leaves covered.
+// An fBm body (fbm, cirrus) is about uniform, 1 - t (within 0.013 of the baked volume's share);
+// cumulus's, remapped by its Worley cells and mixed with them, lies in about (0.35, 0.95), and this
+// is its share measured on the baked volume (2^21 texels; two seeds within 0.003), linear between.
+Real cloudBodyExceedance(IN(PatternParams) q, Real t) {
+  if (q.cloudType != kCloudTypeCumulus) return clamp(Real(1) - t, Real(0), Real(1));
+  if (t < Real(0.40)) return Real(1);
+  if (t < Real(0.45)) return mix(Real(1), Real(0.834), (t - Real(0.40)) / Real(0.05));
+  if (t < Real(0.55)) return mix(Real(0.834), Real(0.601), (t - Real(0.45)) / Real(0.10));
+  if (t < Real(0.65)) return mix(Real(0.601), Real(0.387), (t - Real(0.55)) / Real(0.10));
+  if (t < Real(0.75)) return mix(Real(0.387), Real(0.159), (t - Real(0.65)) / Real(0.10));
+  if (t < Real(0.80)) return mix(Real(0.159), Real(0.070), (t - Real(0.75)) / Real(0.05));
+  if (t < Real(0.85)) return mix(Real(0.070), Real(0.021), (t - Real(0.80)) / Real(0.05));
+  if (t < Real(0.95)) return mix(Real(0.021), Real(0), (t - Real(0.85)) / Real(0.10));
+  return Real(0);
+}
+
 // Density (0 .. ~1) at x (km from the ground point below the viewer) at height fraction hf;
 // viewer at (0, h, 0); lod as cloudLayerNoise's.
 Real cloudLayerDensityAt(IN(PatternParams) q, IN(Real3) x, Real hf, Real h, Real lod) {
@@ -568,17 +599,7 @@ Real cloudLayerDensityAt(IN(PatternParams) q, IN(Real3) x, Real hf, Real h, Real
     y = cloudBodyCoordinates(q, x, alt);
     u = cloudBody(q, y);
   }
-  // How much higher the coverage cut sits at this height: cumulus towers narrow as they rise;
-  // an fbm layer's bodies are lenses, thinning towards its base and its top (without it an
-  // outline that barely changes with height extrudes through the layer as a column, and seen
-  // upwards the columns' sides converge on the zenith as streaks), the less so the more of the
-  // sky the layer covers (a deck keeps its flat base) and the thinner it is than a feature (a
-  // sheet has no room for lenses).
-  Real lens = Real(2) * hf - Real(1);
-  Real erode = (q.cloudType == kCloudTypeCumulus) ? Real(0.35) * hf
-               : (q.cloudType == kCloudTypeFbm)   ? kCloudLensErosion * (Real(1) - q.cloudCoverage) *
-                                                          min(q.cloudThicknessKm * q.cloudWind.w, Real(1)) * lens * lens
-                                                  : Real(0);
+  Real erode = cloudCoverageErosion(q, hf);
   Real body = cloudCoverageMask(q, u - erode);
   // Detail erodes what the body fills (only there: empty space costs the body alone).
   if (body > Real(0) && fade < Real(1)) {
@@ -657,11 +678,26 @@ Real cloudShadowDepth(IN(PatternParams) q, IN(Real3) x, Real hf, IN(Real3) toSun
   // The rest of the path through a broken layer: n features, each covered with probability c and
   // then of optical depth tau1 (its mean density over a feature's length), each passing
   // (1 - c) + c e^-tau1 of the light; the mean transmittance of such a layer, not the transmittance
-  // of its mean density, which would darken every gap the light finds.
-  Real features = max(inside - path, Real(0)) * q.cloudWind.w;
-  Real tau1 = sigma * kCloudMeanMask * kCloudMeanProfile / q.cloudWind.w;
-  Real c = clamp(q.cloudCoverage, Real(0), Real(1));
-  return tau - features * log(max(Real(1) - c + c * exp(-tau1), Real(1e-30)));
+  // of its mean density, which would darken every gap the light finds. c and tau1 are those of
+  // the heights the rest crosses, from the reach's end to where the path leaves the layer (the top,
+  // or the base), in kCloudShadowRestSegments stretches: the covered share at height fraction h is
+  // the body's share above the coverage cut there (cloudBodyExceedance), and a feature's density
+  // follows the height profile. (With the layer's mean coverage and profile instead, a
+  // low sun's light through the thin upper layer was 25-1000x too weak, measured against the
+  // field's own optical depth.)
+  Real rest = max(inside - path, Real(0));
+  if (!(rest > Real(0))) return tau;
+  Real3 y = x + toSun * path;
+  Real hfStart = clamp((cloudAltitude(y, R, length(y + Real3(0, R, 0))) - base) / thick, Real(0), Real(1));
+  Real hfEnd = (tBase >= Real(0)) ? Real(0) : Real(1);
+  Real sum = Real(0);
+  for (int k = 0; k < kCloudShadowRestSegments; ++k) {
+    Real hk = mix(hfStart, hfEnd, (Real(k) + Real(0.5)) / Real(kCloudShadowRestSegments));
+    Real c = cloudBodyExceedance(q, Real(1) - q.cloudCoverage + cloudCoverageErosion(q, hk));
+    Real tau1 = sigma * kCloudMeanMask * cloudHeightProfile(q, hk) / q.cloudWind.w;
+    sum -= log(max(Real(1) - c + c * exp(-tau1), Real(1e-30)));
+  }
+  return tau + sum * rest * q.cloudWind.w / Real(kCloudShadowRestSegments);
 }
 
 // Where in each view step the density is sampled, in [0, 1): a hash of d quantised to 2^-13, the

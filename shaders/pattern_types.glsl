@@ -79,6 +79,7 @@ const int kCloudViewSteps = 8;        // density samples along the view ray thro
 const int kCloudMaxViewSteps = 96;    // and at most
 const int kCloudShadowSteps = 3;      // towards the sun from each (the top tier; cheaper tiers fewer)
 const Real kCloudShadowReach = Real(2);  // features: how far towards the sun the shadow looks, at most
+const int kCloudShadowRestSegments = 4;  // the rest of the way out of the layer: stretches by height
 const Real kCloudCirrusStretch = Real(6);  // streaks: features this many times longer along the wind
 // The layer's diffuse transmittance, two-stream 1 / (1 + 3/4 (1 - g) tau), with g the mean cosine
 // of the two-lobe phase above: 0.5 x 0.8 + 0.5 x (-0.5) = 0.15.

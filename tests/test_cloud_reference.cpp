@@ -181,10 +181,10 @@ TEST_CASE("cloud reference: finite and non-negative at the extremes (density 100
 
 TEST_CASE("cloud reference: a noon cumulus' bases are darker than its sunlit tops, in the march as in the path tracer") {
   // cumulus-afternoon at 45°, seen from the ground (bases) and from 5 km (tops), through cloud
-  // only (the march's opacity above 0.6). The bench's 16 directions a side measured the bases at
-  // 0.66 of the tops' luminance in the path tracer and 0.75 in the march; these 4 steep
-  // directions a side measure 0.35 (1024 paths, ~3 % SE each) and 0.46. The bounds leave room
-  // for the path tracer's noise: both below 0.85, and within 0.25 of each other.
+  // only (the march's opacity above 0.6). These 4 steep directions a side measure the bases at
+  // 0.42 of the tops' luminance in the path tracer (1024 paths, ~3 % SE each) and 0.56 in the
+  // march. The bounds leave room for the path tracer's noise: both below 0.85, and within 0.25
+  // of each other.
   Style s = presetStyle("cumulus-afternoon.json");
   s.sun.elevationDeg = 45.0;
   Style above = s;
