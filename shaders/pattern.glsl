@@ -641,6 +641,27 @@ Real2 cloudShellSegment(Real R, Real h, Real mu, Real base, Real top) {
   return Real2(t0, t1);
 }
 
+// The optical depth of the layer's mean transmittance along `length` km of a straight path from
+// height fraction hfStart to hfEnd, seen as a broken layer: n features, each covered with
+// probability c and then of optical depth tau1 (its mean density over a feature's length), each
+// passing (1 - c) + c e^-tau1 of the light; the mean transmittance of such a layer, not the
+// transmittance of its mean density, which would darken every gap the light finds. c and tau1 are
+// those of the heights the path crosses, in kCloudShadowRestSegments stretches: the covered share
+// at height fraction h is the body's share above the coverage cut there (cloudBodyExceedance), and
+// a feature's density follows the height profile. (With the layer's mean coverage and profile
+// instead, a low sun's light through the thin upper layer was 25-1000x too weak, measured against
+// the field's own optical depth.)
+Real cloudBrokenLayerDepth(IN(PatternParams) q, Real sigma, Real hfStart, Real hfEnd, Real length) {
+  Real sum = Real(0);
+  for (int k = 0; k < kCloudShadowRestSegments; ++k) {
+    Real hk = mix(hfStart, hfEnd, (Real(k) + Real(0.5)) / Real(kCloudShadowRestSegments));
+    Real c = cloudBodyExceedance(q, Real(1) - q.cloudCoverage + cloudCoverageErosion(q, hk));
+    Real tau1 = sigma * kCloudMeanMask * cloudHeightProfile(q, hk) / q.cloudWind.w;
+    sum -= log(max(Real(1) - c + c * exp(-tau1), Real(1e-30)));
+  }
+  return sum * length * q.cloudWind.w / Real(kCloudShadowRestSegments);
+}
+
 // One ray of sunlight through the layer from x (km) at height fraction hf: the optical depth of
 // the clouds' bodies (the steps are too long to resolve the detail) along q.cloudShadowSteps steps
 // towards the sun, each twice as long as the one before, over the path to the layer's top (or
@@ -675,29 +696,12 @@ Real cloudShadowDepth(IN(PatternParams) q, IN(Real3) x, Real hf, IN(Real3) toSun
     start += step;
     step *= Real(2);
   }
-  // The rest of the path through a broken layer: n features, each covered with probability c and
-  // then of optical depth tau1 (its mean density over a feature's length), each passing
-  // (1 - c) + c e^-tau1 of the light; the mean transmittance of such a layer, not the transmittance
-  // of its mean density, which would darken every gap the light finds. c and tau1 are those of
-  // the heights the rest crosses, from the reach's end to where the path leaves the layer (the top,
-  // or the base), in kCloudShadowRestSegments stretches: the covered share at height fraction h is
-  // the body's share above the coverage cut there (cloudBodyExceedance), and a feature's density
-  // follows the height profile. (With the layer's mean coverage and profile instead, a
-  // low sun's light through the thin upper layer was 25-1000x too weak, measured against the
-  // field's own optical depth.)
+  // The rest of the path, beyond the reach: the broken layer's mean transmittance.
   Real rest = max(inside - path, Real(0));
   if (!(rest > Real(0))) return tau;
   Real3 y = x + toSun * path;
   Real hfStart = clamp((cloudAltitude(y, R, length(y + Real3(0, R, 0))) - base) / thick, Real(0), Real(1));
-  Real hfEnd = (tBase >= Real(0)) ? Real(0) : Real(1);
-  Real sum = Real(0);
-  for (int k = 0; k < kCloudShadowRestSegments; ++k) {
-    Real hk = mix(hfStart, hfEnd, (Real(k) + Real(0.5)) / Real(kCloudShadowRestSegments));
-    Real c = cloudBodyExceedance(q, Real(1) - q.cloudCoverage + cloudCoverageErosion(q, hk));
-    Real tau1 = sigma * kCloudMeanMask * cloudHeightProfile(q, hk) / q.cloudWind.w;
-    sum -= log(max(Real(1) - c + c * exp(-tau1), Real(1e-30)));
-  }
-  return tau + sum * rest * q.cloudWind.w / Real(kCloudShadowRestSegments);
+  return tau + cloudBrokenLayerDepth(q, sigma, hfStart, (tBase >= Real(0)) ? Real(0) : Real(1), rest);
 }
 
 // Where in each view step the density is sampled, in [0, 1): a hash of d quantised to 2^-13, the
@@ -728,6 +732,7 @@ CloudVolume cloudLayerVolume(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) d, 
   v.alpha = Real(0);
   v.radiance = Real3(0);
   v.distance = Real(0);
+  v.airShadow = Real(1);
   Real R = p.planetRadius;
   Real h = max(p.viewerAltitude, Real(0));
   Real base = q.cloudBaseKm;
@@ -816,6 +821,18 @@ CloudVolume cloudLayerVolume(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) d, 
   if (!(v.alpha > Real(0))) return v;
   v.distance = weightedDistance / v.alpha;
   v.radiance = light / v.alpha;
+  // Below the layer the air in front of the cloud lies in the layer's shadow: it gets the sun's
+  // mean direct transmittance through the broken layer (from its base towards the sun, over the
+  // heights the sun's path crosses) and, of the light the clouds intercept, what they pass on
+  // diffusely (two-stream, through the mean column), as the ground below does. Beneath an
+  // overcast deck at a low sun the haze otherwise glowed as in a clear sky.
+  if (h < base) {
+    Real b = (R + base) * clamp(p.sunDirection.y, Real(-1), Real(1));
+    Real top = base + thick;
+    Real across = max(sphereExitDistance(b, (base - top) * (Real(2) * R + base + top)), Real(0));
+    Real direct = (p.sunDirection.y > Real(0)) ? exp(-cloudBrokenLayerDepth(q, sigma, Real(0), Real(1), across)) : Real(0);
+    v.airShadow = direct + (Real(1) - direct) / (Real(1) + kCloudDiffusionSlope * meanColumn);
+  }
   return v;
 }
 
@@ -849,7 +866,7 @@ Real3 compositeCloudVolumeFrom(IN(SkyParams) p, IN(Real3) d, IN(Real3) up, IN(Re
   RayPoint at = rayPointAt(R, h, mu, mu_s, nu, c.distance);
   Real3 air = cloudAirTransmittance(p, h, mu, c.distance);
   Real3 fromCloud = skySample(p, at.h, at.mu, at.mu_s, nu).inscatter;
-  Real3 inFront = max(fromViewer - air * fromCloud, Real3(0));
+  Real3 inFront = max(fromViewer - air * fromCloud, Real3(0)) * c.airShadow;
   return max(sky * (Real(1) - c.alpha) + c.alpha * (inFront + air * c.radiance), Real3(0));
 }
 

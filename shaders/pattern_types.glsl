@@ -177,6 +177,7 @@ struct CloudVolume {
   Real alpha;
   Real3 radiance;
   Real distance;
+  Real airShadow;  // how much of the sun's light the air in front of the cloud gets (1: unshadowed)
 };
 
 #endif  // AOAS_PATTERN_TYPES_GLSL

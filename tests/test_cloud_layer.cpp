@@ -195,17 +195,19 @@ TEST_CASE("cloud layer: at sunset the clouds away from the sun are darker than t
 }
 
 TEST_CASE("cloud layer: a distant cloud is seen through the air in front of it, an overhead one barely") {
-  // The same full cover seen overhead and 3° up: how much of what the viewer sees is the air
-  // between (its in-scattering, and its transmittance dimming the cloud), against the cloud and
-  // the sky behind it composed without that air. (Not the contrast against the clear sky: under a
-  // full cover the path tracer's horizon is not the clear sky's, the air beneath it is shadowed.)
-  const Style cloudy = layerStyle(1.0), clear = layerStyle(0.0);
-  const SkyEvaluator a(cloudy, ModelTier::Integrated), b(clear, ModelTier::Integrated);
+  // The same full cover seen overhead and 3° up: how much of what the viewer sees is not the
+  // cloud's own light through the air (its in-scattering, the sky behind in the gaps), the
+  // cloud's light dimmed by the air's transmittance to it. (Not the contrast against the clear sky,
+  // nor against the cloud composed without the air: the air beneath a full cover lies in its
+  // shadow, and its grey haze is about as bright as the deck's base.)
+  const Style cloudy = layerStyle(1.0);
+  const SkyEvaluator a(cloudy, ModelTier::Integrated);
   auto airShare = [&](const glm::dvec3& d) {
     const gpu::CloudVolume v = volume(a, d);
-    const glm::dvec3 seen = a.radiance(d), sky = b.radiance(d);
-    const glm::dvec3 withoutAir = sky * (1.0 - double(v.alpha)) + glm::dvec3(v.radiance) * double(v.alpha);
-    return luminance(glm::abs(seen - withoutAir)) / luminance(seen);
+    const gpu::SkyParams& p = a.floatParams();
+    const glm::dvec3 T(gpu::cloudAirTransmittance(p, p.viewerAltitude, float(d.y), v.distance));
+    const glm::dvec3 seen = a.radiance(d), cloudsOwn = T * glm::dvec3(v.radiance) * double(v.alpha);
+    return 1.0 - luminance(cloudsOwn) / luminance(seen);
   };
   const double overhead = airShare(azEl(90, 80)), distant = airShare(azEl(90, 3));
   MESSAGE("the air's share of what is seen: overhead " << overhead << ", 3° up " << distant);

@@ -43,6 +43,7 @@
   Real cloudViewStepCountAt(IN(PatternParams) q, Real span, Real stepScale);                          \
   Real cloudViewDetailLod(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) d, IN(Real3) up);          \
   CloudVolume cloudLayerVolume(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) d, IN(Real3) up);     \
+  Real3 cloudAirTransmittance(IN(SkyParams) p, Real h, Real mu, Real t);                             \
   Real3 compositeCloudVolumeFrom(IN(SkyParams) p, IN(Real3) d, IN(Real3) up, IN(Real3) sky, IN(Real3) fromViewer, \
                                  IN(CloudVolume) c);                                                 \
   Real3 compositeCloudVolume(IN(SkyParams) p, IN(Real3) d, IN(Real3) up, IN(Real3) sky, IN(CloudVolume) c); \
