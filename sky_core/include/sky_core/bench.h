@@ -141,7 +141,7 @@ std::string formatCloudBench(const std::vector<CloudBenchRow>& rows, const Cloud
 // with the computed noise and with the baked one (clouds.noise), each against its own full tier.
 struct CloudTierBenchRow {
   std::string sky;          // "cumulus-afternoon, sun 45°, below" (", baked noise": clouds.noise "baked")
-  CloudNoise noise = CloudNoise::Procedural;  // each sky with its preset's noise, then with the other
+  CloudNoise noise = CloudNoise::Procedural;  // each sky with the computed noise, then the baked
   CloudTier tier = CloudTier::Full;
   double ns = 0.0;          // CPU ns per direction
   ErrorStats luminance;     // against full (0 for full itself)
