@@ -3,7 +3,9 @@
 // on the values the renderers draw (SkyEvaluator::radiance and the layer's own volume).
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <random>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -329,5 +331,52 @@ TEST_CASE("cloud layer: an fbm layer's bodies change with height as fast as acro
     if (type == CloudType::Fbm) CHECK(vertical < horizontal + 0.15);
     CHECK(vertical < 0.6);
     CHECK(meanTop < 0.5 * meanMiddle);
+  }
+}
+
+// The march's shadow (cloudShadowDepth: three steps towards the sun, then the broken layer's mean
+// transmittance over the heights the rest of the way crosses) against the density field's own
+// optical depth, marched in 25 m steps to the layer's edge: the mean transmittance over 300 points
+// at half the layer's height, each preset at a high and a low sun. Measured: cumulus 0.97 against
+// 0.96 at 45 degrees, 0.75 against 0.81 at 6 (it was 0.03 while the rest saw the layer's mean
+// coverage); overcast 0.15 against 0.16 at 45 (at 6 both dark: 5e-7 and 7e-6); cirrus 0.64
+// against 0.63 at 6. Bounds: 0.08, or 15 % of the field's.
+TEST_CASE("cloud layer: the shadow lets through what the field's own optical depth does, at a high and a low sun") {
+  struct Case {
+    const char* preset;
+    double sunDeg;
+  };
+  for (const Case& c : {Case{"cumulus-afternoon.json", 45.0}, Case{"cumulus-afternoon.json", 6.0}, Case{"overcast.json", 45.0},
+                        Case{"overcast.json", 6.0}, Case{"cirrus-sunset.json", 6.0}}) {
+    const StyleLoadResult r = loadStyleFile(std::string(AOAS_SOURCE_DIR) + "/styles/" + c.preset);
+    REQUIRE(r.ok());
+    const dbl::PatternParams q = makePatternParams(*r.style);
+    const double R = 6360.0, base = q.cloudBaseKm, thick = q.cloudThicknessKm, sigma = q.cloudOpticalDepth / thick;
+    const double e = c.sunDeg * kDegToRad;
+    const glm::dvec3 toSun(0.0, std::sin(e), std::cos(e));
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> across(-20.0, 20.0);
+    double march = 0.0, field = 0.0;
+    const int n = 300;
+    for (int i = 0; i < n; ++i) {
+      const double hf = 0.5;
+      const glm::dvec3 x(across(rng), base + hf * thick, across(rng));
+      march += std::exp(-dbl::cloudShadowDepth(q, x, hf, toSun, R, 0.0, sigma, base, thick)) / n;
+      double tau = 0.0;
+      const double step = 0.025;
+      for (double t = 0.5 * step; t < 400.0; t += step) {
+        const glm::dvec3 y = x + toSun * t;
+        const double h = (dbl::cloudAltitude(y, R, glm::length(y + glm::dvec3(0.0, R, 0.0))) - base) / thick;
+        if (!(h > 0.0 && h < 1.0)) break;
+        tau += dbl::cloudLayerDensityAt(q, y, h, 0.0, 0.0) * sigma * step;
+      }
+      field += std::exp(-tau) / n;
+    }
+    CAPTURE(c.preset);
+    CAPTURE(c.sunDeg);
+    CAPTURE(march);
+    CAPTURE(field);
+    MESSAGE(std::string(c.preset) << " sun " << c.sunDeg << ": march " << march << ", field " << field);
+    CHECK(std::abs(march - field) <= std::max(0.08, 0.15 * field));
   }
 }

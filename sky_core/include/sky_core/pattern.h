@@ -41,6 +41,8 @@
   Real2 cloudShellSegment(Real R, Real h, Real mu, Real base, Real top);                             \
   Real cloudLayerDensityAt(IN(PatternParams) q, IN(Real3) x, Real hf, Real h, Real lod);             \
   Real cloudViewStepCountAt(IN(PatternParams) q, Real span, Real stepScale);                          \
+  Real cloudShadowDepth(IN(PatternParams) q, IN(Real3) x, Real hf, IN(Real3) toSun, Real R, Real h, Real sigma, \
+                        Real base, Real thick);                                                      \
   Real cloudViewDetailLod(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) d, IN(Real3) up);          \
   CloudVolume cloudLayerVolume(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) d, IN(Real3) up);     \
   Real3 cloudAirTransmittance(IN(SkyParams) p, Real h, Real mu, Real t);                             \
