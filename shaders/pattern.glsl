@@ -586,12 +586,15 @@ Real cloudLayerDensityAt(IN(PatternParams) q, IN(Real3) x, Real hf, Real h, Real
   Real shapes = cloudShapeMask(q, fromViewer / max(distance, Real(1e-6)));
   if (!(q.cloudCoverage > Real(0)) && !(shapes > Real(0))) return Real(0);
   // Far away the features look many times smaller than straight above or below (their apparent
-  // size goes as the viewer's height from the layer's middle over the distance, at least half
-  // the layer's thickness for a viewer inside it): the noise fades to the mean density it would
-  // average to (coverage x kCloudMeanMask), so the layer thins into a haze of its own.
-  Real fade = smoothstep(kCloudDetailFadeStart, kCloudDetailFadeEnd,
-                         distance / max(abs(q.cloudBaseKm + Real(0.5) * q.cloudThicknessKm - h),
-                                        max(Real(0.5) * q.cloudThicknessKm, Real(0.05))));
+  // size goes as the viewer's height from the layer's middle over the distance): the noise fades
+  // to the mean density it would average to (coverage x kCloudMeanMask), so the layer thins into
+  // a haze of its own. A viewer above the middle sees them fade by the same height, but no later
+  // than a viewer on the ground would (by the middle's own height): from far above, from space,
+  // they are too small to draw at any distance.
+  Real mid = q.cloudBaseKm + Real(0.5) * q.cloudThicknessKm;
+  Real height = max(abs(mid - h), Real(0.05));
+  if (h > mid) height = min(height, max(mid, Real(0.05)));
+  Real fade = smoothstep(kCloudDetailFadeStart, kCloudDetailFadeEnd, distance / height);
   Real alt = q.cloudBaseKm + hf * q.cloudThicknessKm;
   Real3 y = Real3(0);
   Real u = Real(0.5);
