@@ -431,7 +431,7 @@ Real cloudBodyNoise(IN(PatternParams) q, IN(Real3) y) { return cloudBodyNoiseTil
 // The baked body (clouds.noise "baked"): texel (ax, ay) of the volume's atlas holds the tiled body
 // at the centre of volume texel (x, y, z) = (ax mod n, ay mod n, ax / n + columns (ay / n)), n =
 // kCloudNoiseTexels; hosts bake every texel with this function (sky_core/pattern.h on the CPU,
-// the three.js runtime on its GPU) and read it back through cloudNoiseTexel.
+// the three.js runtime on its GPU) and read it back through cloudNoiseBilinear.
 Real cloudNoiseBakeTexel(IN(PatternParams) q, int ax, int ay) {
   int n = kCloudNoiseTexels;
   Real3 texel = Real3(Real(ax % n), Real(ay % n), Real(ax / n + kCloudNoiseAtlasColumns * (ay / n)));

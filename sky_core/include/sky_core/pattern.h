@@ -6,6 +6,7 @@
 // d, up); otherwise skyRadiance(skyParams, d, up) (the two agree bit for bit then).
 #pragma once
 
+#include <cassert>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -163,7 +164,7 @@ inline CloudNoiseKey cloudNoiseKey(const Q& q) {
 // non-finite texels (none are expected) are stored as 0.
 CloudNoiseVolume bakeCloudNoiseVolume(const CloudNoiseKey& key);
 // The volume for a key, from a cache of the last few used (baked on first use; a thread that
-// asks for one being baked waits for that bake). The CPU's cloudNoiseTexel reads it, so every
+// asks for one being baked waits for that bake). The CPU's cloudNoiseBilinear reads it, so every
 // CPU path (renderers, the path tracer, the bench) reads the same texels the GPU is given.
 std::shared_ptr<const CloudNoiseVolume> cloudNoiseVolumeFor(const CloudNoiseKey& key);
 
@@ -179,6 +180,18 @@ inline const float* cloudNoiseTexelsOf(const CloudNoiseKey& key) {
     v = lastCloudNoise.get();
   }
   return v->texels.data();
+}
+// pattern.glsl's cloudNoiseBilinear on the CPU, in float (pattern_float.cpp) and in double
+// (pattern_double.cpp): texels (x0 | x1, y0 | y1) of the slice whose corner is (sx, sy), mixed
+// bilinearly by (fx, fy).
+template <class Real>
+inline Real cloudNoiseBilinearOf(const CloudNoiseKey& key, int sx, int sy, int x0, int x1, int y0, int y1, Real fx, Real fy) {
+  const float* t = cloudNoiseTexelsOf(key);
+  const size_t w = size_t(gpu::kCloudNoiseAtlasWidth);
+  const float* row0 = t + size_t(sy + y0) * w + size_t(sx);
+  const float* row1 = t + size_t(sy + y1) * w + size_t(sx);
+  assert(sx + x0 >= 0 && sx + x1 < gpu::kCloudNoiseAtlasWidth && sy + y0 >= 0 && sy + y1 < gpu::kCloudNoiseAtlasHeight);
+  return glm::mix(glm::mix(Real(row0[x0]), Real(row0[x1]), fx), glm::mix(Real(row1[x0]), Real(row1[x1]), fx), fy);
 }
 }  // namespace detail
 
