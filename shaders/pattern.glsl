@@ -925,13 +925,62 @@ Real3 ambiguousSkyRadiance(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) d, IN
   return composeRadiance(p, perturbed, s, horizonInscatter) + unperturbedSunDisk(p, d, up);
 }
 
-#if defined(AOAS_CLOUD_PANORAMA) && AOAS_CLOUD_PANORAMA
-// A host's cloud panorama (the three.js runtime's): the layer along d composited over a black
-// sky, premultiplied (compositeCloudVolume with sky 0), and its opacity, filtered from a table the
-// host filled with cloudLayerVolume; w < 0 where the table has no texel for d yet (the layer is
-// then marched). AOAS_CLOUD_PANORAMA 2: the table is complete, and the march is left out. The
-// aoas tool's renderers define no panorama: they always march.
-Real4 cloudPanoramaLookup(IN(Real3) d);
+// ---------------------------------------------------------------------------------------
+// The cloud panorama: the layer over the whole sphere in a table, for hosts that draw many views
+// of one style (the editor's camera, dome and cross views; the three.js runtime), so that turning
+// the camera costs a lookup, not a march. Texel (u, v): u the azimuth (0 at -Z, 0.25 at +X), v
+// the elevation warped as t = 2v - 1, elevation = sign(t) t^2 90 degrees, so that rows crowd
+// towards the horizon, where the layer is foreshortened. Each texel holds the layer along its
+// direction composited over a black sky, premultiplied (compositeCloudVolume with sky 0), and its
+// opacity; the sky behind is added per pixel: L = L_sky (1 - alpha) + rgb.
+Real3 cloudPanoramaDirection(IN(Real2) uv) {
+  Real t = Real(2) * uv.y - Real(1);
+  Real el = sign(t) * t * t * Real(0.5) * kPi;
+  Real az = Real(2) * kPi * uv.x;
+  return Real3(sin(az) * cos(el), sin(el), -cos(az) * cos(el));
+}
+
+// Where d lies in the panorama, in [0, 1)^2 (cloudPanoramaDirection's inverse).
+Real2 cloudPanoramaUv(IN(Real3) d) {
+  Real el = asin(clamp(d.y, Real(-1), Real(1)));
+  Real t = sign(el) * sqrt(abs(el) / (Real(0.5) * kPi));
+  Real az = atan(d.x, -d.z);
+  return Real2(fract(az / (Real(2) * kPi) + Real(1)), Real(0.5) * (t + Real(1)));
+}
+
+// One texel's content: the layer along d over a black sky (premultiplied) and its opacity.
+Real4 cloudPanoramaTexel(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) d, IN(Real3) up) {
+  CloudVolume v = cloudLayerVolume(p, q, d, up);
+  Real3 over = (v.alpha > Real(0)) ? compositeCloudVolume(p, d, up, Real3(0), v) : Real3(0);
+  return Real4(over, v.alpha);
+}
+
+#if defined(AOAS_CLOUD_PANORAMA) && AOAS_CLOUD_PANORAMA && !defined(__cplusplus)
+// The host's panorama (AOAS_CLOUD_PANORAMA 1: uPanoramaRows rows filled so far, from v = 0;
+// 2: complete), filtered bilinearly here from the texels of the table (uPanoramaSize); w < 0
+// where a row the filter needs is not filled yet (the layer is then marched). The aoas tool's
+// exports define no panorama: they always march.
+uniform highp sampler2D uCloudPanorama;
+uniform vec2 uPanoramaSize;
+uniform float uPanoramaRows;
+Real4 cloudPanoramaLookup(IN(Real3) d) {
+  vec2 texel = cloudPanoramaUv(d) * uPanoramaSize - 0.5;
+  vec2 cell = floor(texel);
+  vec2 f = texel - cell;
+  int w = int(uPanoramaSize.x);
+  int h = int(uPanoramaSize.y);
+  int y0 = clamp(int(cell.y), 0, h - 1);
+  int y1 = clamp(int(cell.y) + 1, 0, h - 1);
+  if (float(max(y0, y1)) >= uPanoramaRows) return vec4(-1.0);
+  int x0 = (int(cell.x) % w + w) % w;
+  int x1 = (x0 + 1) % w;
+  vec4 a = mix(texelFetch(uCloudPanorama, ivec2(x0, y0), 0), texelFetch(uCloudPanorama, ivec2(x1, y0), 0), f.x);
+  vec4 b = mix(texelFetch(uCloudPanorama, ivec2(x0, y1), 0), texelFetch(uCloudPanorama, ivec2(x1, y1), 0), f.x);
+  return mix(a, b, f.y);
+}
+#endif
+#if defined(AOAS_CLOUD_PANORAMA_BAKE) && AOAS_CLOUD_PANORAMA_BAKE && !defined(__cplusplus)
+uniform vec2 uPanoramaSize;  // the table being filled, one texel per fragment
 #endif
 
 // The entry point: radiance from direction d (unit, style frame) with local up `up`,

@@ -5,7 +5,10 @@
 // variant: AOAS_PROJECTION (0: a square view by basis, a cube face or a camera; 1: equirect;
 // 2: dome fisheye) and AOAS_OUTPUT_SRGB (0: linear radiance; 1: tone-mapped sRGB, previews).
 // They are defines, not uniforms: a software rasteriser (llvmpipe) runs every branch of a
-// shader, so three projections behind a uniform cost 7 ms more per 1280 x 720 frame.
+// shader, so three projections behind a uniform cost 7 ms more per 1280 x 720 frame. With
+// AOAS_CLOUD_PANORAMA the layer is read from the cloud panorama where it is filled; with
+// AOAS_CLOUD_PANORAMA_BAKE the pass fills the panorama instead, a texel per fragment
+// (pattern.glsl, "The cloud panorama").
 
 layout(location = 0) out vec4 fragColor;
 
@@ -28,6 +31,9 @@ uniform vec3 uSunTransmittanceSlope;  // and its rate along the zenith cosine (p
 layout(std140) uniform PatternBlock { PatternParams uPattern; };
 
 void main() {
+#if AOAS_CLOUD_PANORAMA_BAKE
+  fragColor = cloudPanoramaTexel(uSky, uPattern, cloudPanoramaDirection(gl_FragCoord.xy / uPanoramaSize), uUp);
+#else
   vec2 pixel = gl_FragCoord.xy + uTileOffset;
   float s = pixel.x / uImageSize.x;
   // t = 0 is the image's top row; offscreen, t = (row + 0.5) / height exactly as on the CPU.
@@ -39,7 +45,12 @@ void main() {
 #else
   vec3 d = faceDirection(uForward, uRight, uDown, s, t);
 #endif
-#if AOAS_ENABLE_AMBIGUITY || AOAS_ENABLE_CLOUDS
+#if AOAS_CLOUD_PANORAMA == 2 && AOAS_VIEW_TABLE == 2 && !AOAS_ENABLE_AMBIGUITY
+  // A preview with a complete cloud panorama: the clear sky's preview, the layer over it.
+  vec3 L = previewRadiance(uSky, d, uUp, uSunTransmittance, uSunTransmittanceSlope);
+  vec4 layer = cloudPanoramaLookup(d);
+  L = max(L * (1.0 - layer.w) + layer.rgb, vec3(0.0));
+#elif AOAS_ENABLE_AMBIGUITY || AOAS_ENABLE_CLOUDS
   vec3 L = patternedSkyRadiance(uSky, uPattern, d, uUp);
 #elif AOAS_VIEW_TABLE == 2
   vec3 L = previewRadiance(uSky, d, uUp, uSunTransmittance, uSunTransmittanceSlope);
@@ -50,4 +61,5 @@ void main() {
   L = tonemapToSrgb(L, uExposure, uToneOperator);
 #endif
   fragColor = vec4(L, 1.0);
+#endif
 }

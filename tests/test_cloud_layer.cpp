@@ -380,3 +380,49 @@ TEST_CASE("cloud layer: the shadow lets through what the field's own optical dep
     CHECK(std::abs(march - field) <= std::max(0.08, 0.15 * field));
   }
 }
+
+// The cloud panorama's texel layout (pattern.glsl): a direction's texel coordinates lead back to
+// the direction; azimuth 0 is -Z and 90 is +X, the style frame's; the rows crowd towards the
+// horizon (a row near it spans a hundredth of the zenith's); and a texel holds the layer over a
+// black sky, so that sky (1 - alpha) + texel is the layer composited over that sky.
+TEST_CASE("cloud layer: the panorama's texels lead back to their directions, and composite as the layer does") {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int i = 0; i < 2000; ++i) {
+    const glm::dvec2 uv(u(rng), 0.002 + 0.996 * u(rng));
+    const glm::dvec3 d = dbl::cloudPanoramaDirection(uv);
+    CHECK(glm::length(d) == doctest::Approx(1.0).epsilon(1e-12));
+    const glm::dvec2 back = dbl::cloudPanoramaUv(d);
+    CHECK(std::min(std::abs(back.x - uv.x), 1.0 - std::abs(back.x - uv.x)) < 1e-9);
+    CHECK(back.y == doctest::Approx(uv.y).epsilon(1e-9));
+  }
+  const glm::dvec3 north = dbl::cloudPanoramaDirection({0.0, 0.5}), east = dbl::cloudPanoramaDirection({0.25, 0.5});
+  CHECK(north.z == doctest::Approx(-1.0));
+  CHECK(east.x == doctest::Approx(1.0));
+  CHECK(dbl::cloudPanoramaDirection({0.3, 1.0}).y == doctest::Approx(1.0));
+  const auto elevationAt = [](double v) { return std::asin(dbl::cloudPanoramaDirection({0.0, v}).y); };
+  const double dv = 1.0 / 1024.0;
+  CHECK(elevationAt(0.5 + 0.01 + dv) - elevationAt(0.5 + 0.01) < 0.03 * (elevationAt(1.0) - elevationAt(1.0 - dv)));
+
+  Style s = defaultStyle();
+  s.clouds.projection = CloudProjection::Layer;
+  s.clouds.coverage = 0.6;
+  s.clouds.density = 2.0;
+  s.sun.elevationDeg = 20.0;
+  const dbl::SkyParams p = makeSkyParams(s, ModelTier::ONeil);
+  const dbl::PatternParams q = makePatternParams(s);
+  const glm::dvec3 up(0, 1, 0);
+  int cloudy = 0;
+  for (int i = 0; i < 64; ++i) {
+    const glm::dvec3 d = azEl(360.0 * u(rng), 2.0 + 80.0 * u(rng));
+    const glm::dvec4 texel = dbl::cloudPanoramaTexel(p, q, d, up);
+    REQUIRE(texel.w >= 0.0);
+    REQUIRE(texel.w <= 1.0);
+    const glm::dvec3 sky = dbl::skyRadiance(p, d, up);
+    const glm::dvec3 composite = dbl::patternedSkyRadiance(p, q, d, up);
+    const glm::dvec3 fromTexel = sky * (1.0 - texel.w) + glm::dvec3(texel);
+    for (int c = 0; c < 3; ++c) CHECK(fromTexel[c] == doctest::Approx(composite[c]).epsilon(1e-9));
+    cloudy += texel.w > 0.1;
+  }
+  CHECK(cloudy > 10);
+}

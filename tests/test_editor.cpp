@@ -1003,7 +1003,7 @@ TEST_CASE("preview schedule: drafts that march the clouds cheaper are costed apa
   const PreviewKey key{1, PreviewView::Camera, {}, 800, 600};
   // Only a cheaper draft measured so far: the full image is estimated at 2.5x its cost per
   // pixel, and refined in bands of that (never a frame over the budget on a guess).
-  schedule.measured(1.0, 100.0 * 75.0, true);  // 1 ms for a 100 x 75 draft
+  schedule.measured(1.0, 100.0 * 75.0, PassCost::CheaperDraft);  // 1 ms for a 100 x 75 draft
   const double draftPerPixel = 1.0 / (100.0 * 75.0);
   REQUIRE(schedule.estimatedFullMs(key));
   CHECK(*schedule.estimatedFullMs(key) ==
@@ -1024,7 +1024,7 @@ TEST_CASE("preview schedule: drafts that march the clouds cheaper are costed apa
   // Where the full image fits the budget there is no draft, cheaper or not.
   PreviewSchedule cheap(25.0);
   cheap.measured(5.0, 800.0 * 600.0);
-  cheap.measured(1.0, 800.0 * 600.0, true);
+  cheap.measured(1.0, 800.0 * 600.0, PassCost::CheaperDraft);
   CHECK(cheap.draftScale(key) == 1.0);
   CHECK_FALSE(cheap.work(key, true).draft);
   CHECK_FALSE(cheap.work(key, false).draft);
@@ -1045,6 +1045,44 @@ TEST_CASE("preview schedule: an unmeasured first image is rendered once more to 
   schedule.unmeasured();  // a cost is known (a later shader, a new style's): no extra image
   CHECK_FALSE(schedule.work(key, false).renderScale);
   CHECK(*schedule.estimatedFullMs(key) == doctest::Approx(10.0));
+}
+
+// The cloud panorama: its bands sized by the budget from the last band's cost (the nadir's rows
+// cost next to nothing, so a band grows at most twofold), and views from a complete panorama
+// costed apart from the march, with no cheaper draft to fall back to.
+TEST_CASE("preview schedule: the cloud panorama's bands fit the budget, and views read from it are costed apart") {
+  PreviewSchedule schedule(25.0);
+  const int width = 2048;
+  CHECK(schedule.panoramaRows(width) == PreviewSchedule::kFirstPanoramaRows);  // unmeasured
+  schedule.panoramaFilled(4);
+  schedule.measured(0.2, 4.0 * width, PassCost::PanoramaFill);  // the nadir: cheap
+  CHECK(schedule.panoramaRows(width) == 8);                      // the budget allows 500: twice the last
+  schedule.panoramaFilled(8);
+  schedule.measured(50.0, 8.0 * width, PassCost::PanoramaFill);  // the layer: 6.25 ms a row
+  CHECK(schedule.panoramaRows(width) == 4);
+  schedule.panoramaFilled(4);
+  schedule.measured(1000.0, 4.0 * width, PassCost::PanoramaFill);  // slower than the budget: one row
+  CHECK(schedule.panoramaRows(width) == 1);
+  // The view: the march measured at 100 ms, a cheaper draft at 40.
+  const PreviewKey key{1, PreviewView::Camera, {}, 800, 600};
+  schedule.measured(100.0, 800.0 * 600.0);
+  schedule.measured(40.0, 800.0 * 600.0, PassCost::CheaperDraft);
+  CHECK(schedule.work(key, true).draft);
+  // From a complete panorama: unknown until measured (rendered once in full), then its own cost.
+  schedule.setFromPanorama(true);
+  CHECK_FALSE(schedule.estimatedFullMs(key));
+  CHECK(schedule.work(key, false).renderScale == 1.0);
+  schedule.measured(10.0, 800.0 * 600.0, PassCost::FromPanorama);
+  CHECK(*schedule.estimatedFullMs(key) == doctest::Approx(10.0));
+  CHECK(schedule.work(key, true).renderScale == 1.0);  // a camera drag in full, every frame
+  CHECK_FALSE(schedule.work(key, true).draft);
+  schedule.measured(100.0, 800.0 * 600.0, PassCost::FromPanorama);
+  CHECK_FALSE(schedule.work(key, true).draft);  // over the budget, but nothing marches cheaper
+  CHECK(schedule.draftScale(key) == doctest::Approx(std::sqrt(25.0 / 37.0)));  // 0.7 x 10 + 0.3 x 100
+  // An edit empties the panorama: the march's costs again, as measured before.
+  schedule.setFromPanorama(false);
+  CHECK(*schedule.estimatedFullMs(key) == doctest::Approx(100.0));
+  CHECK(schedule.work(PreviewKey{2, PreviewView::Camera, {}, 800, 600}, true).draft);
 }
 
 // ---------------------------------------------------------------------------------------

@@ -1416,3 +1416,99 @@ TEST_CASE("the sidecar's irradiance SH matches a brute-force projection of the s
       }
   }
 }
+
+namespace {
+// The luminance error of `b` against `a` pixel by pixel, relative (floored at 1e-3 of a's mean),
+// as the cloud tiers are measured: {RMS, p99}.
+std::pair<double, double> luminanceErrorOf(const RgbImage& b, const RgbImage& a) {
+  REQUIRE(a.pixels.size() == b.pixels.size());
+  const auto y = [](const std::vector<float>& p, size_t i) {
+    return 0.2126 * double(p[i]) + 0.7152 * double(p[i + 1]) + 0.0722 * double(p[i + 2]);
+  };
+  double mean = 0.0;
+  for (size_t i = 0; i < a.pixels.size(); i += 3) mean += y(a.pixels, i) / double(a.pixels.size() / 3);
+  std::vector<double> e;
+  double sum = 0.0;
+  for (size_t i = 0; i < a.pixels.size(); i += 3) {
+    REQUIRE(std::isfinite(b.pixels[i]));
+    e.push_back(std::abs(y(b.pixels, i) - y(a.pixels, i)) / std::max(y(a.pixels, i), 1e-3 * mean));
+    sum += e.back() * e.back();
+  }
+  std::sort(e.begin(), e.end());
+  return {std::sqrt(sum / double(e.size())), e[size_t(0.99 * double(e.size() - 1))]};
+}
+}  // namespace
+
+// The cloud panorama: views read from it draw what the march draws, within the balanced tier's
+// own bound against the full tier (6 % RMS, 25 % p99 below the layer; test_cloud_tiers.cpp);
+// until it is complete, and after any edit of the sky, the layer is marched, to the bit; an edit
+// that changes neither the sky nor the layer (the exposure) keeps it. Measured: see the MESSAGE.
+TEST_CASE("the cloud panorama: a camera turn draws the march's pixels within the tier's bound, and no edit leaves it stale") {
+  Style style = defaultStyle();
+  style.clouds.projection = CloudProjection::Layer;
+  style.clouds.type = CloudType::Cumulus;
+  style.clouds.coverage = 0.45;
+  style.clouds.density = 2.5;
+  for (double elevation : {45.0, 6.0}) {
+    CAPTURE(elevation);
+    style.sun.elevationDeg = elevation;
+    std::string error;
+    auto marched = GpuSkyRenderer::createHeadless(style, ModelTier::ONeil, &error);
+    REQUIRE_MESSAGE(marched != nullptr, error);
+    auto panorama = GpuSkyRenderer::createHeadless(style, ModelTier::ONeil, &error);
+    REQUIRE_MESSAGE(panorama != nullptr, error);
+    panorama->setCloudPanoramaWidth(1024);
+    REQUIRE(panorama->setStyle(style, ModelTier::ONeil, &error));
+    CHECK(panorama->cloudPanoramaWidthInUse() == 1024);
+    CHECK(panorama->cloudPanoramaHeight() == 512);
+    CHECK(marched->cloudPanoramaWidthInUse() == 0);  // none unless asked for: exports march
+    const int w = 96, h = 54;
+    Camera camera;
+    camera.fovYDeg = 40.0;
+    camera.pitchDeg = 12.0;
+    camera.yawDeg = style.sun.azimuthDeg + 150.0;
+    const ViewBasis basis = cameraBasis(camera, w, h);
+    const RgbImage truth = marched->renderView(basis, w, h);
+    // Filling: still the march, to the bit.
+    CHECK(panorama->fillCloudPanorama(300) == 300);
+    CHECK_FALSE(panorama->cloudPanoramaComplete());
+    CHECK(panorama->renderView(basis, w, h).pixels == truth.pixels);
+    CHECK(panorama->fillCloudPanorama(1000) == 512);
+    REQUIRE(panorama->cloudPanoramaComplete());
+    double worstRms = 0.0;
+    for (double yaw : {0.0, 150.0, 275.0}) {
+      Camera turned = camera;
+      turned.yawDeg = style.sun.azimuthDeg + yaw;
+      for (double pitch : {4.0, 30.0, 70.0}) {
+        turned.pitchDeg = pitch;
+        const ViewBasis b = cameraBasis(turned, w, h);
+        const auto [rms, p99] = luminanceErrorOf(panorama->renderView(b, w, h), marched->renderView(b, w, h));
+        CAPTURE(yaw);
+        CAPTURE(pitch);
+        CAPTURE(rms);
+        CAPTURE(p99);
+        CHECK(rms <= 0.06);
+        CHECK(p99 <= 0.25);
+        worstRms = std::max(worstRms, rms);
+      }
+    }
+    MESSAGE("sun " << elevation << ": a view from the 1024 x 512 cloud panorama against the march, worst RMS "
+                   << worstRms);
+    // The exposure changes no radiance: the panorama is kept.
+    style.tonemap.exposure *= 2.0;
+    REQUIRE(panorama->setStyle(style, ModelTier::ONeil, &error));
+    CHECK(panorama->cloudPanoramaComplete());
+    // The sun moves: emptied, and the next view is the new style's march, to the bit.
+    style.sun.azimuthDeg += 20.0;
+    REQUIRE(panorama->setStyle(style, ModelTier::ONeil, &error));
+    REQUIRE(marched->setStyle(style, ModelTier::ONeil, &error));
+    CHECK(panorama->cloudPanoramaRows() == 0);
+    CHECK(panorama->renderView(basis, w, h).pixels == marched->renderView(basis, w, h).pixels);
+    // A clear sky has no panorama to fill.
+    Style clear = style;
+    clear.clouds.coverage = 0.0;
+    REQUIRE(panorama->setStyle(clear, ModelTier::ONeil, &error));
+    CHECK(panorama->cloudPanoramaWidthInUse() == 0);
+    CHECK(panorama->fillCloudPanorama(10) == 0);
+  }
+}

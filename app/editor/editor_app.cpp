@@ -847,6 +847,8 @@ class EditorApp final : public ScriptHost {
     if (stats.fullPassMs)
       std::cerr << "aoas edit: sky pass " << *stats.fullPassMs << " ms at " << stats.fullSize.x << "x"
                 << stats.fullSize.y << " (" << stats.timingSource << "); ";
+    if (stats.panoramaHeight > 0)
+      std::cerr << "cloud panorama " << stats.panoramaRows << " of " << stats.panoramaHeight << " rows; ";
     std::cerr << "frame " << 1000.0 / std::max(double(ImGui::GetIO().Framerate), 1e-3)
               << " ms (mean of recent frames); " << (preview_ ? preview_->description() : rendererError_) << "\n";
   }

@@ -46,8 +46,8 @@ void GpuTimer::begin() {
   if (!queriesSupported_) cpuStart_ = std::chrono::steady_clock::now();
 }
 
-void GpuTimer::end(double pixels, bool draft) {
-  const TimedPass pass{0.0, pixels, draft};
+void GpuTimer::end(double pixels, PassCost cost) {
+  const TimedPass pass{0.0, pixels, cost};
   if (queryOpen_) {
     glEndQuery(GL_TIME_ELAPSED);
     pending_.push_back({queries_[size_t(nextQuery_)], pass});

@@ -13,10 +13,18 @@
 
 namespace sky::editor {
 
+// What a timed pass did, so that each kind of pass is costed apart.
+enum class PassCost {
+  Full,            // the view at the style's own cost
+  CheaperDraft,    // a draft that marched the clouds at a cheaper tier than the style's
+  FromPanorama,    // the view with its cloud layer read from a complete cloud panorama (no march)
+  PanoramaFill,    // a band of the cloud panorama filled (its pixels: the band's texels)
+};
+
 struct TimedPass {
   double milliseconds = 0.0;
   double pixels = 0.0;  // what the pass shaded, for a cost per pixel
-  bool draft = false;   // a draft that marched the clouds at a cheaper tier than the style's
+  PassCost cost = PassCost::Full;
 };
 
 class GpuTimer {
@@ -31,7 +39,7 @@ class GpuTimer {
   const std::string& source() const { return source_; }
   // Around one pass; passes do not nest.
   void begin();
-  void end(double pixels, bool draft = false);
+  void end(double pixels, PassCost cost = PassCost::Full);
   // Ends the pass without a measurement (it did work that later passes will not: a shader's
   // first draw, which a software rasteriser spends compiling it).
   void discard();

@@ -24,11 +24,12 @@ PreviewWork PreviewSchedule::work(const PreviewKey& key, bool interacting) const
   const bool stale = !shown_ || !(*shown_ == key);
   const auto full = estimatedFullMs(key);
   const bool fits = full && *full <= budgetMs_;
-  if (interacting) return stale ? PreviewWork{draftScale(key), false, !fits} : PreviewWork{};
+  const bool cheaperDraft = !fits && !fromPanorama_;  // from the panorama, no tier marches cheaper
+  if (interacting) return stale ? PreviewWork{draftScale(key), false, cheaperDraft} : PreviewWork{};
   if (!stale && shownScale_ >= 1.0 && !remeasure_) return {};
   // An unknown cost is measured by rendering once in full.
   if (!full || fits) return {1.0, false, false};
-  return {stale ? std::optional<double>(draftScale(key)) : std::nullopt, true, stale};
+  return {stale ? std::optional<double>(draftScale(key)) : std::nullopt, true, stale && cheaperDraft};
 }
 
 void PreviewSchedule::rendered(const PreviewKey& key, double scale) {
@@ -37,18 +38,31 @@ void PreviewSchedule::rendered(const PreviewKey& key, double scale) {
   remeasure_ = false;
 }
 
-void PreviewSchedule::unmeasured() { remeasure_ = msPerPixel_ < 0.0 && draftMsPerPixel_ < 0.0; }
+void PreviewSchedule::unmeasured() { remeasure_ = fullMsPerPixel() < 0.0 && draftMsPerPixel_ < 0.0; }
 
-void PreviewSchedule::measured(double milliseconds, double pixels, bool draft) {
+void PreviewSchedule::measured(double milliseconds, double pixels, PassCost kind) {
   if (!(milliseconds > 0.0) || !(pixels >= 1.0)) return;
   const double sample = milliseconds / pixels;
+  if (kind == PassCost::PanoramaFill) {
+    panoramaFillMsPerTexel_ = sample;
+    return;
+  }
   // Smoothed so that one slow frame (the OS, another process) does not halve the draft (a
   // shader's first draw is not measured at all: SkyPreview drops it).
-  double& cost = draft ? draftMsPerPixel_ : msPerPixel_;
+  double& cost = kind == PassCost::CheaperDraft ? draftMsPerPixel_
+                 : kind == PassCost::FromPanorama ? panoramaViewMsPerPixel_
+                                                  : msPerPixel_;
   cost = cost < 0.0 ? sample : 0.7 * cost + 0.3 * sample;
 }
 
+int PreviewSchedule::panoramaRows(int width) const {
+  if (panoramaFillMsPerTexel_ < 0.0 || width < 1 || lastPanoramaRows_ < 1) return kFirstPanoramaRows;
+  const double rows = budgetMs_ / (panoramaFillMsPerTexel_ * double(width));
+  return std::clamp(int(std::floor(rows)), 1, 2 * lastPanoramaRows_);
+}
+
 double PreviewSchedule::fullMsPerPixel() const {
+  if (fromPanorama_) return panoramaViewMsPerPixel_;
   if (msPerPixel_ >= 0.0) return msPerPixel_;
   return draftMsPerPixel_ >= 0.0 ? draftMsPerPixel_ * kFullOverCheaperDraft : -1.0;
 }
@@ -64,7 +78,7 @@ double PreviewSchedule::draftScale(const PreviewKey& key) const {
   if (!full) return 0.5;
   if (*full <= budgetMs_) return 1.0;
   // A cheaper draft's own cost where it has been measured, else the full pass's.
-  const double draft = draftMsPerPixel_ >= 0.0
+  const double draft = draftMsPerPixel_ >= 0.0 && !fromPanorama_
                            ? draftMsPerPixel_ * double(key.width) * double(key.height) * shadedFraction(key.view)
                            : *full;
   return std::clamp(std::sqrt(budgetMs_ / draft), kMinDraftScale, 1.0);

@@ -193,7 +193,7 @@ void PreviewWindow::handleKeys(StyleDocument& document, EditingTools& tools) {
 }
 
 void PreviewWindow::collectTimings(SkyPreview& preview) {
-  while (const auto pass = preview.pollTiming()) schedule_.measured(pass->milliseconds, pass->pixels, pass->draft);
+  while (const auto pass = preview.pollTiming()) schedule_.measured(pass->milliseconds, pass->pixels, pass->cost);
   stats_.timingSource = preview.timingSource();
 }
 
@@ -209,6 +209,7 @@ void PreviewWindow::refreshImage(const ViewProjection& projection, const StyleDo
   const PreviewKey key{document.revision(), view.view, view.camera, int(std::lround(image.size.x * framebufferScale)),
                        int(std::lround(image.size.y * framebufferScale))};
   const bool moving = interacting(document, now);
+  schedule_.setFromPanorama(preview.panoramaComplete());
   const PreviewWork work = styleError_.empty() ? schedule_.work(key, moving) : PreviewWork{};
   if (work.renderScale) {
     preview.renderNow(projection, framebufferScale, *work.renderScale, work.draft);
@@ -226,10 +227,20 @@ void PreviewWindow::refreshImage(const ViewProjection& projection, const StyleDo
       refining_.reset();
     }
   }
+  // The frames the view leaves free fill the cloud panorama, so that the next view of this
+  // style reads the layer instead of marching it.
+  bool filling = false;
+  if (!work.renderScale && !work.refine && !moving && styleError_.empty() && preview.panoramaPending()) {
+    const int rows = preview.fillPanorama(schedule_.panoramaRows(preview.panoramaWidth()));
+    schedule_.panoramaFilled(rows);
+    filling = rows > 0;
+  }
   stats_.shownScale = schedule_.shownScale();
   stats_.fullPassMs = schedule_.estimatedFullMs(key);
   stats_.fullSize = {key.width, key.height};
-  settled_ = !work.renderScale && !work.refine && !moving;
+  stats_.panoramaRows = preview.panoramaRowsFilled();
+  stats_.panoramaHeight = preview.panoramaHeight();
+  settled_ = !work.renderScale && !work.refine && !moving && !filling;
 }
 
 void PreviewWindow::drawOverlay(ImDrawList* drawList, const ViewProjection& projection, const Style& style,
@@ -296,6 +307,13 @@ void PreviewWindow::drawStatusLine() const {
   if (stats_.fullPassMs)
     ImGui::Text("Sky pass %.1f ms at %d x %d (%s)%s", *stats_.fullPassMs, stats_.fullSize.x, stats_.fullSize.y,
                 stats_.timingSource.c_str(), stats_.shownScale < 1.0 ? "  -  draft, refining" : "");
+  if (stats_.panoramaHeight > 0) {
+    ImGui::SameLine();
+    if (stats_.panoramaRows >= stats_.panoramaHeight)
+      ImGui::TextDisabled("  clouds from the panorama");
+    else
+      ImGui::TextDisabled("  cloud panorama %d%%", int(100.0 * stats_.panoramaRows / stats_.panoramaHeight));
+  }
   else
     ImGui::TextDisabled("Sky pass: measuring...");
   ImGui::SameLine();

@@ -25,6 +25,8 @@ struct PreviewStats {
   glm::ivec2 fullSize{0, 0};         // the full image's size in pixels
   double shownScale = 1.0;           // of the image on screen now
   std::string timingSource;          // how the passes are timed (gpu_timer.h)
+  int panoramaRows = 0;              // the cloud panorama's rows filled, of panoramaHeight (0: none)
+  int panoramaHeight = 0;
 };
 
 class PreviewWindow {

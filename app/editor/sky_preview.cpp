@@ -53,6 +53,7 @@ std::unique_ptr<SkyPreview> SkyPreview::create(const Style& style, std::string* 
   if (!preview->renderer_) return nullptr;
   // A lut sky previews from a smaller view table than exports use: it re-bakes on every edit.
   preview->renderer_->setViewTableSize(kPreviewViewTableWidth, kPreviewViewTableHeight, true);
+  preview->renderer_->setCloudPanoramaWidth(kEditorCloudPanoramaWidth);
   if (!preview->renderer_->setStyle(style, previewTier(style), error)) return nullptr;
   preview->timer_ = std::make_unique<GpuTimer>();
   for (Canvas& canvas : preview->canvases_) {
@@ -127,12 +128,12 @@ glm::ivec2 SkyPreview::drawView(const ViewProjection& projection, double framebu
   return {0, 0};
 }
 
-bool SkyPreview::endTiming(int firstDrawsBefore, double pixels, bool draft) {
+bool SkyPreview::endTiming(int firstDrawsBefore, double pixels, PassCost cost) {
   if (renderer_->firstDraws() != firstDrawsBefore) {
     timer_->discard();
     return false;
   }
-  timer_->end(pixels, draft);
+  timer_->end(pixels, cost);
   return true;
 }
 
@@ -144,8 +145,11 @@ double SkyPreview::shadedPixels(const ViewProjection& projection, glm::ivec2 ima
 void SkyPreview::renderNow(const ViewProjection& projection, double framebufferScale, double scale, bool draft) {
   refinement_.reset();
   // Drafts march the clouds at the fast tier (half the steps: more grain, which a draft's
-  // lower resolution hides) and so can be sharper within the same budget.
-  lastRenderCheaperClouds_ = renderer_->setCloudTierOverride(draft ? std::optional(CloudTier::Fast) : std::nullopt);
+  // lower resolution hides) and so can be sharper within the same budget; from a complete
+  // panorama nothing is marched.
+  const bool fromPanorama = renderer_->cloudPanoramaComplete();
+  lastRenderCheaperClouds_ =
+      renderer_->setCloudTierOverride(draft && !fromPanorama ? std::optional(CloudTier::Fast) : std::nullopt);
   Canvas& canvas = front();
   const CanvasBinding binding(canvas.fbo);
   prepare(canvas, projection, framebufferScale);
@@ -153,7 +157,9 @@ void SkyPreview::renderNow(const ViewProjection& projection, double framebufferS
   timer_->begin();
   canvas.rendered = drawView(projection, framebufferScale, scale);
   lastRenderUntimed_ = !endTiming(firstDraws, shadedPixels(projection, canvas.rendered, canvas.rendered.y),
-                                  lastRenderCheaperClouds_);
+                                  fromPanorama ? PassCost::FromPanorama
+                                  : lastRenderCheaperClouds_ ? PassCost::CheaperDraft
+                                                             : PassCost::Full);
 }
 
 void SkyPreview::startRefinement(const ViewProjection& projection, double framebufferScale) {
@@ -176,13 +182,26 @@ bool SkyPreview::refineRows(int rows) {
   timer_->begin();
   const glm::ivec2 image = drawView(refinement_->projection, refinement_->framebufferScale, 1.0);
   const int bandRows = std::min(rows, image.y - refinement_->rowsDone);
-  endTiming(firstDraws, shadedPixels(refinement_->projection, image, bandRows));  // if not, the next band measures
+  endTiming(firstDraws, shadedPixels(refinement_->projection, image, bandRows),
+            renderer_->cloudPanoramaComplete() ? PassCost::FromPanorama : PassCost::Full);  // if not, the next band measures
   refinement_->rowsDone += rows;
   if (refinement_->rowsDone < image.y) return false;
   canvas.rendered = image;
   front_ = 1 - front_;
   refinement_.reset();
   return true;
+}
+
+int SkyPreview::fillPanorama(int rows) {
+  if (!panoramaPending() || rows < 1) return 0;
+  const int before = renderer_->cloudPanoramaRows();
+  // The fill's program is drawn for the first time in its first band: that band's time is
+  // the compiler's, and goes unmeasured.
+  timer_->begin();
+  const int firstDraws = renderer_->firstDraws();
+  const int filled = renderer_->fillCloudPanorama(rows) - before;
+  endTiming(firstDraws, double(filled) * double(renderer_->cloudPanoramaWidthInUse()), PassCost::PanoramaFill);
+  return filled;
 }
 
 glm::dvec2 SkyPreview::uvTopLeft() const {

@@ -55,6 +55,17 @@ class SkyPreview {
   // Whether the last renderNow marched the clouds at a cheaper tier than the style's.
   bool lastRenderCheaperClouds() const { return lastRenderCheaperClouds_; }
 
+  // The cloud panorama (GpuSkyRenderer::setCloudPanoramaWidth, kEditorCloudPanoramaWidth texels
+  // wide) of a style with a cloud layer: emptied by each edit of the sky, filled here a band of
+  // rows at a time (timed as PassCost::PanoramaFill) and, once complete, read by every view.
+  bool panoramaPending() const { return renderer_->cloudPanoramaWidthInUse() > 0 && !renderer_->cloudPanoramaComplete(); }
+  bool panoramaComplete() const { return renderer_->cloudPanoramaComplete(); }
+  int panoramaWidth() const { return renderer_->cloudPanoramaWidthInUse(); }
+  int panoramaHeight() const { return renderer_->cloudPanoramaHeight(); }
+  int panoramaRowsFilled() const { return renderer_->cloudPanoramaRows(); }
+  // Fills the next `rows` rows; returns the rows filled by this call.
+  int fillPanorama(int rows);
+
  private:
   struct Canvas {
     unsigned fbo = 0;
@@ -79,7 +90,7 @@ class SkyPreview {
   // Ends the timed pass begun when the renderer's firstDraws() was `firstDrawsBefore`: measured,
   // or dropped when it drew a shader for the first time (its time was the compiler's). True
   // when measured.
-  bool endTiming(int firstDrawsBefore, double pixels, bool draft = false);
+  bool endTiming(int firstDrawsBefore, double pixels, PassCost cost = PassCost::Full);
 
   std::unique_ptr<GpuSkyRenderer> renderer_;
   std::unique_ptr<GpuTimer> timer_;

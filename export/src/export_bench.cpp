@@ -161,6 +161,54 @@ std::vector<PreviewBenchRow> runPreviewBench(const Style& style, const ExportBen
       measure(s, ModelTier::ONeil, edits[0], what, std::string("oneil, clouds ") + toString(cloudTier));
     }
   }
+  // The editor's camera turns over a cloud layer (the style's own tiers, as the editor draws
+  // them): each frame marched, against each frame read from the cloud panorama, which an edit
+  // empties and the editor then fills in the frames the view leaves free (here in one go).
+  if (cloudsEnabled(style) && style.clouds.projection == CloudProjection::Layer) {
+    std::string error;
+    auto marched = GpuSkyRenderer::createHeadless(style, std::nullopt, &error);
+    auto panorama = GpuSkyRenderer::createHeadless(style, std::nullopt, &error);
+    if (marched && panorama) {
+      const std::string tierName = toString(marched->evaluator().tier());
+      const Rgba8Canvas canvas(w, h);
+      for (GpuSkyRenderer* r : {marched.get(), panorama.get()}) {
+        r->setViewTableSize(kPreviewViewTableWidth, kPreviewViewTableHeight, true);
+        if (r == panorama.get()) r->setCloudPanoramaWidth(kEditorCloudPanoramaWidth);
+        r->setStyle(style, std::nullopt, &error);
+      }
+      const auto turn = [&](GpuSkyRenderer& r, int k) {
+        Camera camera;
+        camera.pitchDeg = 10.0;
+        camera.yawDeg = 17.0 * k;
+        canvas.bind();
+        const auto t0 = std::chrono::steady_clock::now();
+        r.draw(GpuProjection::View, cameraBasis(camera, w, h), 0.0, 0, 0, w, h);
+        glFinish();
+        return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      };
+      turn(*marched, 0);  // warm: shaders compiled
+      std::vector<double> marchMs, lookupMs, fillMs;
+      for (int k = 1; k <= std::max(2, repeats / 2); ++k) marchMs.push_back(turn(*marched, k));
+      panorama->fillCloudPanorama(8);  // warm: the fill's shader compiled
+      for (int k = 0; k < (options.quick ? 1 : 2); ++k) {
+        Style edited = style;
+        edited.sun.azimuthDeg += 1.0 + k;
+        panorama->setStyle(edited, std::nullopt, &error);
+        const auto t0 = std::chrono::steady_clock::now();
+        panorama->fillCloudPanorama(panorama->cloudPanoramaHeight());
+        glFinish();
+        fillMs.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      }
+      turn(*panorama, 0);  // warm: the lookup's shader compiled
+      for (int k = 1; k <= repeats; ++k) lookupMs.push_back(turn(*panorama, k));
+      char what[160];
+      std::snprintf(what, sizeof what, "%dx%d camera turn, clouds marched each frame", w, h);
+      rows.push_back({what, tierName, 0.0, median(marchMs)});
+      std::snprintf(what, sizeof what, "%dx%d camera turn, clouds from the %dx%d panorama (edit: its fill)", w, h,
+                    panorama->cloudPanoramaWidthInUse(), panorama->cloudPanoramaHeight());
+      rows.push_back({what, tierName, median(fillMs), median(lookupMs)});
+    }
+  }
   return rows;
 }
 

@@ -32,6 +32,8 @@ constexpr int kMsOrderUnit = 4;
 static_assert(kMsPlaneCount == 4, "the first bake pass writes the second order and three moments: four targets");
 // The baked cloud noise's atlas (clouds.noise "baked") on unit 3.
 constexpr int kCloudNoiseUnit = 3;
+// The cloud panorama (setCloudPanoramaWidth) on unit 2.
+constexpr int kCloudPanoramaUnit = 2;
 // Previews: the preview table's two planes (sky_model.glsl, previewTableTexel) on units 12, 13.
 constexpr int kPreviewUnit = 12;
 constexpr const char* kPreviewSamplers[2] = {"uPreviewLight", "uPreviewMie"};
@@ -168,6 +170,8 @@ GpuSkyRenderer::~GpuSkyRenderer() {
   if (vao_) glDeleteVertexArrays(1, &vao_);
   if (patternUbo_) glDeleteBuffers(1, &patternUbo_);
   if (cloudNoiseTexture_) glDeleteTextures(1, &cloudNoiseTexture_);
+  if (panoramaTexture_) glDeleteTextures(1, &panoramaTexture_);
+  if (panoramaFbo_) glDeleteFramebuffers(1, &panoramaFbo_);
   if (bakeProgram_) glDeleteProgram(bakeProgram_);
   if (tableFbo_) glDeleteFramebuffers(1, &tableFbo_);
   if (tableTexture_) glDeleteTextures(1, &tableTexture_);
@@ -253,9 +257,13 @@ bool GpuSkyRenderer::setStyle(const Style& style, std::optional<ModelTier> tier,
   if (keep_ & kKeepGroundModes) features.groundMode = -1;
   // Not under a pattern layer: llvmpipe's compiler takes minutes over a shader that inlines
   // both the table read and the integration at each of the pattern's sky reads (measured: 277 s
-  // cold for ambiguity.json); patterned lut skies integrate every pixel, on the CPU too.
+  // cold for ambiguity.json); patterned lut skies integrate every pixel, on the CPU too. Except
+  // a preview of a cloud layer with a panorama: its passes that march the layer integrate, and
+  // once the panorama is complete the views are the clear sky's preview under the panorama.
+  const bool panoramaPreview =
+      viewTableOnly_ && panoramaAskedWidth_ > 0 && features.cloudLayer && !features.ambiguity;
   features.viewTable = viewTableWidth_ > 0 && viewTableHeight_ > 0 && features.tier == gpu::kModelLut &&
-                       !features.ambiguity && !features.clouds;
+                       !features.ambiguity && (!features.clouds || panoramaPreview);
   features.viewTableOnly = features.viewTable && viewTableOnly_;
   features.preview = viewTableOnly_;
   features.previewMieInTable = features.viewTableOnly && features.mie &&
@@ -305,6 +313,18 @@ bool GpuSkyRenderer::setStyle(const Style& style, std::optional<ModelTier> tier,
   }
   if (features_.viewTable && !keepView && !bakeViewTable(error)) return false;
   if (features_.cloudNoise) uploadCloudNoise();
+  // The panorama holds the layer of the parameters it was filled from: kept only when this edit
+  // changed none of them (an exposure, a tonemap), else emptied.
+  {
+    const gpu::PatternParams* pattern = sky_->floatPattern();
+    const bool samePanorama = !rebuild && pattern && panoramaPattern_ &&
+                              std::memcmp(&before, &now, sizeof(gpu::SkyParams)) == 0 &&
+                              std::memcmp(pattern, panoramaPattern_.get(), sizeof(gpu::PatternParams)) == 0;
+    if (!samePanorama) panoramaRows_ = 0;
+    if (pattern) panoramaPattern_ = std::make_unique<gpu::PatternParams>(*pattern);
+    else panoramaPattern_.reset();
+    setCloudPanoramaWidth(panoramaAskedWidth_, panoramaReadWhileFilling_);
+  }
   // A preview's table holds the ground, the phase and the sun's illuminance too: re-made at
   // every edit from the view table (one pass over its texels, ~1 ms on llvmpipe).
   if (features_.viewTableOnly && !bakePreviewTable(error)) return false;
@@ -314,7 +334,9 @@ bool GpuSkyRenderer::setStyle(const Style& style, std::optional<ModelTier> tier,
   // shader that fails to build fails here; headless ones build each pass when first used (an
   // equirect export never needs the square-view pass, and llvmpipe takes seconds per build).
   if (!ownedContext_ &&
-      !useSkyPass({int(GpuProjection::View), true, toneOperatorId(tonemap_.op), ViewTableRead::FromFeatures}, error))
+      !useSkyPass({int(GpuProjection::View), true, toneOperatorId(tonemap_.op), cloudViewTableRead(), true, true,
+                   cloudPanoramaMode()},
+                  error))
     return false;
   if (glGetError() != GL_NO_ERROR) {
     *error = "OpenGL error while setting the style";
@@ -551,6 +573,7 @@ void GpuSkyRenderer::uploadCloudNoise() {
 
 void GpuSkyRenderer::bindTables() {
   if (features_.cloudNoise && cloudNoiseTexture_) bindOnUnits({{kCloudNoiseUnit, cloudNoiseTexture_}});
+  if (panoramaTexture_) bindOnUnits({{kCloudPanoramaUnit, panoramaTexture_}});
   if (!tableTexture_ || (features_.tier != gpu::kModelLut && !features_.multipleScattering)) return;
   bindOnUnits({{kTableUnit, tableTexture_}});
   if (features_.multipleScattering) bindMultipleScattering();
@@ -665,6 +688,7 @@ void GpuSkyRenderer::uploadSkyParams(unsigned program) {
   // The tables' samplers (absent, -1, where a pass does not read them).
   i1("uTransmittance", kTableUnit);
   i1("uCloudNoise", kCloudNoiseUnit);
+  i1("uCloudPanorama", kCloudPanoramaUnit);
   for (int i = 0; i < kViewPlanes; ++i) i1(kViewSamplers[i], kViewUnit + i);
   for (int i = 0; i < 2; ++i) i1(kPreviewSamplers[i], kPreviewUnit + i);
   f3("uSunTransmittance", previewSunTransmittance_);
@@ -714,6 +738,95 @@ bool GpuSkyRenderer::setCloudTierOverride(std::optional<CloudTier> tier) {
   }
   return style->cloudsEnabled != 0 && style->cloudProjection == gpu::kCloudProjectionLayer &&
          (q.cloudStepScale != style->cloudStepScale || q.cloudShadowSteps != style->cloudShadowSteps);
+}
+
+void GpuSkyRenderer::setCloudPanoramaWidth(int width, bool readWhileFilling) {
+  if (ownedContext_) ownedContext_->makeCurrent();
+  panoramaAskedWidth_ = std::max(width, 0);
+  panoramaReadWhileFilling_ = readWhileFilling;
+  const bool wanted = panoramaAskedWidth_ > 0 && features_.cloudLayer;
+  const int w = std::min(2 * (panoramaAskedWidth_ / 2), maxSize_ > 0 ? maxSize_ : panoramaAskedWidth_);
+  if (!wanted || w < 2) {
+    if (panoramaTexture_) glDeleteTextures(1, &panoramaTexture_);
+    panoramaTexture_ = 0;
+    panoramaRows_ = 0;
+    return;
+  }
+  if (panoramaTexture_ && panoramaWidth_ == w) return;
+  if (!panoramaTexture_) glGenTextures(1, &panoramaTexture_);
+  if (!panoramaFbo_) glGenFramebuffers(1, &panoramaFbo_);
+  panoramaWidth_ = w;
+  panoramaHeight_ = w / 2;
+  panoramaRows_ = 0;
+  allocateTableTexture(panoramaTexture_, kCloudPanoramaUnit, panoramaWidth_, panoramaHeight_, GL_NEAREST);
+}
+
+ViewTableRead GpuSkyRenderer::cloudViewTableRead() const {
+  // A pass that marches a cloud layer samples the sky at the clouds' altitudes, which a view
+  // table (the viewer's) does not hold.
+  return features_.clouds && cloudPanoramaMode() != 2 ? ViewTableRead::Integrate : ViewTableRead::FromFeatures;
+}
+
+int GpuSkyRenderer::cloudPanoramaMode() const {
+  if (!panoramaTexture_ || panoramaRows_ <= 0) return 0;
+  return panoramaRows_ >= panoramaHeight_ ? 2 : panoramaReadWhileFilling_ ? 1 : 0;
+}
+
+void GpuSkyRenderer::setPanoramaUniforms() {
+  glUniform2f(uniform("uPanoramaSize"), float(panoramaWidth_), float(panoramaHeight_));
+  glUniform1f(uniform("uPanoramaRows"), float(panoramaRows_));
+}
+
+int GpuSkyRenderer::fillCloudPanorama(int rows) {
+  if (!panoramaTexture_ || panoramaRows_ >= panoramaHeight_ || rows < 1) return cloudPanoramaRows();
+  if (ownedContext_) ownedContext_->makeCurrent();
+  // The style's own tier, whatever the drafts march at.
+  const std::optional<CloudTier> override = cloudTierOverride_;
+  if (override) setCloudTierOverride(std::nullopt);
+  if (useSkyPass({int(GpuProjection::View), false, -1, ViewTableRead::Integrate, true, true, 3})) {
+    for (SkyPass& built : passes_)
+      if (built.program == active_ && !built.drawn) {
+        built.drawn = true;
+        ++firstDraws_;
+      }
+    setPanoramaUniforms();
+    GLint previous = 0, viewport[4] = {0, 0, 0, 0}, box[4] = {0, 0, 0, 0};
+    glGetIntegerv(GL_FRAMEBUFFER_BINDING, &previous);
+    glGetIntegerv(GL_VIEWPORT, viewport);
+    glGetIntegerv(GL_SCISSOR_BOX, box);
+    const GLboolean scissorWas = glIsEnabled(GL_SCISSOR_TEST);
+    const GLboolean blendWas = glIsEnabled(GL_BLEND);
+    glBindFramebuffer(GL_FRAMEBUFFER, panoramaFbo_);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, panoramaTexture_, 0);
+    const GLenum buffer = GL_COLOR_ATTACHMENT0;
+    glDrawBuffers(1, &buffer);
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE) {
+      const int band = std::min(rows, panoramaHeight_ - panoramaRows_);
+      glDisable(GL_BLEND);
+      glViewport(0, 0, panoramaWidth_, panoramaHeight_);
+      glEnable(GL_SCISSOR_TEST);
+      glScissor(0, panoramaRows_, panoramaWidth_, band);
+      // The pass reads every table but the panorama it writes (unbound from its unit meanwhile).
+      bindTables();
+      bindOnUnits({{kCloudPanoramaUnit, 0}});
+      glBindVertexArray(vao_);
+      glDrawArrays(GL_TRIANGLES, 0, 3);
+      glBindVertexArray(0);
+      bindOnUnits({{kCloudPanoramaUnit, panoramaTexture_}});
+      panoramaRows_ += band;
+    } else {
+      lastError_ = "the cloud panorama's framebuffer is incomplete";
+    }
+    glScissor(box[0], box[1], box[2], box[3]);
+    if (!scissorWas) glDisable(GL_SCISSOR_TEST);
+    if (blendWas) glEnable(GL_BLEND);
+    glBindFramebuffer(GL_FRAMEBUFFER, GLuint(previous));
+    glViewport(viewport[0], viewport[1], viewport[2], viewport[3]);
+  } else {
+    std::fprintf(stderr, "aoas: %s\n", lastError_.c_str());
+  }
+  if (override) setCloudTierOverride(override);
+  return cloudPanoramaRows();
 }
 
 bool GpuSkyRenderer::groundInView(GpuProjection projection, const ViewBasis& b) const {
@@ -780,8 +893,8 @@ void GpuSkyRenderer::draw(GpuProjection projection, const ViewBasis& basis, doub
   if (previewView && !noDisk) disk = sunDiskPixels(basis, glm::dvec3(p.sunDirection), p.sunAngularRadius, width, height);
   const bool split = previewView && (noDisk || disk.has_value());
   const auto pass = [&](bool sunDisk) {
-    if (!useSkyPass({int(projection), !linear, linear ? -1 : toneOperatorId(tonemap_.op), ViewTableRead::FromFeatures,
-                     groundInView(projection, basis), sunDisk})) {
+    if (!useSkyPass({int(projection), !linear, linear ? -1 : toneOperatorId(tonemap_.op), cloudViewTableRead(),
+                     groundInView(projection, basis), sunDisk, cloudPanoramaMode()})) {
       std::fprintf(stderr, "aoas: %s\n", lastError_.c_str());
       return;
     }
@@ -796,6 +909,7 @@ void GpuSkyRenderer::draw(GpuProjection projection, const ViewBasis& basis, doub
     glUniform2f(uniform("uImageSize"), float(width), float(height));
     glUniform2f(uniform("uTileOffset"), float(-x), float(-y));
     glUniform1i(uniform("uRowsDown"), 0);
+    setPanoramaUniforms();
     glViewport(x, y, width, height);
     bindTables();
     glBindVertexArray(vao_);
@@ -833,9 +947,10 @@ RgbImage GpuSkyRenderer::renderOffscreen(GpuProjection projection, const ViewBas
     variants = {{int(projection), false, -1, ViewTableRead::TableWhereExact, ground},
                 {int(projection), false, -1, ViewTableRead::Integrate, ground}};
   else
-    variants = {{int(projection), false, -1, ViewTableRead::FromFeatures, ground}};
+    variants = {{int(projection), false, -1, cloudViewTableRead(), ground, true, cloudPanoramaMode()}};
   for (const SkyPassVariant& v : variants) {
     if (!useSkyPass(v)) return RgbImage{width, height, {}};  // empty: the caller reports lastError()
+    setPanoramaUniforms();
     setViewUniforms(basis, yawRadians);
     glUniform1i(uniform("uRowsDown"), 1);
     glUniform2f(uniform("uImageSize"), float(width), float(height));

@@ -87,6 +87,9 @@ std::string assembleSkyFragmentShader(const ShaderFeatures& features, const SkyP
   src += define("AOAS_PREVIEW_MIE_IN_TABLE", features.previewMieInTable);
   src += define("AOAS_SUN_DISK", variant.sunDisk);
   src += "#define AOAS_TONE_OPERATOR " + std::to_string(variant.srgb ? variant.toneOperator : -1) + "\n";
+  const int panorama = features.cloudLayer ? variant.cloudPanorama : 0;
+  src += "#define AOAS_CLOUD_PANORAMA " + std::to_string(panorama == 1 || panorama == 2 ? panorama : 0) + "\n";
+  src += define("AOAS_CLOUD_PANORAMA_BAKE", panorama == 3);
   for (std::string_view part : {aoas::shaders::kGlslPrelude, aoas::shaders::kSkyTypes, aoas::shaders::kSkyModel,
                                 aoas::shaders::kGpuTables, aoas::shaders::kTonemap, aoas::shaders::kProjection, aoas::shaders::kPatternTypes,
                                 aoas::shaders::kPattern, aoas::shaders::kSkyPass}) {

@@ -18,6 +18,10 @@ namespace sky {
 
 enum class GpuProjection { View = 0, Equirect = 1, Dome = 2 };
 
+// The editor's cloud panorama (GpuSkyRenderer::setCloudPanoramaWidth): 2048 x 1024 texels, 0.18
+// degrees a column, finer than that in rows towards the horizon (32 MiB of RGBA32F).
+inline constexpr int kEditorCloudPanoramaWidth = 2048;
+
 class GpuSkyRenderer final : public SkyRenderer {
  public:
   // Makes its own headless EGL context.
@@ -60,6 +64,23 @@ class GpuSkyRenderer final : public SkyRenderer {
   // is rebuilt. Kept across setStyle. True when the layer is now marched at another tier than
   // the style's (a style with a cloud layer whose own tier differs).
   bool setCloudTierOverride(std::optional<CloudTier> tier);
+  // The cloud panorama (pattern.glsl, "The cloud panorama"): for a style with a cloud layer, a
+  // width x width / 2 table of the layer over the whole sphere that fillCloudPanorama fills, a band
+  // of rows at a time, and that every draw and render reads once it is complete, so that a new
+  // view costs a lookup, not a march (a preview then draws the clear sky's preview under it).
+  // `readWhileFilling`: also read the rows filled so far, marching the rest (a third program; on
+  // a software rasteriser its first build costs seconds). 0: none (exports: the layer is always
+  // marched). Each setStyle that changes the sky's or the layer's parameters empties it, so no
+  // view ever reads a table of another style.
+  void setCloudPanoramaWidth(int width, bool readWhileFilling = false);
+  // Fills up to `rows` more rows (from the nadir up) at the style's own cloud tier; returns the
+  // rows now filled. Nothing to do (0) without a panorama.
+  int fillCloudPanorama(int rows);
+  int cloudPanoramaRows() const { return panoramaRows_; }
+  int cloudPanoramaHeight() const { return panoramaTexture_ ? panoramaHeight_ : 0; }
+  int cloudPanoramaWidthInUse() const { return panoramaTexture_ ? panoramaWidth_ : 0; }
+  // Whether the panorama is complete, so that draws read the layer from it and march nothing.
+  bool cloudPanoramaComplete() const { return panoramaTexture_ && panoramaRows_ >= panoramaHeight_; }
   // Previews draw the sun disk in a second pass over its pixels (draw()); false: in one pass
   // (for tests: both must draw the same pixels).
   void setSunDiskPass(bool on) { sunDiskPass_ = on; }
@@ -164,6 +185,14 @@ class GpuSkyRenderer final : public SkyRenderer {
   // second order.
   unsigned msProgram_ = 0, msOrderProgram_ = 0, msFbo_ = 0, msTextures_[4] = {0, 0, 0, 0}, msSecondTexture_ = 0;
   unsigned previewProgram_ = 0, previewFbo_ = 0, previewTextures_[2] = {0, 0};  // previews: the preview table
+  // The cloud panorama: asked width, as allocated, its rows filled, and the parameters it holds.
+  int panoramaAskedWidth_ = 0, panoramaWidth_ = 0, panoramaHeight_ = 0, panoramaRows_ = 0;
+  bool panoramaReadWhileFilling_ = false;
+  unsigned panoramaTexture_ = 0, panoramaFbo_ = 0;
+  std::unique_ptr<gpu::PatternParams> panoramaPattern_;  // the layer of the last setStyle
+  int cloudPanoramaMode() const;  // SkyPassVariant::cloudPanorama for the views drawn now
+  ViewTableRead cloudViewTableRead() const;  // and how they read the view table
+  void setPanoramaUniforms();
   unsigned cloudNoiseTexture_ = 0;  // the baked cloud noise's atlas (pattern.h), as uploaded for cloudNoiseKey_
   CloudNoiseKey cloudNoiseKey_;
   int previewWidth_ = 0, previewHeight_ = 0;  // as allocated

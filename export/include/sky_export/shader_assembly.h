@@ -65,6 +65,10 @@ struct SkyPassVariant {
   bool groundInView = true;  // false: no pixel of the draw looks below the horizon (groundPossibleInView)
   bool sunDisk = true;  // false: a preview's pass without the sun disk (GpuSkyRenderer::draw adds it
                         // in a second pass over the disk's pixels only)
+  // The cloud panorama (pattern.glsl; GpuSkyRenderer::setCloudPanoramaWidth), for a style with a
+  // cloud layer: 0 the layer marched; 1 read where the panorama is filled, marched elsewhere; 2 read
+  // everywhere (complete: no march compiled in); 3 the pass fills the panorama instead.
+  int cloudPanorama = 0;
   bool operator==(const SkyPassVariant&) const = default;
 };
 

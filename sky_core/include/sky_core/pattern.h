@@ -50,6 +50,9 @@
   Real3 compositeCloudVolumeFrom(IN(SkyParams) p, IN(Real3) d, IN(Real3) up, IN(Real3) sky, IN(Real3) fromViewer, \
                                  IN(CloudVolume) c);                                                 \
   Real3 compositeCloudVolume(IN(SkyParams) p, IN(Real3) d, IN(Real3) up, IN(Real3) sky, IN(CloudVolume) c); \
+  Real3 cloudPanoramaDirection(IN(Real2) uv);                                                        \
+  Real2 cloudPanoramaUv(IN(Real3) d);                                                                \
+  Real4 cloudPanoramaTexel(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) d, IN(Real3) up);         \
   Real cloudSplineMask(IN(PatternParams) q, IN(Real3) d);                                            \
   Real cloudShapeMask(IN(PatternParams) q, IN(Real3) d);                                             \
   Real cloudNoiseField(IN(PatternParams) q, IN(Real3) d);                                            \
