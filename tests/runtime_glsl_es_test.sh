@@ -17,7 +17,7 @@ import { skyFragmentShader, skyVertexShader, fullScreenVertexShader, transmittan
 const out = process.argv[2];
 const write = (name, text) => writeFileSync(`${out}/${name}`, '#version 300 es\n' + text);
 let n = 0;
-for (const tier of [0, 1, 2])
+for (const tier of [0, 1, 2, -1])  // -1: every tier, switched by uSky.model (auto's probes)
   for (const pattern of [false, true])
     for (const [layer, noise] of [[false, false], [true, false], [true, true]]) {
       if (layer && !pattern) continue;

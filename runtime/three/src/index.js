@@ -238,8 +238,11 @@ export class AoasSky {
   // Radiance along each of `directions` ([x, y, z] arrays, style frame) of the prepared sky
   // `state` with `params` (a SkyParams value; its model picks the program's tier), through a
   // probe program; `pattern`: with the state's pattern layer, else the sky alone (a program
-  // without it: smaller, faster to compile).
-  _probe(state, directions, params, { pattern = false } = {}) {
+  // without it: smaller, faster to compile). `anyTier`: the pattern's program with every tier
+  // compiled in and switched by params.model (and the planet's shadow tests, which every tier
+  // but oneil may need), so that auto's candidates share one program: a cloud layer's costs
+  // seconds to compile in software GL, against milliseconds to draw the probe.
+  _probe(state, directions, params, { pattern = false, anyTier = false } = {}) {
     const n = directions.length;
     const data = new Float32Array(n * 4);
     directions.forEach((d, i) => data.set([d[0], d[1], d[2], 1], 4 * i));
@@ -248,7 +251,11 @@ export class AoasSky {
     const target = floatTarget(n, 1);
     const f = state.features;
     const material = this._pass(
-      skyFragmentShader(pattern ? f : { ...f, tier: params.model, ambiguity: false, clouds: false, cloudLayer: false }, { directions: true }),
+      skyFragmentShader(
+        pattern ? (anyTier ? { ...f, tier: -1, planetShadow: true } : f)
+          : { ...f, tier: params.model, ambiguity: false, clouds: false, cloudLayer: false },
+        { directions: true },
+      ),
       {
         uSky: { value: skyUniformValue(params) },
         uUp: { value: new THREE.Vector3(0, 1, 0) },
@@ -367,8 +374,8 @@ export class AoasSky {
         const state = this._prepare(probe, tier);
         try {
           return {
-            sky: this._probe(state, probeSkyDirections, state.params, { pattern: true }),
-            band: this._probe(state, probeBandDirections, state.params, { pattern: true }),
+            sky: this._probe(state, probeSkyDirections, state.params, { pattern: true, anyTier: true }),
+            band: this._probe(state, probeBandDirections, state.params, { pattern: true, anyTier: true }),
           };
         } finally {
           this._release(state);
