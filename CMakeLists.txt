@@ -26,7 +26,7 @@ pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 find_package(Threads REQUIRED)
 
 # AOAS_SANITIZE: AddressSanitizer + UndefinedBehaviorSanitizer for every target (the
-# sanitized build, scripts/sanitized-tests.sh; README "Reliability"). Any report fails the
+# sanitized build, scripts/sanitized-tests.sh; docs/reliability.md). Any report fails the
 # test that made it. Mesa's software GL driver leaks two small blocks per process and is
 # unloaded before the leak check; sanitizer_support.cpp keeps it loaded so that the one
 # suppression (tests/sanitizers/lsan.supp) can name it: leaks of the project's own code are

@@ -537,7 +537,7 @@ int main(int argc, char** argv) {
   ExportArgs exportArgs;
   CLI::App* exportCmd = app.add_subcommand(
       "export", "Export a style as the HDR cubemap or panorama an engine loads (faces px nx py ny pz nz, a 6x1 strip, "
-                "a horizontal cross or a 2:1 equirect), with a sidecar <name>.aoas.json; see the README's engine table.");
+                "a horizontal cross or a 2:1 equirect), with a sidecar <name>.aoas.json; see the README's engines table and docs/engines.md.");
   exportCmd->add_option("style", exportArgs.style, "Style file (default: the built-in default style)");
   exportCmd->add_option("-o,--output", exportArgs.outputDir, "Output folder (must exist)")->capture_default_str();
   exportCmd->add_option("--name", exportArgs.name, "File name stem (default: from the style's name)");

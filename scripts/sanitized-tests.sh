@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The sanitized build and its tests (README "Reliability"): everything built by clang
+# The sanitized build and its tests (docs/reliability.md): everything built by clang
 # with AddressSanitizer + UndefinedBehaviorSanitizer (and the libFuzzer targets), then the unit
 # suites, the command-line tests (the aoas binary under the sanitizers) and the fuzzers, each
 # for a fixed time. Any sanitizer report fails its test. The tests that drive other programs

@@ -78,7 +78,7 @@ for m, e, r in zip(one["radiance"], one["standardError"], ref):
     assert 0 < e < 0.1 * r and abs(m - r) <= 4 * e, (m, e, r)
 assert all(x > y for x, y in zip(every["radiance"], one["radiance"]))
 PY
-# Issue 14: the style that printed [-nan, -nan, -nan] (not JSON) is refused with its field, and
+# NaN never reaches JSON: the style that once printed [-nan, -nan, -nan] (not JSON) is refused with its field, and
 # the smallest and largest worlds the ranges now accept print JSON, finite, in every tier.
 printf '%s' '{"format":"aoas-style","version":1,"atmosphere":{"planetRadiusKm":1e-45},"render":{"model":"integrated"}}' > "$work/tiny.json"
 expect_fail "sample a planet of 1e-45 km" "/atmosphere/planetRadiusKm: expected a number in [0.001, 1000000], got 1e-45" \

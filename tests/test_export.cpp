@@ -21,6 +21,9 @@
 #include <sstream>
 #include <string>
 #include <vector>
+#include <thread>
+#include <chrono>
+#include <optional>
 
 #include <glm/glm.hpp>
 #include <nlohmann/json.hpp>
@@ -177,7 +180,7 @@ TEST_CASE("GPU (headless EGL) and CPU backends agree on the presets with ambigui
 
 // Two GPU renderers alive at once each keep their own context (and destroying one does not
 // end the other's: EGL gives both the same display).
-// Issue 14: any style the loader accepts stays finite on the GPU too (its float arithmetic
+// No NaN on the GPU either: any style the loader accepts stays finite on the GPU too (its float arithmetic
 // flushes denormals and fuses operations differently from the CPU's), before the image
 // writer's guard: seeded random styles from the schema's whole range (tests/random_style.h),
 // every fast tier (AOAS_PROPERTY_GPU_STYLES=N runs N), a 16 x 8 panorama (zenith, nadir and the horizon rows included) and the
@@ -507,6 +510,96 @@ RgbImage formatTestImage(const Style& style) {
 }
 
 }  // namespace
+
+namespace {
+// Every file of a directory, by name, as bytes.
+std::map<std::string, std::string> bytesOfFiles(const fs::path& dir) {
+  std::map<std::string, std::string> files;
+  for (const std::string& name : filesIn(dir)) {
+    std::ifstream in(dir / name, std::ios::binary);
+    files[name] = std::string(std::istreambuf_iterator<char>(in), {});
+  }
+  return files;
+}
+
+// Sets an environment variable for a scope, and puts back what was there.
+class ScopedEnv {
+ public:
+  ScopedEnv(const char* name, const char* value) : name_(name) {
+    if (const char* was = std::getenv(name)) previous_ = was;
+    if (value) setenv(name, value, 1);
+    else unsetenv(name);
+  }
+  ~ScopedEnv() {
+    if (previous_) setenv(name_.c_str(), previous_->c_str(), 1);
+    else unsetenv(name_.c_str());
+  }
+  ScopedEnv(const ScopedEnv&) = delete;
+  ScopedEnv& operator=(const ScopedEnv&) = delete;
+
+ private:
+  std::string name_;
+  std::optional<std::string> previous_;
+};
+}  // namespace
+
+// The same style and options give the same bytes, every format: no header carries the time of
+// the export unless SOURCE_DATE_EPOCH names one (then every image carries that time, the same in
+// every run); a malformed one refuses the export, naming the variable, before anything is written.
+TEST_CASE("exports are the same bytes every time, and carry SOURCE_DATE_EPOCH's date when it is set") {
+  const Style style = sunStyle(60, 20);
+  for (const auto& formatAndLayout : {std::pair{ImageFormat::Exr, CubeLayout::Faces}, std::pair{ImageFormat::Png, CubeLayout::Faces},
+                                      std::pair{ImageFormat::Hdr, CubeLayout::Equirect}}) {
+    const ImageFormat format = formatAndLayout.first;
+    const CubeLayout layout = formatAndLayout.second;
+    CAPTURE(int(format));
+    const auto exportTo = [&](const TempDir& dir) {
+      ExportOptions o = cpuOptions(dir, EngineTarget::OpenGL, 8);
+      o.format = format;
+      o.layout = layout;
+      o.exrFloat = false;
+      exportOk(style, o);
+      return bytesOfFiles(dir.path);
+    };
+    std::map<std::string, std::string> first, again;
+    {
+      const ScopedEnv unset("SOURCE_DATE_EPOCH", nullptr);
+      TempDir a, b;
+      first = exportTo(a);
+      std::this_thread::sleep_for(std::chrono::milliseconds(1100));  // a clock in the header would move
+      again = exportTo(b);
+    }
+    REQUIRE(first.size() >= 2);
+    CHECK(first == again);
+    const ScopedEnv epoch("SOURCE_DATE_EPOCH", "1700000000");  // 2023-11-14 22:13:20 UTC
+    TempDir c;
+    const auto dated = exportTo(c);
+    CHECK(dated.size() == first.size());
+    if (format == ImageFormat::Exr) {
+      CHECK(imageDateTime() == "2023:11:14 22:13:20");
+      for (const auto& [name, bytes] : dated)
+        if (name.size() > 4 && name.substr(name.size() - 4) == ".exr") {
+          auto in = OIIO::ImageInput::open((c.path / name).string());
+          REQUIRE(in);
+          CHECK(in->spec().get_string_attribute("DateTime") == "2023:11:14 22:13:20");
+        }
+    }
+  }
+  for (const char* bad : {"yesterday", "-5", "17e8", "12 "}) {
+    CAPTURE(std::string(bad));
+    const ScopedEnv epoch("SOURCE_DATE_EPOCH", bad);
+    std::string error;
+    CHECK(imageDateTime(&error).empty());
+    CHECK(error == std::string("SOURCE_DATE_EPOCH: expected a whole number of seconds since 1970-01-01 00:00 UTC, got \"") +
+                       bad + "\"");
+    TempDir d;
+    ExportOptions o = cpuOptions(d, EngineTarget::OpenGL, 8);
+    const ExportResult r = exportSky(style, o);
+    CHECK_FALSE(r.ok());
+    CHECK(r.error.find("SOURCE_DATE_EPOCH: expected a whole number") != std::string::npos);
+    CHECK(filesIn(d.path).empty());
+  }
+}
 
 TEST_CASE("each format reads back through OpenImageIO within its precision, with the style in its metadata") {
   const Style style = sunStyle(60, 20);
@@ -1482,7 +1575,8 @@ TEST_CASE("the cloud panorama: a camera turn draws the march's pixels within the
       for (double pitch : {4.0, 30.0, 70.0}) {
         turned.pitchDeg = pitch;
         const ViewBasis b = cameraBasis(turned, w, h);
-        const auto [rms, p99] = luminanceErrorOf(panorama->renderView(b, w, h), marched->renderView(b, w, h));
+        const std::pair<double, double> measured = luminanceErrorOf(panorama->renderView(b, w, h), marched->renderView(b, w, h));
+        const double rms = measured.first, p99 = measured.second;  // (not a structured binding: CAPTURE's lambda reads them)
         CAPTURE(yaw);
         CAPTURE(pitch);
         CAPTURE(rms);

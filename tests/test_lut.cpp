@@ -131,7 +131,7 @@ TEST_CASE("lut table: every texel finite and in [0, 1] at the extremes, and no a
   }
 }
 
-// The issue's budget: <= 0.5 % RMS and <= 2 % p99 above 5 degrees and in the +-5 degree band,
+// lut's budget: <= 0.5 % RMS and <= 2 % p99 above 5 degrees and in the +-5 degree band,
 // for the sun at 90, 30, 10, 4, 1, 0, -2 and -6 degrees, on four kinds of sky, both as renders
 // and exports run lut (from its view table) and integrating each direction. The reference runs
 // on few directions (it is slow): 48 over the sky, 48 in the band.
@@ -379,7 +379,7 @@ TEST_CASE("multiple scattering: finite when f_ms -> 1 (an absurdly dense, purely
 }
 
 TEST_CASE("multiple scattering: it adds light to every tier, most in twilight, and the total to single ratios") {
-  // Recorded for the README: total / single scattering at the zenith and 2 degrees above the
+  // Recorded in docs/performance.md: total / single scattering at the zenith and 2 degrees above the
   // horizon opposite the sun, Earth, with the lut tier.
   for (double e : {60.0, 10.0, 2.0, -2.0, -6.0}) {
     CAPTURE(e);
@@ -471,11 +471,11 @@ TEST_CASE("path tracer: deterministic for a seed, and every order adds light, an
 // The table tiers with multiple scattering against the path tracer (every order, the style's
 // albedo ground), on few directions with a modest path count (the bench runs the long
 // comparison at 0.5 % standard error): the zenith, 20 and 5 degrees up, towards, across and
-// away from the sun, by day, at low sun and at -2 degrees. The issue's bounds on the RMS (3 % by
-// day, 5 % at low sun and in twilight), with twice the path tracer's own RMS standard error; no
+// away from the sun, by day, at low sun and at -2 degrees. The bounds on the RMS that make it
+// worth its cost (3 % by day, 5 % at low sun and in twilight), with twice the path tracer's own RMS standard error; no
 // direction more than 6 % + 4 SE off (measured here: RMS 1.1-2 %, the worst direction 3.4 %; at
-// 0.5 % SE, aoas bench --multiple-scattering-only: the README).
-TEST_CASE("multiple scattering: lut and integrated within the issue's RMS of the path tracer, every order, day and dusk") {
+// 0.5 % SE, aoas bench --multiple-scattering-only: docs/performance.md).
+TEST_CASE("multiple scattering: lut and integrated within 3-5 % RMS of the path tracer, every order, day and dusk") {
   struct Sky {
     double elevation, limit;
   };

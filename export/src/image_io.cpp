@@ -5,6 +5,9 @@
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
+#include <charconv>
+#include <cstdlib>
+#include <ctime>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -46,6 +49,26 @@ float ditherNoise(uint32_t x, uint32_t y, uint32_t c) {
 }
 
 }  // namespace
+
+std::string imageDateTime(std::string* error) {
+  if (error) error->clear();
+  const char* epoch = std::getenv("SOURCE_DATE_EPOCH");
+  if (!epoch || !*epoch) return "";  // unset, or set to nothing
+  const std::string text = epoch;
+  std::int64_t seconds = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), seconds);
+  std::tm utc{};
+  const std::time_t t = std::time_t(seconds);
+  if (ec != std::errc() || end != text.data() + text.size() || seconds < 0 ||
+      seconds > std::int64_t(253402300799) || !gmtime_r(&t, &utc)) {
+    if (error)
+      *error = "SOURCE_DATE_EPOCH: expected a whole number of seconds since 1970-01-01 00:00 UTC, got \"" + text + "\"";
+    return "";
+  }
+  char date[32];
+  std::strftime(date, sizeof date, "%Y:%m:%d %H:%M:%S", &utc);
+  return date;
+}
 
 std::string encodeImage(const std::string& path, RgbImage& image, const ImageWriteOptions& options,
                         std::vector<unsigned char>& bytes, ImageWriteReport* report) {
@@ -94,6 +117,13 @@ std::string encodeImage(const std::string& path, RgbImage& image, const ImageWri
   }
   for (const auto& [key, value] : options.attributes) spec.attribute(key, value);
   spec.attribute("Software", "AOAS Sky Studio");
+  // The date (imageDateTime): left empty unless SOURCE_DATE_EPOCH names one, so that the same
+  // style and options give the same bytes (OpenImageIO writes the current time where DateTime
+  // is not set at all).
+  std::string dateError;
+  const std::string date = imageDateTime(&dateError);
+  if (!dateError.empty()) return path + ": " + dateError + "; nothing written";
+  spec.attribute("DateTime", date);
   if (ldr) spec.attribute("oiio:ColorSpace", "sRGB");
   else spec.attribute("oiio:ColorSpace", "linear");
 

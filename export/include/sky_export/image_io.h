@@ -36,6 +36,12 @@ struct ImageWriteReport {
 std::string writeImage(const std::string& path, RgbImage& image, const ImageWriteOptions& options,
                        ImageWriteReport* report = nullptr);
 
+// The date an image's header carries (OIIO's DateTime, OpenEXR's capDate), "YYYY:MM:DD HH:MM:SS"
+// in UTC: the time the SOURCE_DATE_EPOCH environment variable names (seconds since 1970, the
+// reproducible-builds convention), else "" (no date; also when it is set to nothing), so that an export is the same bytes every
+// time. A malformed SOURCE_DATE_EPOCH sets *error and returns "" (the image is then refused).
+std::string imageDateTime(std::string* error = nullptr);
+
 // writeImage's first half: the file's bytes in memory (the format from path's extension), for
 // a caller that stages a set of files itself (sky_core/staged_write.h). Same messages.
 std::string encodeImage(const std::string& path, RgbImage& image, const ImageWriteOptions& options,

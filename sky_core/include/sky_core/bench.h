@@ -61,7 +61,7 @@ struct BenchReport {
 BenchReport runModelBench(const Style& base, const BenchOptions& options,
                           const std::function<void(const std::string&)>& log = {});
 
-// A Markdown table (the README shows it as printed).
+// A Markdown table (docs/performance.md shows it as printed).
 std::string formatBenchReport(const BenchReport& report);
 
 // What the pattern layer costs: per-direction CPU time (median, one thread) of the oneil
