@@ -11,8 +11,10 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <type_traits>
 #include <vector>
 
+#include "aoas_sky_params_fields.h"
 #include "editor/editor_app.h"
 #include "sky_core/auto_tier.h"
 #include "sky_core/bench.h"
@@ -231,21 +233,16 @@ int runParams(const ParamsArgs& a) {
     out["cloudAuto"] = {{"tier", sky::toString(c.tier)}, {"measuredErrorPercent", c.measuredErrorPercent},
                         {"balancedPercent", c.balancedPercent}, {"fastPercent", c.fastPercent}, {"reason", c.reason}};
   }
-  out["sky"] = {{"model", p.model}, {"viewSamples", p.viewSamples}, {"lightSamples", p.lightSamples},
-                {"groundMode", p.groundMode}, {"transmittanceWidth", p.transmittanceWidth},
-                {"transmittanceHeight", p.transmittanceHeight}, {"msTableWidth", p.msTableWidth},
-                {"msTableHeight", p.msTableHeight}, {"multipleScattering", p.multipleScattering},
-                {"planetRadius", p.planetRadius}, {"atmosphereHeight", p.atmosphereHeight},
-                {"rayleighScaleHeight", p.rayleighScaleHeight}, {"mieScaleHeight", p.mieScaleHeight},
-                {"ozoneCenter", p.ozoneCenter}, {"ozoneHalfWidth", p.ozoneHalfWidth}, {"viewerAltitude", p.viewerAltitude},
-                {"mieG", p.mieG}, {"rayleighScattering", v3(p.rayleighScattering)}, {"mieScattering", v3(p.mieScattering)},
-                {"mieExtinction", v3(p.mieExtinction)}, {"ozoneAbsorption", v3(p.ozoneAbsorption)},
-                {"oneilRayleigh", v3(p.oneilRayleigh)}, {"oneilMieScattering", v3(p.oneilMieScattering)},
-                {"oneilExtinction", v3(p.oneilExtinction)}, {"sunIlluminance", v3(p.sunIlluminance)},
-                {"sunDirection", v3(p.sunDirection)}, {"sunAngularRadius", p.sunAngularRadius},
-                {"sunLimbDarkening", p.sunLimbDarkening}, {"sunDiskRadiance", v3(p.sunDiskRadiance)},
-                {"groundColor", v3(p.groundColor)}, {"groundAlbedo", v3(p.groundAlbedo)},
-                {"groundAmbient", v3(p.groundAmbient)}};
+  // Every field of SkyParams, in the struct's order (AOAS_SKY_PARAMS_FIELDS, its own list).
+  const auto json = [&](const auto& v) {
+    using T = std::decay_t<decltype(v)>;
+    if constexpr (std::is_same_v<T, glm::vec3>) return v3(v);
+    else return nlohmann::ordered_json(v);
+  };
+  out["sky"] = nlohmann::ordered_json::object();
+#define AOAS_PRINT_FIELD(type, name) out["sky"][#name] = json(p.name);
+  AOAS_SKY_PARAMS_FIELDS(AOAS_PRINT_FIELD)
+#undef AOAS_PRINT_FIELD
   if (const sky::gpu::PatternParams* q = sky.floatPattern()) {
     auto list = [&](const glm::vec4* v, int n) {
       nlohmann::ordered_json entries = nlohmann::ordered_json::array();

@@ -32,7 +32,16 @@ add_custom_command(
   DEPENDS ${depends} ${PROJECT_SOURCE_DIR}/cmake/EmbedFiles.cmake
   COMMENT "Embedding shader sources"
   VERBATIM)
-add_custom_target(aoas_embed_shaders DEPENDS ${embedded})
+# SkyParams' fields, read from the struct itself (the host's one list of them).
+set(sky_params_fields ${CMAKE_CURRENT_BINARY_DIR}/generated/aoas_sky_params_fields.h)
+add_custom_command(
+  OUTPUT ${sky_params_fields}
+  COMMAND ${CMAKE_COMMAND} -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/sky_types.glsl -DOUTPUT=${sky_params_fields}
+          -P ${PROJECT_SOURCE_DIR}/cmake/SkyParamsFields.cmake
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sky_types.glsl ${PROJECT_SOURCE_DIR}/cmake/SkyParamsFields.cmake
+  COMMENT "Listing SkyParams' fields"
+  VERBATIM)
+add_custom_target(aoas_embed_shaders DEPENDS ${embedded} ${sky_params_fields})
 
 add_library(aoas_shaders INTERFACE)
 target_include_directories(aoas_shaders INTERFACE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)

@@ -8,6 +8,9 @@
 #include <initializer_list>
 #include <optional>
 #include <cstring>
+#include <type_traits>
+
+#include "aoas_sky_params_fields.h"
 
 namespace sky {
 namespace {
@@ -647,44 +650,28 @@ ViewTable GpuSkyRenderer::readViewTable() {
 }
 
 void GpuSkyRenderer::uploadSkyParams(unsigned program) {
-  const gpu::SkyParams& p = sky_->floatParams();
+  // The evaluator's parameters, but for the tables as this renderer baked them: the view
+  // table's size and the sun it was baked for (which the sky pass finds again as dot(sun, uUp)
+  // with uUp = +Y), and the multiple-scattering table's size.
+  gpu::SkyParams p = sky_->floatParams();
+  p.viewTableWidth = features_.viewTable ? viewWidth_ : 0;
+  p.viewTableHeight = features_.viewTable ? viewHeight_ : 0;
+  p.viewTableMuS = std::clamp(p.sunDirection.y, -1.0f, 1.0f);
+  p.msTableWidth = features_.multipleScattering ? kMsTableWidth : 0;
+  p.msTableHeight = features_.multipleScattering ? kMsTableHeight : 0;
   glUseProgram(program);
+  const auto set = [&](const char* n, const auto& v) {
+    using T = std::decay_t<decltype(v)>;
+    if constexpr (std::is_same_v<T, int>) glUniform1i(uniformOf(program, n), v);
+    else if constexpr (std::is_same_v<T, float>) glUniform1f(uniformOf(program, n), v);
+    else glUniform3f(uniformOf(program, n), v.x, v.y, v.z);
+  };
+  // Every field of the struct (AOAS_SKY_PARAMS_FIELDS, its own list).
+#define AOAS_UPLOAD_FIELD(type, name) set("uSky." #name, p.name);
+  AOAS_SKY_PARAMS_FIELDS(AOAS_UPLOAD_FIELD)
+#undef AOAS_UPLOAD_FIELD
   auto i1 = [&](const char* n, int v) { glUniform1i(uniformOf(program, n), v); };
-  auto f1 = [&](const char* n, float v) { glUniform1f(uniformOf(program, n), v); };
   auto f3 = [&](const char* n, const glm::vec3& v) { glUniform3f(uniformOf(program, n), v.x, v.y, v.z); };
-  i1("uSky.model", p.model);
-  i1("uSky.transmittanceWidth", p.transmittanceWidth);
-  i1("uSky.transmittanceHeight", p.transmittanceHeight);
-  i1("uSky.viewSamples", p.viewSamples);
-  i1("uSky.lightSamples", p.lightSamples);
-  i1("uSky.groundMode", p.groundMode);
-  f1("uSky.planetRadius", p.planetRadius);
-  f1("uSky.atmosphereHeight", p.atmosphereHeight);
-  f1("uSky.rayleighScaleHeight", p.rayleighScaleHeight);
-  f1("uSky.mieScaleHeight", p.mieScaleHeight);
-  f1("uSky.ozoneCenter", p.ozoneCenter);
-  f1("uSky.ozoneHalfWidth", p.ozoneHalfWidth);
-  f1("uSky.viewerAltitude", p.viewerAltitude);
-  f1("uSky.mieG", p.mieG);
-  f3("uSky.rayleighScattering", p.rayleighScattering);
-  f3("uSky.mieScattering", p.mieScattering);
-  f3("uSky.mieExtinction", p.mieExtinction);
-  f3("uSky.ozoneAbsorption", p.ozoneAbsorption);
-  f3("uSky.oneilRayleigh", p.oneilRayleigh);
-  f3("uSky.oneilMieScattering", p.oneilMieScattering);
-  f3("uSky.oneilExtinction", p.oneilExtinction);
-  f3("uSky.sunIlluminance", p.sunIlluminance);
-  f3("uSky.sunDirection", p.sunDirection);
-  f1("uSky.sunAngularRadius", p.sunAngularRadius);
-  f1("uSky.sunLimbDarkening", p.sunLimbDarkening);
-  f3("uSky.sunDiskRadiance", p.sunDiskRadiance);
-  f3("uSky.groundColor", p.groundColor);
-  f3("uSky.groundAmbient", p.groundAmbient);
-  // The view table as baked (bakeViewTable): its size, and the sun it was baked for, which
-  // the sky pass finds again as dot(sun, uUp) with uUp = +Y.
-  i1("uSky.viewTableWidth", features_.viewTable ? viewWidth_ : 0);
-  i1("uSky.viewTableHeight", features_.viewTable ? viewHeight_ : 0);
-  f1("uSky.viewTableMuS", std::clamp(p.sunDirection.y, -1.0f, 1.0f));
   // The tables' samplers (absent, -1, where a pass does not read them).
   i1("uTransmittance", kTableUnit);
   i1("uCloudNoise", kCloudNoiseUnit);
@@ -694,10 +681,6 @@ void GpuSkyRenderer::uploadSkyParams(unsigned program) {
   f3("uSunTransmittance", previewSunTransmittance_);
   f3("uSunTransmittanceSlope", previewSunTransmittanceSlope_);
   for (int i = 0; i < kMsPlaneCount; ++i) i1(kMsSamplers[i], kMsUnits[i]);
-  i1("uSky.msTableWidth", features_.multipleScattering ? kMsTableWidth : 0);
-  i1("uSky.msTableHeight", features_.multipleScattering ? kMsTableHeight : 0);
-  f1("uSky.multipleScattering", p.multipleScattering);
-  f3("uSky.groundAlbedo", p.groundAlbedo);
   f3("uUp", glm::vec3(0.0f, 1.0f, 0.0f));
   // The pattern layer goes in a uniform buffer (14 KB, std140 == the C++ layout, see
   // pattern.h's static_asserts), bound at point 1.

@@ -1,5 +1,7 @@
 #include "sky_core/sky_params.h"
 
+#include "aoas_sky_params_fields.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -127,43 +129,27 @@ int toneOperatorId(ToneOperator op) {
   return gpu::kToneExposure;
 }
 
+namespace {
+int floatOf(int v) { return v; }
+float floatOf(double v) { return float(v); }
+glm::vec3 floatOf(const glm::dvec3& v) { return glm::vec3(v); }
+}  // namespace
+
+// The list is the whole struct (no padding between its 4-byte scalars and vec3s), so nothing
+// is left out of the copy below, the GPU upload or `aoas params`.
+#define AOAS_FIELD_SIZE(type, name) +sizeof(gpu::SkyParams::name)
+static_assert(sizeof(gpu::SkyParams) == 0 AOAS_SKY_PARAMS_FIELDS(AOAS_FIELD_SIZE));
+#undef AOAS_FIELD_SIZE
+#define AOAS_FIELD_SIZE(type, name) +sizeof(dbl::SkyParams::name)
+static_assert(sizeof(dbl::SkyParams) == 0 AOAS_SKY_PARAMS_FIELDS(AOAS_FIELD_SIZE));
+#undef AOAS_FIELD_SIZE
+
+// Every field (AOAS_SKY_PARAMS_FIELDS: the struct's own list), in float.
 gpu::SkyParams toFloat(const dbl::SkyParams& d) {
   gpu::SkyParams f{};
-  f.model = d.model;
-  f.viewSamples = d.viewSamples;
-  f.lightSamples = d.lightSamples;
-  f.groundMode = d.groundMode;
-  f.transmittanceWidth = d.transmittanceWidth;
-  f.transmittanceHeight = d.transmittanceHeight;
-  f.viewTableWidth = d.viewTableWidth;
-  f.viewTableHeight = d.viewTableHeight;
-  f.viewTableMuS = float(d.viewTableMuS);
-  f.msTableWidth = d.msTableWidth;
-  f.msTableHeight = d.msTableHeight;
-  f.multipleScattering = float(d.multipleScattering);
-  f.planetRadius = float(d.planetRadius);
-  f.atmosphereHeight = float(d.atmosphereHeight);
-  f.rayleighScaleHeight = float(d.rayleighScaleHeight);
-  f.mieScaleHeight = float(d.mieScaleHeight);
-  f.ozoneCenter = float(d.ozoneCenter);
-  f.ozoneHalfWidth = float(d.ozoneHalfWidth);
-  f.viewerAltitude = float(d.viewerAltitude);
-  f.mieG = float(d.mieG);
-  f.rayleighScattering = glm::vec3(d.rayleighScattering);
-  f.mieScattering = glm::vec3(d.mieScattering);
-  f.mieExtinction = glm::vec3(d.mieExtinction);
-  f.ozoneAbsorption = glm::vec3(d.ozoneAbsorption);
-  f.oneilRayleigh = glm::vec3(d.oneilRayleigh);
-  f.oneilMieScattering = glm::vec3(d.oneilMieScattering);
-  f.oneilExtinction = glm::vec3(d.oneilExtinction);
-  f.sunIlluminance = glm::vec3(d.sunIlluminance);
-  f.sunDirection = glm::vec3(d.sunDirection);
-  f.sunAngularRadius = float(d.sunAngularRadius);
-  f.sunLimbDarkening = float(d.sunLimbDarkening);
-  f.sunDiskRadiance = glm::vec3(d.sunDiskRadiance);
-  f.groundColor = glm::vec3(d.groundColor);
-  f.groundAlbedo = glm::vec3(d.groundAlbedo);
-  f.groundAmbient = glm::vec3(d.groundAmbient);
+#define AOAS_COPY_FIELD(type, name) f.name = floatOf(d.name);
+  AOAS_SKY_PARAMS_FIELDS(AOAS_COPY_FIELD)
+#undef AOAS_COPY_FIELD
   return f;
 }
 

@@ -4,13 +4,13 @@ namespace sky {
 
 TierDefaults tierDefaults(ModelTier tier) {
   switch (tier) {
-    case ModelTier::ONeil: return {5, 1};         // light path is analytic in this tier
-    case ModelTier::Integrated: return {32, 12};
-    case ModelTier::Reference: return {64, 16};   // Gauss-Legendre segments of 8 nodes
-    case ModelTier::Lut: return {30, 1};          // 20 + 10 (Richardson); the light path is a table read
-    case ModelTier::Auto: return {30, 1};         // resolved to a tier before use
+    case ModelTier::ONeil: return kOneilDefaults;
+    case ModelTier::Integrated: return kIntegratedDefaults;
+    case ModelTier::Reference: return kReferenceDefaults;
+    case ModelTier::Lut: return kLutDefaults;
+    case ModelTier::Auto: return kLutDefaults;  // resolved to a tier before use
   }
-  return {5, 1};
+  return kOneilDefaults;
 }
 
 const char* toString(ModelTier tier) {

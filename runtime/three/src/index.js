@@ -30,20 +30,21 @@ import {
   multipleScatteringOrderBakeShader,
   cloudNoiseBakeShader,
 } from './shaders.js';
-import { cloudNoise as kCloudNoise } from '../generated/aoas-generated.js';
+import { cloudNoise as kCloudNoise, skyParamsFields } from '../generated/aoas-generated.js';
 
 export { StyleError, loadStyle, normalizeStyle, defaultStyle, decodePointer };
 
 const kMinThreeRevision = 162;  // package.json's peerDependencies; tested on r162 and r187
 const PATTERN_BINDING = 0;  // the uniform block's binding point (every program's default)
-const VECTOR_FIELDS = new Set([
-  'rayleighScattering', 'mieScattering', 'mieExtinction', 'ozoneAbsorption', 'oneilRayleigh', 'oneilMieScattering',
-  'oneilExtinction', 'sunIlluminance', 'sunDirection', 'sunDiskRadiance', 'groundColor', 'groundAlbedo', 'groundAmbient',
-]);
-
+// The SkyParams struct uniform's value: every field of the shader's struct (the generated list,
+// from shaders/sky_types.glsl), its vec3s as THREE.Vector3; a field the parameters lack is a bug.
 function skyUniformValue(p) {
   const value = {};
-  for (const [k, v] of Object.entries(p)) value[k] = VECTOR_FIELDS.has(k) ? new THREE.Vector3(v[0], v[1], v[2]) : v;
+  for (const { name, type } of skyParamsFields) {
+    const v = p[name];
+    if (v === undefined) throw new Error(`aoas-sky-three: internal error: SkyParams.${name} was not made`);
+    value[name] = type === 'Real3' ? new THREE.Vector3(v[0], v[1], v[2]) : v;
+  }
   return value;
 }
 

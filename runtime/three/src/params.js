@@ -3,7 +3,7 @@
 // pattern.cpp; the constants are the shaders' own, shaders/*_types.glsl). The tests compare what
 // this writes with what `aoas params` prints for every preset, field by field.
 
-import { msTable } from '../generated/aoas-generated.js';
+import { msTable, tierDefaults } from '../generated/aoas-generated.js';
 import { own } from './style.js';
 
 const DEG = Math.PI / 180;
@@ -33,7 +33,7 @@ const kSplineSegmentsPerSpan = 16;
 const kMinPatternAngleDeg = 1e-3;
 const kMaxLatticeCoordinate = 65536;
 const kSamePointChord = 1e-6;
-const kTierDefaults = table({ oneil: [5, 1], integrated: [32, 12], lut: [30, 1] });
+const kTierDefaults = table(tierDefaults);  // sky_core/include/sky_core/style.h's, generated
 // The cloud tiers (sky_core/src/pattern.cpp's cloudTierSettings): [id, view step scale, shadow
 // steps]; "auto" is resolved before the parameters are made (auto.js), unresolved it is balanced.
 const kCloudTiers = table({ full: [0, 2, 3], balanced: [1, 1, 3], fast: [2, 0.5, 2] });

@@ -174,11 +174,16 @@ struct Style {
   nlohmann::json unknown = nlohmann::json::object();
 };
 
-// Sample counts each tier uses when the style does not set them (documented in README).
+// Sample counts each tier uses when the style does not set them (docs/style-format.md); the
+// three.js runtime's build reads them from these lines.
 struct TierDefaults {
   int viewSamples;
   int lightSamples;
 };
+inline constexpr TierDefaults kOneilDefaults{5, 1};        // the light path is analytic in this tier
+inline constexpr TierDefaults kIntegratedDefaults{32, 12};
+inline constexpr TierDefaults kLutDefaults{30, 1};         // 20 + 10 (Richardson); the light path is a table read
+inline constexpr TierDefaults kReferenceDefaults{64, 16};  // Gauss-Legendre segments of 8 nodes
 TierDefaults tierDefaults(ModelTier tier);
 
 // Limits that keep every tier finite and affordable; the model clamps to them.
