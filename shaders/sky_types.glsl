@@ -59,11 +59,11 @@ struct SkyParams {
   Real ozoneCenter;           // altitude of the ozone tent's peak, km
   Real ozoneHalfWidth;        // half width of the tent, km (0 = no ozone)
   Real viewerAltitude;        // km above the ground, >= 0
-  Real mieG;                  // Cornette-Shanks asymmetry, clamped to [-0.999, 0.999]
 
   Real3 rayleighScattering;   // beta_R, 1/km, per channel
   Real3 mieScattering;        // beta_M,s, 1/km
   Real3 mieExtinction;        // beta_M,s + Mie absorption, 1/km
+  Real mieG;                  // Cornette-Shanks asymmetry, clamped to [-0.999, 0.999]
   Real3 ozoneAbsorption;      // 1/km at the tent's peak (0 when disabled)
 
   // O'Neil tier: the same coefficients mapped onto his fixed geometry so that the vertical
