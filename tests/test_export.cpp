@@ -688,6 +688,55 @@ TEST_CASE("each format reads back through OpenImageIO within its precision, with
   }
 }
 
+// The sidecar is built from what an export planned and measured, without a renderer: the files
+// in the order given, each face's basis, the sun as the ground sees it in the engine's axes, the
+// SH as accumulated, and the style itself.
+TEST_CASE("the sidecar is built without rendering: the files, the faces, the sun and the SH as given") {
+  const Style style = sunStyle(60, 20);
+  ExportOptions o;
+  o.target = EngineTarget::Unreal;
+  o.size = 32;
+  ShAccumulator sh;
+  for (int i = 0; i < 9; ++i) sh.coefficients[size_t(i)] = glm::dvec3(0.1 * i, 0.2 * i, -0.05 * i);
+  sh.solidAngle = 4.0 * kPi;
+  const std::vector<std::string> images = {"out/x_equirect.hdr"};
+  const nlohmann::ordered_json side = buildSidecar(style, o, CubeLayout::Equirect, ImageFormat::Hdr, images, sh);
+  CHECK(side.at("format") == "aoas-export");
+  CHECK(side.at("target") == "unreal");
+  CHECK(side.at("layout") == "equirect");
+  CHECK(side.at("faceSize") == 32);
+  CHECK(side.at("files").size() == 1);
+  CHECK(side.at("files")[0].at("file") == "x_equirect.hdr");
+  CHECK_FALSE(side.contains("cubeLookup"));
+  CHECK(side.contains("equirect"));
+  const GroundSun sun = groundSun(style);
+  const TargetConvention& t = targetConvention(EngineTarget::Unreal);
+  const glm::dvec3 engine = styleToWorld(t) * sun.direction;
+  for (int c = 0; c < 3; ++c) {
+    CHECK(side.at("sun").at("direction")[size_t(c)].get<double>() == doctest::Approx(sun.direction[c]));
+    CHECK(side.at("sun").at("directionEngine")[size_t(c)].get<double>() == doctest::Approx(engine[c]));
+  }
+  CHECK(side.at("sun").at("intensity").get<double>() == doctest::Approx(sun.intensity));
+  for (int i = 0; i < 9; ++i)
+    for (int c = 0; c < 3; ++c)
+      CHECK(side.at("irradianceSH").at("coefficients")[size_t(i)][size_t(c)].get<double>() ==
+            doctest::Approx(sh.coefficients[size_t(i)][c]));
+  CHECK(side.at("irradianceSH").at("solidAngle").get<double>() == doctest::Approx(4.0 * kPi));
+  CHECK(side.at("style") == styleToJson(style));
+  // Faces: one entry per face, in the order given, each with its face and basis.
+  std::vector<std::string> faces;
+  for (int f = 0; f < 6; ++f) faces.push_back("out/x_" + std::string(kFaceIds[size_t(f)]) + ".exr");
+  o.target = EngineTarget::OpenGL;
+  const nlohmann::ordered_json cube = buildSidecar(style, o, CubeLayout::Faces, ImageFormat::Exr, faces, sh);
+  REQUIRE(cube.at("files").size() == 6);
+  CHECK(cube.contains("cubeLookup"));
+  for (int f = 0; f < 6; ++f) {
+    CHECK(cube.at("files")[size_t(f)].at("face") == kFaceAxes[size_t(f)]);
+    const ViewBasis b = targetFaceBasis(targetConvention(EngineTarget::OpenGL), f);
+    for (int c = 0; c < 3; ++c) CHECK(cube.at("files")[size_t(f)].at("forward")[size_t(c)].get<double>() == doctest::Approx(b.forward[c]));
+  }
+}
+
 TEST_CASE("an export's images carry the style, and its sidecar describes exactly what was written") {
   const Style style = sunStyle(60, 20);
   for (ImageFormat format : {ImageFormat::Exr, ImageFormat::Hdr, ImageFormat::Png}) {

@@ -84,171 +84,159 @@ GroundSun groundSun(const Style& style) {
   return {p.sunDirection, intensity > 0 ? E / intensity : glm::dvec3(0.0), intensity};
 }
 
-ExportResult exportSky(const Style& style, const ExportOptions& options,
-                       const std::function<void(const ExportProgress&)>& progress, const std::atomic<bool>* cancel) {
-  const auto start = std::chrono::steady_clock::now();
-  ExportResult result;
-  const TargetConvention& target = targetConvention(options.target);
-  const CubeLayout layout = options.layout.value_or(target.defaultLayout);
-  const ImageFormat format = options.format.value_or(target.defaultFormat);
-  std::vector<fs::path> madeFolders;  // the folders this export created, deepest last
-  auto fail = [&](std::string message) {
-    result.error = std::move(message);
-    std::error_code ignored;
-    for (auto it = madeFolders.rbegin(); it != madeFolders.rend(); ++it) fs::remove(*it, ignored);  // only if empty
-    madeFolders.clear();
-    return result;
-  };
+namespace {
 
+// What an export will write, settled before anything is rendered: the target's layout and format
+// (checked against what the engine loads), the size (against the limits), the output folder (made
+// if missing, and what was made, to take back on failure), and the files' paths.
+struct ExportPlan {
+  const TargetConvention* target = nullptr;
+  CubeLayout layout = CubeLayout::Faces;
+  ImageFormat format = ImageFormat::Exr;
+  fs::path dir;
+  std::vector<std::string> images;  // in the order they are written
+  std::string sidecar;
+  std::vector<fs::path> madeFolders;  // the folders this export created, deepest last
+};
+
+// Takes back the folders an export made (only those still empty).
+void removeMadeFolders(std::vector<fs::path>& made) {
+  std::error_code ignored;
+  for (auto it = made.rbegin(); it != made.rend(); ++it) fs::remove(*it, ignored);
+  made.clear();
+}
+
+// The plan, or the reason it cannot be made (then nothing is left on disk).
+std::string planExport(const Style& style, const ExportOptions& options, ExportPlan& plan) {
+  const TargetConvention& target = targetConvention(options.target);
+  plan.target = &target;
+  plan.layout = options.layout.value_or(target.defaultLayout);
+  plan.format = options.format.value_or(target.defaultFormat);
   // Arguments first, before anything is rendered or written.
-  if (std::find(target.layouts.begin(), target.layouts.end(), layout) == target.layouts.end()) {
+  if (std::find(target.layouts.begin(), target.layouts.end(), plan.layout) == target.layouts.end()) {
     std::string supported;
     for (CubeLayout l : target.layouts) supported += (supported.empty() ? "" : ", ") + std::string(toString(l));
-    return fail(std::string("--layout ") + toString(layout) + ": " + target.displayName + " loads " + supported +
-                (target.layoutsWhy.empty() ? "" : " (" + target.layoutsWhy + ")"));
+    return std::string("--layout ") + toString(plan.layout) + ": " + target.displayName + " loads " + supported +
+           (target.layoutsWhy.empty() ? "" : " (" + target.layoutsWhy + ")");
   }
   if (options.size < 1 || options.size > kMaxExportSize)
-    return fail("--size: expected a face size in [1, " + std::to_string(kMaxExportSize) + "], got " +
-                std::to_string(options.size));
-  if (layoutPixels(layout, options.size) * 3 * sizeof(float) > kMaxExportBytes)
-    return fail("--size " + std::to_string(options.size) + ": a " + toString(layout) + " image would need " +
-                std::to_string(layoutPixels(layout, options.size) * 12 >> 20) + " MiB (at most " +
-                std::to_string(kMaxExportBytes >> 20) + " MiB)");
+    return "--size: expected a face size in [1, " + std::to_string(kMaxExportSize) + "], got " + std::to_string(options.size);
+  if (layoutPixels(plan.layout, options.size) * 3 * sizeof(float) > kMaxExportBytes)
+    return "--size " + std::to_string(options.size) + ": a " + toString(plan.layout) + " image would need " +
+           std::to_string(layoutPixels(plan.layout, options.size) * 12 >> 20) + " MiB (at most " +
+           std::to_string(kMaxExportBytes >> 20) + " MiB)";
   std::error_code ec;
-  const fs::path dir(options.outputDir.empty() ? "." : options.outputDir);
+  plan.dir = fs::path(options.outputDir.empty() ? "." : options.outputDir);
   // A missing output folder is made, as mkdir -p would; only what cannot be made is refused.
   // It is made last among the checks below that need nothing on disk, so a refused export
   // leaves no folder behind either.
-  if (!fs::exists(dir, ec)) {
-    for (fs::path p = fs::absolute(dir, ec); !p.empty() && !fs::exists(p, ec); p = p.parent_path()) {
-      madeFolders.insert(madeFolders.begin(), p);
+  if (!fs::exists(plan.dir, ec)) {
+    for (fs::path p = fs::absolute(plan.dir, ec); !p.empty() && !fs::exists(p, ec); p = p.parent_path()) {
+      plan.madeFolders.insert(plan.madeFolders.begin(), p);
       if (p == p.parent_path()) break;
     }
-    fs::create_directories(dir, ec);
-    if (ec)  // fail() takes back any part of the path that was made
-      return fail(options.outputDir + ": cannot create the output folder: " + ec.message());
+    fs::create_directories(plan.dir, ec);
+    if (ec) return options.outputDir + ": cannot create the output folder: " + ec.message();
   }
-  if (!fs::is_directory(dir, ec)) return fail(options.outputDir + ": is not a folder");
-  if (::access(dir.c_str(), W_OK) != 0) return fail(options.outputDir + ": output folder is not writable: " + std::strerror(errno));
+  if (!fs::is_directory(plan.dir, ec)) return options.outputDir + ": is not a folder";
+  if (::access(plan.dir.c_str(), W_OK) != 0)
+    return options.outputDir + ": output folder is not writable: " + std::strerror(errno);
 
   const std::string stem = safeFileStem(options.baseName.empty() ? style.name : options.baseName);
-  const std::vector<std::string> images = plannedImageFiles(options, stem, layout, format);
-  const std::string sidecar = (dir / (stem + ".aoas.json")).string();
+  plan.images = plannedImageFiles(options, stem, plan.layout, plan.format);
+  plan.sidecar = (plan.dir / (stem + ".aoas.json")).string();
   if (!options.force) {
-    for (const std::string& f : images)
-      if (fs::exists(f, ec)) return fail(f + ": exists (use --force to overwrite)");
-    if (fs::exists(sidecar, ec)) return fail(sidecar + ": exists (use --force to overwrite)");
+    for (const std::string& f : plan.images)
+      if (fs::exists(f, ec)) return f + ": exists (use --force to overwrite)";
+    if (fs::exists(plan.sidecar, ec)) return plan.sidecar + ": exists (use --force to overwrite)";
   }
   // Not even --force replaces a folder: found now, before anything is written, rather than
   // by the last renames after others have already replaced their files.
-  for (const std::string& f : images)
-    if (fs::is_directory(f, ec)) return fail(f + ": is a folder");
-  if (fs::is_directory(sidecar, ec)) return fail(sidecar + ": is a folder");
+  for (const std::string& f : plan.images)
+    if (fs::is_directory(f, ec)) return f + ": is a folder";
+  if (fs::is_directory(plan.sidecar, ec)) return plan.sidecar + ": is a folder";
+  return "";
+}
 
-  // The renderer: the GPU if asked and possible, else the CPU with a warning.
+// The renderer: the GPU if asked and possible, else the CPU with a warning.
+std::unique_ptr<SkyRenderer> chooseRenderer(const Style& style, const ExportOptions& options,
+                                            std::vector<std::string>& warnings) {
   std::unique_ptr<SkyRenderer> renderer;
   if (options.backend == Backend::Gpu) {
     std::string why;
     renderer = makeGpuRenderer(style, options.model, &why);
-    if (!renderer) result.warnings.push_back("no GPU renderer (" + why + "); rendering on the CPU instead");
+    if (!renderer) warnings.push_back("no GPU renderer (" + why + "); rendering on the CPU instead");
   }
   if (!renderer) renderer = makeCpuRenderer(style, options.model, options.threads);
-  result.backendDescription = renderer->description();
-  const int limit = renderer->maxImageSize();
-  const int widest = layout == CubeLayout::Equirect ? 2 * options.size : options.size;
-  if (widest > limit)
-    return fail("--size " + std::to_string(options.size) + ": the renderer draws at most " + std::to_string(limit) +
-                " pixels across (" + renderer->description() + ")");
+  return renderer;
+}
 
-  const std::string styleJson = serializeStyle(style);
-  ImageWriteOptions writeOptions;
-  writeOptions.tonemap = style.tonemap;
-  writeOptions.exrHalf = !options.exrFloat;
-  writeOptions.png16 = options.png16;
-  writeOptions.styleJson = styleJson;
-  writeOptions.attributes = {{"aoas:target", toString(options.target)}, {"aoas:layout", toString(layout)}};
+// The images' metadata: the style, the target and the layout.
+ImageWriteOptions imageWriteOptions(const Style& style, const ExportOptions& options, const ExportPlan& plan) {
+  ImageWriteOptions o;
+  o.tonemap = style.tonemap;
+  o.exrHalf = !options.exrFloat;
+  o.png16 = options.png16;
+  o.styleJson = serializeStyle(style);
+  o.attributes = {{"aoas:target", toString(options.target)}, {"aoas:layout", toString(plan.layout)}};
   // OpenEXR's standard envmap attribute (ImfEnvmapAttribute; OpenImageIO writes it from
   // "textureformat"): only for what matches OpenEXR's own layouts. Our lat-long is
   // OpenEXR's (centre +Z) after the target's yaw; strips and crosses are not OpenEXR's cube
   // (N x 6N, its own face orientation), so they carry no envmap claim.
-  if (layout == CubeLayout::Equirect && format == ImageFormat::Exr)
-    writeOptions.attributes.emplace_back("textureformat", "LatLong Environment");
+  if (plan.layout == CubeLayout::Equirect && plan.format == ImageFormat::Exr)
+    o.attributes.emplace_back("textureformat", "LatLong Environment");
+  return o;
+}
 
-  const int renders = layout == CubeLayout::Equirect ? 1 : 6;
-  int rendered = 0;
-  auto report = [&](double within, const std::string& stage) {
-    if (progress) progress({std::min(1.0, (rendered + within) / (renders + 1.0)), stage});
-  };
-  size_t clamped = 0;
-  // Every file is first written under a staged name in the output folder and renamed only
-  // when the whole set is done: a failed or cancelled export leaves no image behind and
-  // never touches an existing file.
-  // (The staged write, sky_core/staged_write.h: each file checked to its last byte and flushed.)
-  std::vector<std::pair<std::string, std::string>> staged;  // (staged path, final path)
-  auto cleanup = [&] {
-    for (const auto& [temp, final] : staged) abandonStagedFile(temp);
-    for (auto it = madeFolders.rbegin(); it != madeFolders.rend(); ++it) fs::remove(*it, ec);  // only if empty
-  };
-  auto cancelled = [&] { return cancel && cancel->load(); };
-  auto stage = [&](const std::string& path, std::string_view bytes) -> bool {
+// An export's files, each written under a staged name in the output folder and renamed into
+// place only when the whole set is done (sky_core/staged_write.h: each file checked to its last
+// byte and flushed): a failed or cancelled export leaves no image behind and never touches an
+// existing file.
+class StagedFiles {
+ public:
+  ~StagedFiles() { abandon(); }
+  // Stages `bytes` for `path`; "" or "PATH: cannot write: why".
+  std::string stage(const std::string& path, std::string_view bytes) {
     std::string temp;
-    if (const std::string reason = stageFile(path, bytes, &temp); !reason.empty()) {
-      result.error = path + ": cannot write: " + reason;
-      return false;
-    }
-    staged.emplace_back(temp, path);
-    return true;
-  };
-  auto write = [&](const std::string& path, RgbImage& image) -> bool {
-    report(0.0, "writing " + fs::path(path).filename().string());
-    ImageWriteReport rep;
-    std::vector<unsigned char> bytes;
-    if (std::string error = encodeImage(path, image, writeOptions, bytes, &rep); !error.empty()) {
-      result.error = std::move(error);
-      return false;
-    }
-    clamped += rep.clampedToHalf;
-    return stage(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
-  };
-
-  ShAccumulator sh;  // the exported radiance, for the sidecar's irradiance
-  if (layout == CubeLayout::Equirect) {
-    RgbImage pano = renderer->renderEquirect(2 * options.size, options.size, panoramaYawRadians(target),
-                                             [&](double f) { report(f, "rendering the panorama"); });
-    rendered = 1;
-    if (cancelled()) return fail("cancelled");
-    if (pano.pixels.empty()) return fail(renderer->lastError());
-    accumulateShEquirect(sh, pano, panoramaYawRadians(target));
-    if (!write(images[0], pano)) return cleanup(), result;
-  } else {
-    RgbImage assembled;
-    if (layout == CubeLayout::Strip) assembled = {6 * options.size, options.size, {}};
-    if (layout == CubeLayout::Cross) assembled = {4 * options.size, 3 * options.size, {}};
-    if (layout != CubeLayout::Faces) assembled.pixels.assign(size_t(assembled.width) * assembled.height * 3, 0.0f);
-    for (int face = 0; face < 6; ++face) {
-      if (cancelled()) return cleanup(), fail("cancelled");
-      const std::string rendering = std::string("rendering ") + kFaceAxes[size_t(face)];
-      RgbImage img = renderer->renderView(targetFaceBasis(target, face), options.size, options.size,
-                                          [&](double f) { report(f, rendering); });
-      ++rendered;
-      if (img.pixels.empty()) return cleanup(), fail(renderer->lastError());
-      accumulateSh(sh, img, targetFaceBasis(target, face));  // before writing: PNG tone-maps
-      if (layout == CubeLayout::Faces) {
-        if (!write(images[size_t(face)], img)) return cleanup(), result;  // streamed: one face in memory
-      } else if (layout == CubeLayout::Strip) {
-        paste(assembled, img, face, 0);
-      } else {
-        for (int cy = 0; cy < 3; ++cy)
-          for (int cx = 0; cx < 4; ++cx)
-            if (kCrossCells[cy][cx] == face) paste(assembled, img, cx, cy);
-      }
-    }
-    if (layout != CubeLayout::Faces && !write(images[0], assembled)) return cleanup(), result;
+    if (const std::string reason = stageFile(path, bytes, &temp); !reason.empty()) return path + ": cannot write: " + reason;
+    staged_.emplace_back(temp, path);
+    return "";
   }
-  if (clamped > 0)
-    result.warnings.push_back(std::to_string(clamped) +
-                              " values above 65504 were clamped to fit half float (the sun disk?); use --exr-float");
+  // Renames every staged file into place, in order; on a failure takes back those renamed where
+  // no file was before, and says which failed. `committed` receives the final paths.
+  std::string commit(std::vector<std::string>& committed) {
+    std::error_code ec;
+    std::vector<std::string> created;  // renamed into place where no file was before
+    for (size_t i = 0; i < staged_.size(); ++i) {
+      const auto& [temp, final] = staged_[i];
+      const bool existed = fs::exists(final, ec);
+      if (const std::string reason = commitStagedFile(temp, final); !reason.empty()) {
+        for (size_t j = i; j < staged_.size(); ++j) abandonStagedFile(staged_[j].first);
+        staged_.clear();
+        for (const std::string& f : created) fs::remove(f, ec);  // no partial set is left behind
+        committed.clear();
+        return final + ": cannot write: " + reason;
+      }
+      if (!existed) created.push_back(final);
+      committed.push_back(final);
+    }
+    staged_.clear();
+    return "";
+  }
+  void abandon() {
+    for (const auto& [temp, final] : staged_) abandonStagedFile(temp);
+    staged_.clear();
+  }
 
+ private:
+  std::vector<std::pair<std::string, std::string>> staged_;  // (staged path, final path)
+};
+
+}  // namespace
+
+nlohmann::ordered_json buildSidecar(const Style& style, const ExportOptions& options, CubeLayout layout,
+                                    ImageFormat format, const std::vector<std::string>& images, const ShAccumulator& sh) {
+  const TargetConvention& target = targetConvention(options.target);
   // The sidecar: the style, the conventions used, and the sun as the ground sees it.
   nlohmann::ordered_json side;
   side["format"] = "aoas-export";
@@ -316,24 +304,97 @@ ExportResult exportSky(const Style& style, const ExportOptions& options,
   }
   side["howToLoad"] = target.howToLoad;
   side["style"] = styleToJson(style);
-  if (!stage(sidecar, side.dump(2) + "\n")) {
-    const std::string error = result.error;
-    cleanup();
-    return fail(error);
-  }
-  if (cancelled()) return cleanup(), fail("cancelled");
-  std::vector<std::string> created;  // renamed into place where no file was before
-  for (const auto& [temp, final] : staged) {
-    const bool existed = fs::exists(final, ec);
-    if (const std::string reason = commitStagedFile(temp, final); !reason.empty()) {
-      cleanup();
-      for (const std::string& f : created) fs::remove(f, ec);  // no partial set is left behind
-      result.files.clear();
-      return fail(final + ": cannot write: " + reason);
+  return side;
+}
+
+// The stages: the plan (checks, folder, names), the renderer, the layout rendered and its images
+// staged (their radiance summed into the irradiance SH as they go), the sidecar built and staged,
+// then the whole set committed. Any failure takes back what was staged and the folders made.
+ExportResult exportSky(const Style& style, const ExportOptions& options,
+                       const std::function<void(const ExportProgress&)>& progress, const std::atomic<bool>* cancel) {
+  const auto start = std::chrono::steady_clock::now();
+  ExportResult result;
+  ExportPlan plan;
+  StagedFiles staged;
+  auto fail = [&](std::string message) {
+    staged.abandon();
+    removeMadeFolders(plan.madeFolders);
+    result.error = std::move(message);
+    result.files.clear();
+    return result;
+  };
+  if (std::string error = planExport(style, options, plan); !error.empty()) return fail(std::move(error));
+  const TargetConvention& target = *plan.target;
+
+  const std::unique_ptr<SkyRenderer> renderer = chooseRenderer(style, options, result.warnings);
+  result.backendDescription = renderer->description();
+  const int widest = plan.layout == CubeLayout::Equirect ? 2 * options.size : options.size;
+  if (widest > renderer->maxImageSize())
+    return fail("--size " + std::to_string(options.size) + ": the renderer draws at most " +
+                std::to_string(renderer->maxImageSize()) + " pixels across (" + renderer->description() + ")");
+
+  const ImageWriteOptions writeOptions = imageWriteOptions(style, options, plan);
+  const int renders = plan.layout == CubeLayout::Equirect ? 1 : 6;
+  int rendered = 0;
+  auto report = [&](double within, const std::string& stage) {
+    if (progress) progress({std::min(1.0, (rendered + within) / (renders + 1.0)), stage});
+  };
+  auto cancelled = [&] { return cancel && cancel->load(); };
+  size_t clamped = 0;
+  // Encodes an image and stages it; "" or the reason.
+  auto write = [&](const std::string& path, RgbImage& image) -> std::string {
+    report(0.0, "writing " + fs::path(path).filename().string());
+    ImageWriteReport rep;
+    std::vector<unsigned char> bytes;
+    if (std::string error = encodeImage(path, image, writeOptions, bytes, &rep); !error.empty()) return error;
+    clamped += rep.clampedToHalf;
+    return staged.stage(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+  };
+
+  ShAccumulator sh;  // the exported radiance, for the sidecar's irradiance
+  if (plan.layout == CubeLayout::Equirect) {
+    RgbImage pano = renderer->renderEquirect(2 * options.size, options.size, panoramaYawRadians(target),
+                                             [&](double f) { report(f, "rendering the panorama"); });
+    rendered = 1;
+    if (cancelled()) return fail("cancelled");
+    if (pano.pixels.empty()) return fail(renderer->lastError());
+    accumulateShEquirect(sh, pano, panoramaYawRadians(target));
+    if (std::string error = write(plan.images[0], pano); !error.empty()) return fail(std::move(error));
+  } else {
+    RgbImage assembled;
+    if (plan.layout == CubeLayout::Strip) assembled = {6 * options.size, options.size, {}};
+    if (plan.layout == CubeLayout::Cross) assembled = {4 * options.size, 3 * options.size, {}};
+    if (plan.layout != CubeLayout::Faces) assembled.pixels.assign(size_t(assembled.width) * assembled.height * 3, 0.0f);
+    for (int face = 0; face < 6; ++face) {
+      if (cancelled()) return fail("cancelled");
+      const std::string rendering = std::string("rendering ") + kFaceAxes[size_t(face)];
+      RgbImage img = renderer->renderView(targetFaceBasis(target, face), options.size, options.size,
+                                          [&](double f) { report(f, rendering); });
+      ++rendered;
+      if (img.pixels.empty()) return fail(renderer->lastError());
+      accumulateSh(sh, img, targetFaceBasis(target, face));  // before writing: PNG tone-maps
+      if (plan.layout == CubeLayout::Faces) {
+        // Streamed: one face in memory at a time.
+        if (std::string error = write(plan.images[size_t(face)], img); !error.empty()) return fail(std::move(error));
+      } else if (plan.layout == CubeLayout::Strip) {
+        paste(assembled, img, face, 0);
+      } else {
+        for (int cy = 0; cy < 3; ++cy)
+          for (int cx = 0; cx < 4; ++cx)
+            if (kCrossCells[cy][cx] == face) paste(assembled, img, cx, cy);
+      }
     }
-    if (!existed) created.push_back(final);
-    result.files.push_back(final);
+    if (plan.layout != CubeLayout::Faces)
+      if (std::string error = write(plan.images[0], assembled); !error.empty()) return fail(std::move(error));
   }
+  if (clamped > 0)
+    result.warnings.push_back(std::to_string(clamped) +
+                              " values above 65504 were clamped to fit half float (the sun disk?); use --exr-float");
+
+  const nlohmann::ordered_json side = buildSidecar(style, options, plan.layout, plan.format, plan.images, sh);
+  if (std::string error = staged.stage(plan.sidecar, side.dump(2) + "\n"); !error.empty()) return fail(std::move(error));
+  if (cancelled()) return fail("cancelled");
+  if (std::string error = staged.commit(result.files); !error.empty()) return fail(std::move(error));
   if (progress) progress({1.0, "done"});
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;

@@ -10,7 +10,10 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "sky_core/style.h"
+#include "sky_export/irradiance_sh.h"
 #include "sky_export/renderer.h"
 #include "sky_export/targets.h"
 
@@ -62,6 +65,12 @@ std::vector<std::string> plannedImageFiles(const ExportOptions& options, const s
 ExportResult exportSky(const Style& style, const ExportOptions& options,
                        const std::function<void(const ExportProgress&)>& progress = {},
                        const std::atomic<bool>* cancel = nullptr);
+
+// The sidecar <name>.aoas.json of an export of `style` with `options` in `layout` and `format`:
+// the files it wrote (`images`, in order), its conventions, the sun as the ground sees it and the
+// exported radiance's irradiance SH (`sh`). Needs no renderer and writes nothing.
+nlohmann::ordered_json buildSidecar(const Style& style, const ExportOptions& options, CubeLayout layout,
+                                    ImageFormat format, const std::vector<std::string>& images, const ShAccumulator& sh);
 
 // The sun as the ground sees it (for engines to match their sun light to the sky):
 // direction (style frame), colour (normalised so its largest channel is 1) and intensity
