@@ -1647,6 +1647,27 @@ TEST_CASE("the cloud panorama: a camera turn draws the march's pixels within the
     REQUIRE(marched->setStyle(style, ModelTier::ONeil, &error));
     CHECK(panorama->cloudPanoramaRows() == 0);
     CHECK(panorama->renderView(basis, w, h).pixels == marched->renderView(basis, w, h).pixels);
+    // Reading while it fills (readWhileFilling): the filled rows from the table, the rest marched;
+    // half filled (the nadir up to the horizon and past it), a view up and one across the horizon.
+    auto partial = GpuSkyRenderer::createHeadless(style, ModelTier::ONeil, &error);
+    REQUIRE_MESSAGE(partial != nullptr, error);
+    partial->setCloudPanoramaWidth(1024, true);
+    REQUIRE(partial->setStyle(style, ModelTier::ONeil, &error));
+    CHECK(partial->renderView(basis, w, h).pixels == marched->renderView(basis, w, h).pixels);  // nothing filled
+    CHECK(partial->fillCloudPanorama(300) == 300);
+    CHECK_FALSE(partial->cloudPanoramaComplete());
+    for (double pitch : {6.0, 50.0}) {
+      Camera view = camera;
+      view.pitchDeg = pitch;
+      const ViewBasis b = cameraBasis(view, w, h);
+      const std::pair<double, double> measured = luminanceErrorOf(partial->renderView(b, w, h), marched->renderView(b, w, h));
+      const double rms = measured.first, p99 = measured.second;
+      CAPTURE(pitch);
+      CAPTURE(rms);
+      CAPTURE(p99);
+      CHECK(rms <= 0.06);
+      CHECK(p99 <= 0.25);
+    }
     // A clear sky has no panorama to fill.
     Style clear = style;
     clear.clouds.coverage = 0.0;
