@@ -1204,6 +1204,16 @@ TEST_CASE("the preview's sun-disk pass draws what one pass draws") {
 // tier's bound. lut: its view table's log/exp differ between llvmpipe and libm (<= 6e-4, see
 // above); in twilight the sky near the planet's shadow falls by decades per degree, so the float
 // rounding of a direction moves a pixel ~1000x more (measured: up to 4e-3).
+// The default style with a cumulus layer of this coverage and density.
+static Style cumulusLayerStyle(double coverage, double density) {
+  Style style = defaultStyle();
+  style.clouds.projection = CloudProjection::Layer;
+  style.clouds.type = CloudType::Cumulus;
+  style.clouds.coverage = coverage;
+  style.clouds.density = density;
+  return style;
+}
+
 static void checkFaceMatchesCpu(GpuSkyRenderer& gpu, SkyRenderer& cpu, int face, ModelTier tier, double sunElevation) {
   CAPTURE(face);
   const RgbImage a = gpu.renderView(glFaceBasis(face), 20, 20), b = cpu.renderView(glFaceBasis(face), 20, 20);
@@ -1271,11 +1281,7 @@ TEST_CASE("the cloud layer draws on the GPU what the CPU draws, every type and t
 TEST_CASE("every cloud tier draws on the GPU what the CPU draws") {
   int compared = 0;
   for (CloudTier cloudTier : {CloudTier::Full, CloudTier::Fast}) {
-    Style style = defaultStyle();
-    style.clouds.projection = CloudProjection::Layer;
-    style.clouds.type = CloudType::Cumulus;
-    style.clouds.coverage = 0.5;
-    style.clouds.density = 2.0;
+    Style style = cumulusLayerStyle(0.5, 2.0);
     style.sun.elevationDeg = 30.0;
     style.render.cloudTier = cloudTier;
     const std::string tierName = toString(cloudTier);
@@ -1291,11 +1297,7 @@ TEST_CASE("every cloud tier draws on the GPU what the CPU draws") {
 }
 
 TEST_CASE("the GPU renderer's cloud tier override draws what a style of that tier draws, and says when it is cheaper") {
-  Style style = defaultStyle();
-  style.clouds.projection = CloudProjection::Layer;
-  style.clouds.type = CloudType::Cumulus;
-  style.clouds.coverage = 0.5;
-  style.clouds.density = 2.0;
+  Style style = cumulusLayerStyle(0.5, 2.0);
   style.render.cloudTier = CloudTier::Balanced;
   Style fast = style;
   fast.render.cloudTier = CloudTier::Fast;
@@ -1586,11 +1588,7 @@ std::pair<double, double> luminanceErrorOf(const RgbImage& b, const RgbImage& a)
 // until it is complete, and after any edit of the sky, the layer is marched, to the bit; an edit
 // that changes neither the sky nor the layer (the exposure) keeps it. Measured: see the MESSAGE.
 TEST_CASE("the cloud panorama: a camera turn draws the march's pixels within the tier's bound, and no edit leaves it stale") {
-  Style style = defaultStyle();
-  style.clouds.projection = CloudProjection::Layer;
-  style.clouds.type = CloudType::Cumulus;
-  style.clouds.coverage = 0.45;
-  style.clouds.density = 2.5;
+  Style style = cumulusLayerStyle(0.45, 2.5);
   for (double elevation : {45.0, 6.0}) {
     CAPTURE(elevation);
     style.sun.elevationDeg = elevation;

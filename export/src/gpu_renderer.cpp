@@ -750,6 +750,14 @@ ViewTableRead GpuSkyRenderer::cloudViewTableRead() const {
   return features_.clouds && cloudPanoramaMode() != 2 ? ViewTableRead::Integrate : ViewTableRead::FromFeatures;
 }
 
+void GpuSkyRenderer::countFirstDraw() {
+  for (SkyPass& built : passes_)
+    if (built.program == active_ && !built.drawn) {
+      built.drawn = true;
+      ++firstDraws_;
+    }
+}
+
 int GpuSkyRenderer::cloudPanoramaMode() const {
   if (!panoramaTexture_ || panoramaRows_ <= 0) return 0;
   return panoramaRows_ >= panoramaHeight_ ? 2 : panoramaReadWhileFilling_ ? 1 : 0;
@@ -767,44 +775,28 @@ int GpuSkyRenderer::fillCloudPanorama(int rows) {
   const std::optional<CloudTier> override = cloudTierOverride_;
   if (override) setCloudTierOverride(std::nullopt);
   if (useSkyPass({int(GpuProjection::View), false, -1, ViewTableRead::Integrate, true, true, 3})) {
-    for (SkyPass& built : passes_)
-      if (built.program == active_ && !built.drawn) {
-        built.drawn = true;
-        ++firstDraws_;
-      }
+    countFirstDraw();
     setPanoramaUniforms();
-    GLint previous = 0, viewport[4] = {0, 0, 0, 0}, box[4] = {0, 0, 0, 0};
-    glGetIntegerv(GL_FRAMEBUFFER_BINDING, &previous);
-    glGetIntegerv(GL_VIEWPORT, viewport);
+    // The band's rows only (the scissor), drawn through the bakes' own target helper.
+    GLint box[4] = {0, 0, 0, 0};
     glGetIntegerv(GL_SCISSOR_BOX, box);
     const GLboolean scissorWas = glIsEnabled(GL_SCISSOR_TEST);
     const GLboolean blendWas = glIsEnabled(GL_BLEND);
-    glBindFramebuffer(GL_FRAMEBUFFER, panoramaFbo_);
-    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, panoramaTexture_, 0);
-    const GLenum buffer = GL_COLOR_ATTACHMENT0;
-    glDrawBuffers(1, &buffer);
-    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE) {
-      const int band = std::min(rows, panoramaHeight_ - panoramaRows_);
-      glDisable(GL_BLEND);
-      glViewport(0, 0, panoramaWidth_, panoramaHeight_);
-      glEnable(GL_SCISSOR_TEST);
-      glScissor(0, panoramaRows_, panoramaWidth_, band);
-      // The pass reads every table but the panorama it writes (unbound from its unit meanwhile).
-      bindTables();
-      bindOnUnits({{kCloudPanoramaUnit, 0}});
-      glBindVertexArray(vao_);
-      glDrawArrays(GL_TRIANGLES, 0, 3);
-      glBindVertexArray(0);
-      bindOnUnits({{kCloudPanoramaUnit, panoramaTexture_}});
+    const int band = std::min(rows, panoramaHeight_ - panoramaRows_);
+    glDisable(GL_BLEND);
+    glEnable(GL_SCISSOR_TEST);
+    glScissor(0, panoramaRows_, panoramaWidth_, band);
+    // The pass reads every table but the panorama it writes (unbound from its unit meanwhile).
+    bindTables();
+    bindOnUnits({{kCloudPanoramaUnit, 0}});
+    if (drawIntoTextures(panoramaFbo_, &panoramaTexture_, 1, vao_, panoramaWidth_, panoramaHeight_))
       panoramaRows_ += band;
-    } else {
+    else
       lastError_ = "the cloud panorama's framebuffer is incomplete";
-    }
+    bindOnUnits({{kCloudPanoramaUnit, panoramaTexture_}});
     glScissor(box[0], box[1], box[2], box[3]);
     if (!scissorWas) glDisable(GL_SCISSOR_TEST);
     if (blendWas) glEnable(GL_BLEND);
-    glBindFramebuffer(GL_FRAMEBUFFER, GLuint(previous));
-    glViewport(viewport[0], viewport[1], viewport[2], viewport[3]);
   } else {
     std::fprintf(stderr, "aoas: %s\n", lastError_.c_str());
   }
@@ -881,11 +873,7 @@ void GpuSkyRenderer::draw(GpuProjection projection, const ViewBasis& basis, doub
       std::fprintf(stderr, "aoas: %s\n", lastError_.c_str());
       return;
     }
-    for (SkyPass& built : passes_)
-      if (built.program == active_ && !built.drawn) {
-        built.drawn = true;
-        ++firstDraws_;
-      }
+    countFirstDraw();
     setViewUniforms(basis, yawRadians);
     glUniform1f(uniform("uExposure"), float(tonemap_.exposure));
     glUniform1i(uniform("uToneOperator"), toneOperatorId(tonemap_.op));

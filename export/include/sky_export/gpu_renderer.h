@@ -193,6 +193,8 @@ class GpuSkyRenderer final : public SkyRenderer {
   int cloudPanoramaMode() const;  // SkyPassVariant::cloudPanorama for the views drawn now
   ViewTableRead cloudViewTableRead() const;  // and how they read the view table
   void setPanoramaUniforms();
+  // The active pass is drawn: counted in firstDraws_ the first time since it was built.
+  void countFirstDraw();
   unsigned cloudNoiseTexture_ = 0;  // the baked cloud noise's atlas (pattern.h), as uploaded for cloudNoiseKey_
   CloudNoiseKey cloudNoiseKey_;
   int previewWidth_ = 0, previewHeight_ = 0;  // as allocated
