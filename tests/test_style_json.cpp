@@ -22,6 +22,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "sky_core/style_fields.h"
 #include "sky_core/style_json.h"
 
 namespace fs = std::filesystem;
@@ -804,3 +805,223 @@ TEST_CASE("style: the schema and the loader agree on every key, range, choice an
 }
 
 }  // TEST_SUITE
+
+// The field table (style_fields.h) is the one list of the style's keys, ranges and units: the
+// schema and the docs' key tables are checked against it here, the loader and the saver walk it.
+namespace {
+
+// The schema node of a pointer into the style ("/clouds/layer/baseKm"), $refs resolved.
+const json* schemaNode(const json& schema, std::string_view pointer) {
+  const auto resolve = [&](const json& node) -> const json& {
+    if (!node.contains("$ref")) return node;
+    return schema.at("$defs").at(node["$ref"].get<std::string>().substr(8));
+  };
+  const json* node = &schema;
+  const auto tokens = sky::splitJsonPointer(std::string(pointer));
+  REQUIRE(tokens);
+  for (const std::string& token : *tokens) {
+    const json& here = resolve(*node);
+    if (!here.contains("properties") || !here["properties"].contains(token)) return nullptr;
+    node = &here["properties"][token];
+  }
+  return &resolve(*node);
+}
+
+void checkSchemaRange(const json& node, const sky::FieldRange& range, bool integer) {
+  CHECK(node.value("type", "") == (integer ? "integer" : "number"));
+  if (range.loOpen) {
+    CHECK(node.value("exclusiveMinimum", json()) == json(range.lo));
+    CHECK_FALSE(node.contains("minimum"));
+  } else {
+    CHECK(node.value("minimum", json()) == json(range.lo));
+  }
+  CHECK(node.value("maximum", json()) == json(range.hi));
+  CHECK_FALSE(range.hiOpen);  // the schema has no exclusive maxima
+}
+
+template <typename Root>
+void checkFieldAgainstSchema(const json& schema, const sky::Field<Root>& field, std::string_view prefix) {
+  const std::string pointer = std::string(prefix) + std::string(field.pointer);
+  CAPTURE(pointer);
+  const json* node = schemaNode(schema, pointer);
+  REQUIRE_MESSAGE(node, pointer << " is not in the schema");
+  std::visit(
+      [&](auto accessor) {
+        using T = std::remove_reference_t<decltype(accessor(std::declval<Root&>()))>;
+        if constexpr (std::is_same_v<T, double>) {
+          checkSchemaRange(*node, field.range, false);
+        } else if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
+          checkSchemaRange(*node, field.range, true);
+        } else if constexpr (std::is_same_v<T, std::optional<int>>) {
+          checkSchemaRange(*node, field.range, true);
+        } else if constexpr (std::is_same_v<T, sky::Rgb> || std::is_same_v<T, std::optional<sky::Rgb>>) {
+          CHECK(node->value("type", "") == "array");
+          CHECK(node->value("minItems", 0) == 3);
+          CHECK(node->value("maxItems", 0) == 3);
+          checkSchemaRange(node->at("items"), field.range, false);
+        } else if constexpr (std::is_same_v<T, bool>) {
+          CHECK(node->value("type", "") == "boolean");
+        } else if constexpr (std::is_enum_v<T>) {
+          json names = json::array();
+          for (const auto& n : sky::enumNames(T{})) names.push_back(n.name);
+          CHECK(node->at("enum") == names);
+        } else if constexpr (std::is_same_v<T, std::string>) {
+          CHECK(node->value("type", "") == "string");
+        } else {
+          CHECK((node->value("type", "") == "array" || node->value("type", "") == "object"));
+        }
+      },
+      field.access);
+}
+
+// Every "| `key` | type | unit | range | default | ... |" row of docs/style-format.md, by the
+// pointer it documents (a shape's keys as "/clouds/shapes/*/key").
+struct DocsRow {
+  std::string unit, range, defaultValue;
+};
+std::map<std::string, DocsRow> docsKeyRows(const std::string& text) {
+  std::map<std::string, DocsRow> rows;
+  std::istringstream in(text);
+  std::string line, section;
+  const auto trim = [](std::string s) {
+    const auto b = s.find_first_not_of(' '), e = s.find_last_not_of(' ');
+    return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
+  };
+  while (std::getline(in, line)) {
+    if (line.rfind("### `", 0) == 0) {
+      section = line.substr(5, line.find('`', 5) - 5);
+      std::replace(section.begin(), section.end(), '.', '/');
+      if (section == "clouds/shapes") section += "/*";
+      continue;
+    }
+    if (line.rfind("## ", 0) == 0) section.clear();
+    if (section.empty() || line.rfind("| `", 0) != 0) continue;
+    std::vector<std::string> cells;
+    std::string cell;
+    for (std::size_t i = 1; i < line.size(); ++i) {
+      if (line[i] == '|' && line[i - 1] != '\\') {
+        cells.push_back(trim(cell));
+        cell.clear();
+      } else {
+        cell += line[i];
+      }
+    }
+    if (cells.size() < 6) continue;
+    std::string key = cells[0].substr(1, cells[0].size() - 2);
+    std::replace(key.begin(), key.end(), '.', '/');
+    rows["/" + section + "/" + key] = {cells[2], cells[3], cells[4]};
+  }
+  return rows;
+}
+
+template <typename Root>
+void checkFieldAgainstDocs(const std::map<std::string, DocsRow>& rows, const sky::Field<Root>& field,
+                           std::string_view prefix, const json& defaults) {
+  const std::string pointer = std::string(prefix) + std::string(field.pointer);
+  CAPTURE(pointer);
+  const auto row = rows.find(pointer);
+  REQUIRE_MESSAGE(row != rows.end(), pointer << " has no row in docs/style-format.md");
+  const DocsRow& r = row->second;
+  CHECK(r.unit == (field.unit.empty() ? std::string("—") : std::string(field.unit)));
+  std::visit(
+      [&](auto accessor) {
+        using T = std::remove_reference_t<decltype(accessor(std::declval<Root&>()))>;
+        if constexpr (std::is_same_v<T, double> || std::is_same_v<T, std::optional<int>> ||
+                      (std::is_integral_v<T> && !std::is_same_v<T, bool>)) {
+          CHECK(r.range == field.range.text());
+        } else if constexpr (std::is_same_v<T, sky::Rgb> || std::is_same_v<T, std::optional<sky::Rgb>>) {
+          CHECK(r.range == "3 × " + field.range.text());
+        } else if constexpr (std::is_enum_v<T>) {
+          for (const auto& n : sky::enumNames(T{}))
+            CHECK_MESSAGE(r.range.find(std::string("\"") + n.name + "\"") != std::string::npos, n.name);
+        }
+      },
+      field.access);
+  // A default the docs write as JSON is the saver's value of a default style.
+  std::string shown = r.defaultValue;
+  shown.erase(std::remove(shown.begin(), shown.end(), '`'), shown.end());
+  const json parsed = json::parse(shown, nullptr, false);
+  const json::json_pointer at(std::string(field.pointer));
+  if (!parsed.is_discarded() && defaults.contains(at)) CHECK(defaults.at(at) == parsed);
+}
+
+}  // namespace
+
+TEST_CASE("style fields: the schema and the docs' key tables agree with the field table") {
+  const json schema = json::parse(readFile(kStylesDir / kSchemaFile));
+  const auto rows = docsKeyRows(readFile(kSourceDir / "docs" / "style-format.md"));
+  const json defaults = sky::styleToJson(sky::Style{});
+  std::set<std::string> documented;
+  for (const sky::StyleField& field : sky::kStyleFields) {
+    checkFieldAgainstSchema(schema, field, "");
+    const bool rootKey = field.pointer.rfind('/') == 0;  // name, description, extras: the top table
+    if (!rootKey) checkFieldAgainstDocs(rows, field, "", defaults);
+    documented.insert(std::string(field.pointer));
+  }
+  for (const bool spline : {false, true}) {
+    sky::Style withShape;
+    withShape.clouds.shapes.push_back({spline ? sky::CloudShapeKind::Spline : sky::CloudShapeKind::Points, {{0.0, 20.0}}});
+    const json shapeDefaults = sky::styleToJson(withShape).at("clouds").at("shapes").at(0);
+    for (const sky::ShapeField& field : sky::kShapeFields) {
+      // The other kind's keys; and the kind, one constant per branch of the schema (its walk checks it).
+      if (field.key() == "kind" || !shapeDefaults.contains(field.key())) continue;
+      checkFieldAgainstSchema(schema["$defs"][spline ? "splineShape" : "pointsShape"], field, "");
+      checkFieldAgainstDocs(rows, field, "/clouds/shapes/*", shapeDefaults);
+    }
+  }
+  for (const sky::PointField& field : sky::kPointFields) checkFieldAgainstSchema(schema["$defs"]["skyPoint"], field, "");
+  // No documented key that the table lacks.
+  for (const auto& entry : rows) {
+    const std::string& pointer = entry.first;
+    if (pointer.rfind("/clouds/shapes/*/", 0) == 0) continue;
+    CHECK_MESSAGE(documented.count(pointer), pointer << " is documented but not a style field");
+  }
+}
+
+TEST_CASE("style fields: each section's fields are contiguous, in the saver's order") {
+  // The loader reads a section's keys in one pass: a section split in two would be read twice.
+  std::set<std::string> open, left;
+  for (const sky::StyleField& field : sky::kStyleFields) {
+    const std::string pointer(field.pointer);
+    std::set<std::string> ancestors;
+    for (std::size_t slash = pointer.find('/', 1); slash != std::string::npos; slash = pointer.find('/', slash + 1))
+      ancestors.insert(pointer.substr(0, slash));
+    for (const std::string& section : ancestors) CHECK_MESSAGE(!left.count(section), section << " is split by " << pointer);
+    for (const std::string& section : open)
+      if (!ancestors.count(section)) left.insert(section);
+    open = ancestors;
+  }
+  // The saver writes the table's order.
+  const nlohmann::ordered_json saved = sky::styleToJson(sky::Style{});
+  std::vector<std::string> written;
+  for (const auto& [key, value] : saved.items()) written.push_back(key);
+  std::vector<std::string> fromTable{"format", "version"};
+  for (const sky::StyleField& field : sky::kStyleFields) {
+    const std::string top(field.pointer.substr(1, field.pointer.find('/', 1) - 1));
+    if (fromTable.back() != top) fromTable.push_back(top);
+  }
+  CHECK(written == fromTable);
+  CHECK(saved.at("render").size() == 5);  // the sample counts are absent: the tier's defaults
+}
+
+TEST_CASE("style fields: an azimuth's control shows the file's angle as the same direction within one turn") {
+  const sky::FieldUi& sun = sky::styleField("/sun/azimuthDeg").ui;
+  CHECK(sun.wrapsAround);
+  CHECK(sky::shownValue(sun, 200.0) == doctest::Approx(-160.0));
+  CHECK(sky::shownValue(sun, -200.0) == doctest::Approx(160.0));
+  CHECK(sky::shownValue(sun, 360.0) == doctest::Approx(0.0));
+  CHECK(sky::shownValue(sun, 45.0) == 45.0);
+  CHECK(sky::shownValue(sun, 180.0) == 180.0);
+  CHECK(sky::shownValue(sun, -180.0) == -180.0);
+  // Every value the loader accepts is shown inside the slider's span, as the same direction.
+  for (double v = -360.0; v <= 360.0; v += 7.5) {
+    const double shown = sky::shownValue(sun, v);
+    CHECK(shown >= sun.min);
+    CHECK(shown <= sun.max);
+    CHECK(std::cos(shown * 0.017453292519943295) == doctest::Approx(std::cos(v * 0.017453292519943295)).epsilon(1e-12));
+    CHECK(std::sin(shown * 0.017453292519943295) == doctest::Approx(std::sin(v * 0.017453292519943295)).epsilon(1e-12));
+  }
+  CHECK(sky::styleField("/clouds/windDeg").ui.wrapsAround);
+  // Other fields show their values as they are.
+  CHECK(sky::shownValue(sky::styleField("/sun/elevationDeg").ui, 200.0) == 200.0);
+}

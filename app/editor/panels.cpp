@@ -1,7 +1,10 @@
 #include "editor/panels.h"
 
 #include <cstdio>
+#include <stdexcept>
 #include <string>
+#include <type_traits>
+#include <variant>
 
 #include <imgui.h>
 #include <imgui_stdlib.h>
@@ -9,6 +12,7 @@
 #include "sky_core/hue.h"
 #include "editor/shape_editing.h"
 #include "editor/widgets.h"
+#include "sky_core/style_fields.h"
 #include "sky_core/style_json.h"
 
 namespace sky::editor {
@@ -16,14 +20,46 @@ namespace {
 
 using ui::Scale;
 
+// A control for one field of the style: its label, its slider's span, format and scale from the
+// field table (style_fields.h).
+bool fieldControl(Style& style, const StyleField& field) {
+  const FieldUi& u = field.ui;
+  return std::visit(
+      [&](auto accessor) -> bool {
+        auto& member = accessor(style);
+        using T = std::remove_reference_t<decltype(member)>;
+        if constexpr (std::is_same_v<T, double>) {
+          // An azimuth is edited as the same direction within the slider's turn.
+          double shown = shownValue(u, member);
+          const bool moved = ui::sliderDouble(u.label, shown, u.min, u.max, u.format,
+                                              u.logarithmic ? Scale::Logarithmic : Scale::Linear);
+          if (moved) member = shown;
+          return moved;
+        } else if constexpr (std::is_same_v<T, int>) {
+          return ui::sliderInt(u.label, member, static_cast<int>(u.min), static_cast<int>(u.max));
+        } else if constexpr (std::is_same_v<T, std::uint32_t>) {
+          return ui::seedEdit(u.label, member);
+        } else if constexpr (std::is_same_v<T, bool>) {
+          return ImGui::Checkbox(u.label, &member);
+        } else if constexpr (std::is_same_v<T, Rgb>) {
+          return ui::colourEdit(u.label, member, field.range.hi > 1.0);  // a tint may exceed 1
+        } else {
+          throw std::logic_error(std::string("no single control for the style field ") + std::string(field.pointer));
+        }
+      },
+      field.access);
+}
+
 // A coefficient as a colour and a strength (hue.h), with its physical value beneath.
-bool colourStrengthControls(const char* label, const char* symbol, Rgb& coefficientPerKm) {
-  ImGui::PushID(label);
-  ImGui::TextUnformatted(label);
+bool colourStrengthControls(Style& style, const StyleField& field, const char* symbol) {
+  Rgb& coefficientPerKm = field.in<Rgb>(style);
+  const FieldUi& u = field.ui;
+  ImGui::PushID(u.label);
+  ImGui::TextUnformatted(u.label);
   ColourStrength cs = colourStrengthFromCoefficient(coefficientPerKm);
   bool changed = ui::colourEdit("colour", cs.colour);
   ui::helpMarker("The hue only: the colour is kept at full brightness, the strength sets how much.");
-  changed |= ui::sliderDouble("strength /km", cs.strength, 1e-6, 10.0, "%.5f", Scale::Logarithmic);
+  changed |= ui::sliderDouble("strength /km", cs.strength, u.min, u.max, u.format, Scale::Logarithmic);
   if (changed) coefficientPerKm = coefficientFromColourStrength(cs.colour, cs.strength);
   ui::coefficientText(symbol, coefficientPerKm);
   ImGui::PopID();
@@ -31,7 +67,9 @@ bool colourStrengthControls(const char* label, const char* symbol, Rgb& coeffici
 }
 
 // Sets an optional sample count: absent means the tier's default.
-bool sampleCountControl(const char* label, std::optional<int>& count, int tierDefault) {
+bool sampleCountControl(Style& style, const StyleField& field, int tierDefault) {
+  std::optional<int>& count = field.in<std::optional<int>>(style);
+  const char* label = field.ui.label;
   ImGui::PushID(label);
   bool useDefault = !count.has_value();
   char checkboxLabel[64];
@@ -45,8 +83,8 @@ bool sampleCountControl(const char* label, std::optional<int>& count, int tierDe
   ImGui::BeginDisabled(useDefault);
   int value = count.value_or(tierDefault);
   ImGui::SetNextItemWidth(-ImGui::CalcTextSize(label).x - ImGui::GetStyle().ItemInnerSpacing.x);
-  if (ImGui::SliderInt(label, &value, kMinSamples, kMaxSamples, "%d",
-                       ImGuiSliderFlags_AlwaysClamp | ImGuiSliderFlags_Logarithmic) &&
+  if (ImGui::SliderInt(label, &value, static_cast<int>(field.ui.min), static_cast<int>(field.ui.max), field.ui.format,
+                       ImGuiSliderFlags_AlwaysClamp | (field.ui.logarithmic ? ImGuiSliderFlags_Logarithmic : 0)) &&
       !useDefault) {
     count = value;
     changed = true;
@@ -80,20 +118,24 @@ bool selectedShapeControls(Style& style, EditingTools& tools) {
   const auto shape = [&]() -> CloudShape& { return style.clouds.shapes[size_t(index)]; };
   bool changed = false;
   ImGui::PushID(index);
+  const auto slider = [&](const ShapeField& f) {
+    return ui::sliderDouble(f.ui.label, f.in<double>(shape()), f.ui.min, f.ui.max, f.ui.format,
+                            f.ui.logarithmic ? Scale::Logarithmic : Scale::Linear);
+  };
   if (shape().kind == CloudShapeKind::Points) {
-    changed |= ui::sliderDouble("blob radius", shape().radiusDeg, 0.1, 90.0, "%.2f deg", Scale::Logarithmic);
+    changed |= slider(shapeField("/radiusDeg"));
   } else {
-    changed |= ui::sliderDouble("stroke width", shape().widthDeg, 0.1, 90.0, "%.2f deg", Scale::Logarithmic);
+    changed |= slider(shapeField("/widthDeg"));
     bool closed = shape().closed, fill = shape().fill;
     ImGui::BeginDisabled(shape().points.size() < minimumPoints(CloudShapeKind::Spline, true));
-    if (ImGui::Checkbox("closed", &closed)) changed |= setSplineClosed(style, index, closed);
+    if (ImGui::Checkbox(shapeField("/closed").ui.label, &closed)) changed |= setSplineClosed(style, index, closed);
     ImGui::EndDisabled();
     ImGui::SameLine();
     ImGui::BeginDisabled(!shape().closed);
-    if (ImGui::Checkbox("filled", &fill)) changed |= setSplineFilled(style, index, fill);
+    if (ImGui::Checkbox(shapeField("/fill").ui.label, &fill)) changed |= setSplineFilled(style, index, fill);
     ImGui::EndDisabled();
   }
-  changed |= ui::sliderDouble("strength", shape().strength, 0.0, 10.0, "%.2f");
+  changed |= slider(shapeField("/strength"));
   if (ImGui::Button("Add points to it")) tools.tool = PreviewTool::AddPoints;
   ImGui::SameLine();
   const bool pointSelected = tools.selection.point >= 0 && tools.selection.point < int(shape().points.size());
@@ -131,116 +173,118 @@ const char* toolHint(const EditingTools& tools) {
 }  // namespace
 
 bool identitySection(Style& style) {
-  bool changed = ImGui::InputText("name", &style.name);
-  changed |=
-      ImGui::InputTextMultiline("description", &style.description, ImVec2(0.0f, ImGui::GetTextLineHeight() * 3.5f));
+  bool changed = ImGui::InputText(styleField("/name").ui.label, &style.name);
+  changed |= ImGui::InputTextMultiline(styleField("/description").ui.label, &style.description,
+                                       ImVec2(0.0f, ImGui::GetTextLineHeight() * 3.5f));
   return changed;
 }
 
-bool atmosphereSection(Atmosphere& a, Viewer& viewer) {
-  bool changed = ui::sliderDouble("planet radius", a.planetRadiusKm, 1.0, 1e6, "%.0f km", Scale::Logarithmic);
-  changed |= ui::sliderDouble("atmosphere height", a.atmosphereHeightKm, 0.1, 1e5, "%.1f km", Scale::Logarithmic);
-  changed |=
-      ui::sliderDouble("Rayleigh scale height", a.rayleighScaleHeightKm, 0.01, 1e4, "%.2f km", Scale::Logarithmic);
-  changed |= ui::sliderDouble("Mie scale height", a.mieScaleHeightKm, 0.01, 1e4, "%.2f km", Scale::Logarithmic);
-  changed |= ui::sliderDouble("viewer altitude", viewer.altitudeKm, 0.0, 1e5, "%.2f km", Scale::Logarithmic);
+bool atmosphereSection(Style& style) {
+  bool changed = fieldControl(style, styleField("/atmosphere/planetRadiusKm"));
+  changed |= fieldControl(style, styleField("/atmosphere/atmosphereHeightKm"));
+  changed |= fieldControl(style, styleField("/atmosphere/rayleighScaleHeightKm"));
+  changed |= fieldControl(style, styleField("/atmosphere/mieScaleHeightKm"));
+  changed |= fieldControl(style, styleField("/viewer/altitudeKm"));
   ImGui::Separator();
-  changed |= ImGui::Checkbox("ozone layer", &a.ozone.enabled);
-  ImGui::BeginDisabled(!a.ozone.enabled);
-  changed |= colourStrengthControls("ozone absorption", "k_O", a.ozone.absorptionPerKm);
-  changed |= ui::sliderDouble("ozone peak altitude", a.ozone.peakAltitudeKm, 0.0, 1e3, "%.1f km", Scale::Logarithmic);
-  changed |= ui::sliderDouble("ozone layer width", a.ozone.widthKm, 0.1, 1e3, "%.1f km", Scale::Logarithmic);
+  changed |= fieldControl(style, styleField("/atmosphere/ozone/enabled"));
+  ImGui::BeginDisabled(!style.atmosphere.ozone.enabled);
+  changed |= colourStrengthControls(style, styleField("/atmosphere/ozone/absorptionPerKm"), "k_O");
+  changed |= fieldControl(style, styleField("/atmosphere/ozone/peakAltitudeKm"));
+  changed |= fieldControl(style, styleField("/atmosphere/ozone/widthKm"));
   ImGui::EndDisabled();
   ImGui::Separator();
-  changed |= ui::sliderDouble("multiple scattering", a.multipleScattering, 0.0, 2.0, "%.2f");
+  changed |= fieldControl(style, styleField("/atmosphere/multipleScattering"));
   ui::helpMarker("Light scattered more than once: 0 single scattering, 1 physical (the blue hour, the bright "
                  "horizon, the Earth's shadow), above 1 an artistic boost.");
   return changed;
 }
 
-bool hueSection(Scattering& s) {
-  bool changed = colourStrengthControls("Rayleigh scattering", "beta_R", s.rayleighPerKm);
+bool hueSection(Style& style) {
+  bool changed = colourStrengthControls(style, styleField("/scattering/rayleighPerKm"), "beta_R");
   ImGui::Separator();
-  changed |= colourStrengthControls("Mie scattering", "beta_M", s.miePerKm);
+  changed |= colourStrengthControls(style, styleField("/scattering/miePerKm"), "beta_M");
   ImGui::Separator();
-  changed |= colourStrengthControls("Mie absorption", "k_M", s.mieAbsorptionPerKm);
+  changed |= colourStrengthControls(style, styleField("/scattering/mieAbsorptionPerKm"), "k_M");
   ImGui::Separator();
-  changed |= ui::sliderDouble("Mie anisotropy g", s.mieAnisotropy, -1.0, 1.0, "%.3f");
+  changed |= fieldControl(style, styleField("/scattering/mieAnisotropy"));
   ui::helpMarker("Cornette-Shanks g: 0 scatters evenly, near 1 makes a tight glow around the sun.");
   return changed;
 }
 
-bool sunSection(Sun& sun, EditingTools& tools) {
-  bool changed = ui::sliderDouble("azimuth", sun.azimuthDeg, -180.0, 180.0, "%.1f deg");
-  changed |= ui::sliderDouble("elevation", sun.elevationDeg, -90.0, 90.0, "%.2f deg");
+bool sunSection(Style& style, EditingTools& tools) {
+  bool changed = fieldControl(style, styleField("/sun/azimuthDeg"));
+  changed |= fieldControl(style, styleField("/sun/elevationDeg"));
   bool placing = tools.tool == PreviewTool::PlaceSun;
   if (ImGui::Checkbox("place by clicking on the sky", &placing))
     tools.tool = placing ? PreviewTool::PlaceSun : PreviewTool::Look;
-  changed |= ui::colourEdit("colour", sun.color, true);
-  changed |= ui::sliderDouble("intensity", sun.intensity, 0.0, 1e6, "%.2f", Scale::Logarithmic);
+  changed |= fieldControl(style, styleField("/sun/color"));
+  changed |= fieldControl(style, styleField("/sun/intensity"));
   ImGui::Separator();
-  changed |= ImGui::Checkbox("disk visible", &sun.disk.visible);
-  ImGui::BeginDisabled(!sun.disk.visible);
-  changed |= ui::sliderDouble("disk radius", sun.disk.angularRadiusDeg, 0.0, 45.0, "%.3f deg", Scale::Logarithmic);
-  changed |= ui::sliderDouble("disk intensity", sun.disk.intensity, 0.0, 1e6, "%.1f", Scale::Logarithmic);
-  changed |= ui::sliderDouble("limb darkening", sun.disk.limbDarkening, 0.0, 1.0, "%.2f");
+  changed |= fieldControl(style, styleField("/sun/disk/visible"));
+  ImGui::BeginDisabled(!style.sun.disk.visible);
+  changed |= fieldControl(style, styleField("/sun/disk/angularRadiusDeg"));
+  changed |= fieldControl(style, styleField("/sun/disk/intensity"));
+  changed |= fieldControl(style, styleField("/sun/disk/limbDarkening"));
   ImGui::EndDisabled();
   return changed;
 }
 
-bool ambiguitySection(Ambiguity& a) {
-  bool changed = ui::sliderDouble("radius", a.radiusDeg, 0.0, 90.0, "%.2f deg");
+bool ambiguitySection(Style& style) {
+  bool changed = fieldControl(style, styleField("/ambiguity/radiusDeg"));
   ui::helpMarker("How far each direction is jittered (0 = off): the sky's painterly grain.");
-  changed |= ui::sliderDouble("grain", a.grainDeg, 0.01, 90.0, "%.2f deg", Scale::Logarithmic);
-  changed |= ui::seedEdit("seed", a.seed);
+  changed |= fieldControl(style, styleField("/ambiguity/grainDeg"));
+  changed |= fieldControl(style, styleField("/ambiguity/seed"));
   return changed;
 }
 
-bool cloudsSection(Clouds& c) {
-  bool changed = ui::enumCombo("projection", c.projection,
+bool cloudsSection(Style& style) {
+  Clouds& c = style.clouds;
+  bool changed = ui::enumCombo(styleField("/clouds/projection").ui.label, c.projection,
                                {{CloudProjection::Layer, "layer (perspective, lit through the air)"},
                                 {CloudProjection::Dome, "dome (painted on the sky, no perspective)"}});
   if (c.projection == CloudProjection::Layer) {
-    changed |= ui::enumCombo("type", c.type,
+    changed |= ui::enumCombo(styleField("/clouds/type").ui.label, c.type,
                              {{CloudType::Cumulus, "cumulus (billows)"},
                               {CloudType::Cirrus, "cirrus (streaks along the wind)"},
                               {CloudType::Fbm, "fBm"}});
-    changed |= ui::enumCombo("noise", c.noise,
+    changed |= ui::enumCombo(styleField("/clouds/noise").ui.label, c.noise,
                              {{CloudNoise::Baked, "baked (about half the cost, repeats every 16 clouds)"},
                               {CloudNoise::Procedural, "procedural (computed, never repeats)"}});
     ui::helpMarker("Where the clouds' bodies come from. Switching it draws other clouds from the same seed.");
-    changed |= ui::sliderDouble("base", c.layer.baseKm, 0.0, 20.0, "%.2f km");
+    changed |= fieldControl(style, styleField("/clouds/layer/baseKm"));
     ui::helpMarker("The layer's base above the ground; a viewer above the layer sees it below the horizon.");
-    changed |= ui::sliderDouble("thickness", c.layer.thicknessKm, 0.01, 20.0, "%.2f km", Scale::Logarithmic);
-    if (c.type == CloudType::Cirrus) changed |= ui::sliderDouble("wind", c.windDeg, -180.0, 180.0, "%.0f deg");
+    changed |= fieldControl(style, styleField("/clouds/layer/thicknessKm"));
+    if (c.type == CloudType::Cirrus) changed |= fieldControl(style, styleField("/clouds/windDeg"));
   }
-  changed |= ui::sliderDouble("coverage", c.coverage, 0.0, 1.0, "%.2f");
-  changed |= ui::sliderDouble("density", c.density, 0.0, 100.0, "%.2f", Scale::Logarithmic);
-  changed |= ui::sliderInt("complexity", c.complexity, 1, 8);
-  changed |= ui::sliderDouble("scale", c.scaleDeg, 0.1, 180.0, "%.1f deg", Scale::Logarithmic);
-  changed |= ui::sliderDouble("softness", c.softness, 0.0, 1.0, "%.2f");
-  changed |= ui::seedEdit("seed", c.seed);
-  changed |= ui::colourEdit("colour", c.color);
+  changed |= fieldControl(style, styleField("/clouds/coverage"));
+  changed |= fieldControl(style, styleField("/clouds/density"));
+  changed |= fieldControl(style, styleField("/clouds/complexity"));
+  changed |= fieldControl(style, styleField("/clouds/scaleDeg"));
+  changed |= fieldControl(style, styleField("/clouds/softness"));
+  changed |= fieldControl(style, styleField("/clouds/seed"));
+  changed |= fieldControl(style, styleField("/clouds/color"));
   return changed;
 }
 
-bool groundSection(Ground& g) {
-  bool changed = ui::enumCombo("mode", g.mode,
+bool groundSection(Style& style) {
+  Ground& g = style.ground;
+  bool changed = ui::enumCombo(styleField("/ground/mode").ui.label, g.mode,
                                {{GroundMode::Lit, "lit (albedo under the sky)"},
                                 {GroundMode::Horizon, "horizon (the sky's horizon colour)"},
                                 {GroundMode::Color, "flat colour"}});
+  const char* albedoLabel = styleField("/ground/albedo").ui.label;
   if (g.mode == GroundMode::Lit) {
     // The lit ground reflects its albedo; files from before ground.albedo use their colour.
     Rgb albedo = g.reflectance();
-    if (ui::colourEdit("albedo", albedo)) {
+    if (ui::colourEdit(albedoLabel, albedo)) {
       g.albedo = albedo;
       g.color = albedo;
       changed = true;
     }
   } else {
-    changed |= ui::colourEdit("colour", g.color);
+    changed |= fieldControl(style, styleField("/ground/color"));
     Rgb albedo = g.reflectance();
-    if (ui::colourEdit("albedo (bounce)", albedo)) {
+    if (ui::colourEdit((std::string(albedoLabel) + " (bounce)").c_str(), albedo)) {
       g.albedo = albedo;
       changed = true;
     }
@@ -250,9 +294,9 @@ bool groundSection(Ground& g) {
   return changed;
 }
 
-bool tonemapSection(Tonemap& t) {
-  bool changed = ui::sliderDouble("exposure", t.exposure, 0.0, 1e3, "%.3f", Scale::Logarithmic);
-  changed |= ui::enumCombo("operator", t.op,
+bool tonemapSection(Style& style) {
+  bool changed = fieldControl(style, styleField("/tonemap/exposure"));
+  changed |= ui::enumCombo(styleField("/tonemap/operator").ui.label, style.tonemap.op,
                            {{ToneOperator::Exposure, "exposure"},
                             {ToneOperator::Reinhard, "Reinhard"},
                             {ToneOperator::Aces, "ACES"},
@@ -261,9 +305,10 @@ bool tonemapSection(Tonemap& t) {
   return changed;
 }
 
-bool renderSection(RenderSettings& r, const RenderReadout& readout) {
+bool renderSection(Style& style, const RenderReadout& readout) {
+  RenderSettings& r = style.render;
   ModelTier tier = r.model == ModelTier::Reference ? ModelTier::Integrated : r.model;
-  bool changed = ui::enumCombo("model tier", tier,
+  bool changed = ui::enumCombo(styleField("/render/model").ui.label, tier,
                                {{ModelTier::Auto, "auto (cheapest within the error budget)"},
                                 {ModelTier::ONeil, "oneil (fast, wrong at low sun)"},
                                 {ModelTier::Lut, "lut (table: fast and close)"},
@@ -272,7 +317,7 @@ bool renderSection(RenderSettings& r, const RenderReadout& readout) {
   // The tier whose pixels the preview shows: auto's choice, once measured.
   ModelTier shown = tier;
   if (tier == ModelTier::Auto) {
-    changed |= ui::sliderDouble("error budget", r.maxErrorPercent, 0.01, 100.0, "%.2f %%", Scale::Logarithmic);
+    changed |= fieldControl(style, styleField("/render/maxErrorPercent"));
     if (readout.accuracy) {
       shown = readout.accuracy->autoChoice.tier;
       ImGui::Text("auto chose %s", readout.accuracy->autoChoice.reason.c_str());
@@ -281,12 +326,19 @@ bool renderSection(RenderSettings& r, const RenderReadout& readout) {
     }
   } else {
     const TierDefaults defaults = tierDefaults(tier);
-    changed |= sampleCountControl("view samples", r.viewSamples, defaults.viewSamples);
-    if (tier == ModelTier::Integrated) changed |= sampleCountControl("light samples", r.lightSamples, defaults.lightSamples);
+    changed |= sampleCountControl(style, styleField("/render/viewSamples"), defaults.viewSamples);
+    if (tier == ModelTier::Integrated)
+      changed |= sampleCountControl(style, styleField("/render/lightSamples"), defaults.lightSamples);
+    if (tier == ModelTier::Lut) {
+      changed |= fieldControl(style, styleField("/render/transmittanceWidth"));
+      changed |= fieldControl(style, styleField("/render/transmittanceHeight"));
+      ui::helpMarker("The sun's transmittance table the lut tier reads (texels along the view angle and the "
+                     "altitude): larger is closer to the integrated sky at grazing suns, and slower to bake.");
+    }
   }
 
   // The clouds' own dial (the layer's march; dome clouds ignore it).
-  changed |= ui::enumCombo("cloud tier", r.cloudTier,
+  changed |= ui::enumCombo(styleField("/render/cloudTier").ui.label, r.cloudTier,
                            {{CloudTier::Auto, "auto (cheapest within the error budget)"},
                             {CloudTier::Full, "full (twice the steps: no grain)"},
                             {CloudTier::Balanced, "balanced"},
@@ -298,7 +350,7 @@ bool renderSection(RenderSettings& r, const RenderReadout& readout) {
   }
   if (r.cloudTier == CloudTier::Auto) {
     if (tier != ModelTier::Auto)
-      changed |= ui::sliderDouble("error budget", r.maxErrorPercent, 0.01, 100.0, "%.2f %%", Scale::Logarithmic);
+      changed |= fieldControl(style, styleField("/render/maxErrorPercent"));
     if (readout.accuracy)
       ImGui::Text("clouds: auto chose %s", readout.accuracy->cloudAutoChoice.reason.c_str());
     else
@@ -373,20 +425,20 @@ bool stylePanels(Style& style, EditingTools& tools, const RenderReadout& readout
   bool changed = false;
   ImGui::PushItemWidth(-ImGui::GetFontSize() * 9.0f);
   if (ImGui::CollapsingHeader("Style", ImGuiTreeNodeFlags_DefaultOpen)) changed |= identitySection(style);
-  if (ImGui::CollapsingHeader("Sun", ImGuiTreeNodeFlags_DefaultOpen)) changed |= sunSection(style.sun, tools);
+  if (ImGui::CollapsingHeader("Sun", ImGuiTreeNodeFlags_DefaultOpen)) changed |= sunSection(style, tools);
   if (ImGui::CollapsingHeader("Hue (scattering)", ImGuiTreeNodeFlags_DefaultOpen))
-    changed |= hueSection(style.scattering);
-  if (ImGui::CollapsingHeader("Atmosphere (gradient)")) changed |= atmosphereSection(style.atmosphere, style.viewer);
-  if (ImGui::CollapsingHeader("Ambiguity")) changed |= ambiguitySection(style.ambiguity);
+    changed |= hueSection(style);
+  if (ImGui::CollapsingHeader("Atmosphere (gradient)")) changed |= atmosphereSection(style);
+  if (ImGui::CollapsingHeader("Ambiguity")) changed |= ambiguitySection(style);
   if (ImGui::CollapsingHeader("Clouds", ImGuiTreeNodeFlags_DefaultOpen)) {
-    changed |= cloudsSection(style.clouds);
+    changed |= cloudsSection(style);
     ImGui::Separator();
     changed |= shapesList(style, tools);
   }
-  if (ImGui::CollapsingHeader("Ground")) changed |= groundSection(style.ground);
-  if (ImGui::CollapsingHeader("Tone mapping")) changed |= tonemapSection(style.tonemap);
+  if (ImGui::CollapsingHeader("Ground")) changed |= groundSection(style);
+  if (ImGui::CollapsingHeader("Tone mapping")) changed |= tonemapSection(style);
   if (ImGui::CollapsingHeader("Render", ImGuiTreeNodeFlags_DefaultOpen))
-    changed |= renderSection(style.render, readout);
+    changed |= renderSection(style, readout);
   ImGui::PopItemWidth();
   return changed;
 }

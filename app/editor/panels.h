@@ -25,14 +25,16 @@ struct RenderReadout {
 };
 
 bool identitySection(Style& style);
-bool atmosphereSection(Atmosphere& atmosphere, Viewer& viewer);
-bool hueSection(Scattering& scattering);
-bool sunSection(Sun& sun, EditingTools& tools);
-bool ambiguitySection(Ambiguity& ambiguity);
-bool cloudsSection(Clouds& clouds);  // the shape list is drawn apart (it needs the tools)
-bool groundSection(Ground& ground);
-bool tonemapSection(Tonemap& tonemap);
-bool renderSection(RenderSettings& render, const RenderReadout& readout);
+// Each section's controls take their labels, spans and formats from the style's field table
+// (sky_core/style_fields.h).
+bool atmosphereSection(Style& style);  // with the viewer's altitude
+bool hueSection(Style& style);
+bool sunSection(Style& style, EditingTools& tools);
+bool ambiguitySection(Style& style);
+bool cloudsSection(Style& style);  // the shape list is drawn apart (it needs the tools)
+bool groundSection(Style& style);
+bool tonemapSection(Style& style);
+bool renderSection(Style& style, const RenderReadout& readout);
 
 // All sections, in the style file's order.
 bool stylePanels(Style& style, EditingTools& tools, const RenderReadout& readout);

@@ -2,6 +2,7 @@
 
 #include "sky_core/lut.h"
 #include "sky_core/staged_write.h"
+#include "sky_core/style_fields.h"
 
 #include <array>
 #include <cerrno>
@@ -114,81 +115,7 @@ std::string positionText(std::string_view text, std::size_t offset) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Ranges: the one place this build's limits live (the schema repeats them; a test checks both
-// agree).
-
-struct Range {
-  double lo;
-  double hi;
-  bool loOpen = false;  // lo itself is excluded
-  bool hiOpen = false;
-
-  bool contains(double v) const {
-    return (loOpen ? v > lo : v >= lo) && (hiOpen ? v < hi : v <= hi);
-  }
-  std::string text() const {
-    return std::string(loOpen ? "(" : "[") + formatNumber(lo) + ", " + formatNumber(hi) +
-           (hiOpen ? ")" : "]");
-  }
-};
-
-constexpr Range closedRange(double lo, double hi) { return {lo, hi, false, false}; }
-constexpr Range aboveZeroTo(double hi) { return {0.0, hi, true, false}; }
-
-constexpr Range kPlanetRadiusKm = closedRange(1e-3, 1e6);
-constexpr Range kAtmosphereHeightKm = closedRange(1e-3, 1e5);
-constexpr Range kScaleHeightKm = closedRange(1e-3, 1e4);
-constexpr Range kCoefficientPerKm = closedRange(0.0, 10.0);
-constexpr Range kOzonePeakAltitudeKm = closedRange(0.0, 1e5);
-constexpr Range kOzoneWidthKm = closedRange(1e-3, 1e5);
-constexpr Range kAnisotropy = closedRange(-1.0, 1.0);
-constexpr Range kMultipleScattering = closedRange(0.0, 2.0);
-constexpr Range kAzimuthDeg = closedRange(-360.0, 360.0);
-constexpr Range kElevationDeg = closedRange(-90.0, 90.0);
-constexpr Range kLightColor = closedRange(0.0, 1e4);   // sun colour: a tint, may exceed 1
-constexpr Range kIntensity = closedRange(0.0, 1e6);
-constexpr Range kDiskAngularRadiusDeg = closedRange(0.0, 45.0);
-constexpr Range kUnit = closedRange(0.0, 1.0);         // fractions and albedos
-constexpr Range kViewerAltitudeKm = closedRange(0.0, 1e5);
-constexpr Range kAmbiguityRadiusDeg = closedRange(0.0, 90.0);
-constexpr Range kSmallAngleDeg = aboveZeroTo(90.0);     // grain, shape radius, stroke width
-constexpr Range kCloudDensity = closedRange(0.0, 100.0);
-constexpr Range kCloudScaleDeg = aboveZeroTo(180.0);
-constexpr Range kCloudBaseKm = closedRange(0.0, 1e3);
-constexpr Range kCloudThicknessKm = {0.01, 100.0, false, false};
-constexpr Range kShapeStrength = closedRange(0.0, 10.0);
-constexpr Range kExposure = closedRange(0.0, 1e6);
-constexpr Range kErrorBudgetPercent = {0.01, 100.0, false, false};
-
-constexpr long long kMaxSeed = 4294967295LL;
-constexpr long long kMinComplexity = 1;
-constexpr long long kMaxComplexity = 8;
-
-template <typename E>
-struct EnumName {
-  const char* name;
-  E value;
-};
-
-constexpr EnumName<GroundMode> kGroundModes[] = {
-    {"lit", GroundMode::Lit}, {"horizon", GroundMode::Horizon}, {"color", GroundMode::Color}};
-constexpr EnumName<ModelTier> kModelTiers[] = {
-    {"oneil", ModelTier::ONeil}, {"integrated", ModelTier::Integrated}, {"lut", ModelTier::Lut}, {"auto", ModelTier::Auto}};
-constexpr EnumName<CloudTier> kCloudTiers[] = {{"full", CloudTier::Full},
-                                               {"balanced", CloudTier::Balanced},
-                                               {"fast", CloudTier::Fast},
-                                               {"auto", CloudTier::Auto}};
-constexpr EnumName<ToneOperator> kToneOperators[] = {{"exposure", ToneOperator::Exposure},
-                                                      {"reinhard", ToneOperator::Reinhard},
-                                                      {"aces", ToneOperator::Aces},
-                                                      {"linear", ToneOperator::Linear}};
-constexpr EnumName<CloudShapeKind> kShapeKinds[] = {{"points", CloudShapeKind::Points},
-                                                     {"spline", CloudShapeKind::Spline}};
-constexpr EnumName<CloudProjection> kCloudProjections[] = {{"dome", CloudProjection::Dome},
-                                                           {"layer", CloudProjection::Layer}};
-constexpr EnumName<CloudType> kCloudTypes[] = {
-    {"fbm", CloudType::Fbm}, {"cumulus", CloudType::Cumulus}, {"cirrus", CloudType::Cirrus}};
-constexpr EnumName<CloudNoise> kCloudNoises[] = {{"procedural", CloudNoise::Procedural}, {"baked", CloudNoise::Baked}};
+// Choices, as messages list them (the names and every range are in style_fields.h).
 
 template <typename E>
 std::string enumChoices(std::span<const EnumName<E>> names) {
@@ -408,7 +335,7 @@ class Diagnostics {
   std::size_t errorCount_ = 0;
 };
 
-bool readNumber(Diagnostics& d, const json& v, const std::string& pointer, const Range& range,
+bool readNumber(Diagnostics& d, const json& v, const std::string& pointer, const FieldRange& range,
                 double& out) {
   if (v.is_number()) {
     const double x = v.get<double>();
@@ -447,7 +374,7 @@ bool readInteger(Diagnostics& d, const json& v, const std::string& pointer, long
   return false;
 }
 
-bool readRgb(Diagnostics& d, const json& v, const std::string& pointer, const Range& range,
+bool readRgb(Diagnostics& d, const json& v, const std::string& pointer, const FieldRange& range,
              Rgb& out) {
   if (!v.is_array() || v.size() != 3) {
     d.error(pointer, "expected an array of 3 numbers in " + range.text() + ", got " + describe(v));
@@ -476,7 +403,7 @@ class ObjectReader {
     return it == object_.end() ? nullptr : &*it;
   }
 
-  bool number(const std::string& key, double& out, const Range& range) {
+  bool number(const std::string& key, double& out, const FieldRange& range) {
     const json* v = take(key);
     return !v || readNumber(d_, *v, at(key), range, out);
   }
@@ -509,7 +436,7 @@ class ObjectReader {
     d_.error(at(key), "expected a string, got " + describe(*v));
     return false;
   }
-  bool rgb(const std::string& key, Rgb& out, const Range& range) {
+  bool rgb(const std::string& key, Rgb& out, const FieldRange& range) {
     const json* v = take(key);
     return !v || readRgb(d_, *v, at(key), range, out);
   }
@@ -565,18 +492,8 @@ class StyleReader {
     ObjectReader root = section(doc, "");
     root.take("format");  // both checked by readHeader
     root.take("version");
-    root.text("name", style_.name);
-    root.text("description", style_.description);
-    if (const json* v = root.object("atmosphere")) readAtmosphere(section(*v, root.at("atmosphere")));
-    if (const json* v = root.object("scattering")) readScattering(section(*v, root.at("scattering")));
-    if (const json* v = root.object("sun")) readSun(section(*v, root.at("sun")));
-    if (const json* v = root.object("viewer")) readViewer(section(*v, root.at("viewer")));
-    if (const json* v = root.object("ambiguity")) readAmbiguity(section(*v, root.at("ambiguity")));
-    if (const json* v = root.object("clouds")) readClouds(section(*v, root.at("clouds")));
-    if (const json* v = root.object("ground")) readGround(section(*v, root.at("ground")));
-    if (const json* v = root.object("render")) readRender(section(*v, root.at("render")));
-    if (const json* v = root.object("tonemap")) readTonemap(section(*v, root.at("tonemap")));
-    if (const json* v = root.object("extras")) style_.extras = *v;
+    std::size_t next = 0;
+    readSection(root, "", next);
     root.keepUnknownKeys();
   }
 
@@ -585,86 +502,71 @@ class StyleReader {
     return ObjectReader(d_, style_.unknown, object, pointer);
   }
 
-  void readAtmosphere(ObjectReader o) {
-    Atmosphere& a = style_.atmosphere;
-    o.number("planetRadiusKm", a.planetRadiusKm, kPlanetRadiusKm);
-    o.number("atmosphereHeightKm", a.atmosphereHeightKm, kAtmosphereHeightKm);
-    o.number("rayleighScaleHeightKm", a.rayleighScaleHeightKm, kScaleHeightKm);
-    o.number("mieScaleHeightKm", a.mieScaleHeightKm, kScaleHeightKm);
-    if (const json* v = o.object("ozone")) {
-      ObjectReader oz = section(*v, o.at("ozone"));
-      oz.boolean("enabled", a.ozone.enabled);
-      oz.rgb("absorptionPerKm", a.ozone.absorptionPerKm, kCoefficientPerKm);
-      oz.number("peakAltitudeKm", a.ozone.peakAltitudeKm, kOzonePeakAltitudeKm);
-      oz.number("widthKm", a.ozone.widthKm, kOzoneWidthKm);
-      oz.keepUnknownKeys();
+  // Reads the fields of kStyleFields under prefix, from index next on, into the object o: its
+  // own keys, and its sub-objects each as they come (a section's fields are contiguous in the
+  // table). Leaves next at the first field outside prefix.
+  void readSection(ObjectReader& o, const std::string& prefix, std::size_t& next) {
+    const std::span<const StyleField> fields = kStyleFields;
+    const auto inside = [&](std::string_view pointer, const std::string& p) {
+      return pointer.size() > p.size() && pointer.substr(0, p.size()) == p && pointer[p.size()] == '/';
+    };
+    while (next < fields.size() && inside(fields[next].pointer, prefix)) {
+      const StyleField& field = fields[next];
+      const std::string_view rest = field.pointer.substr(prefix.size() + 1);
+      const std::size_t slash = rest.find('/');
+      if (slash == std::string_view::npos) {
+        readField(o, field);
+        ++next;
+        continue;
+      }
+      const std::string sub(rest.substr(0, slash));
+      const std::string subPrefix = prefix + "/" + sub;
+      if (const json* v = o.object(sub)) {
+        ObjectReader subReader = section(*v, o.at(sub));
+        readSection(subReader, subPrefix, next);
+        subReader.keepUnknownKeys();
+      } else {
+        while (next < fields.size() && inside(fields[next].pointer, subPrefix)) ++next;
+      }
     }
-    o.number("multipleScattering", a.multipleScattering, kMultipleScattering);
-    o.keepUnknownKeys();
   }
 
-  void readScattering(ObjectReader o) {
-    Scattering& s = style_.scattering;
-    o.rgb("rayleighPerKm", s.rayleighPerKm, kCoefficientPerKm);
-    o.rgb("miePerKm", s.miePerKm, kCoefficientPerKm);
-    o.rgb("mieAbsorptionPerKm", s.mieAbsorptionPerKm, kCoefficientPerKm);
-    o.number("mieAnisotropy", s.mieAnisotropy, kAnisotropy);
-    o.keepUnknownKeys();
-  }
-
-  void readSun(ObjectReader o) {
-    Sun& s = style_.sun;
-    o.number("azimuthDeg", s.azimuthDeg, kAzimuthDeg);
-    o.number("elevationDeg", s.elevationDeg, kElevationDeg);
-    o.rgb("color", s.color, kLightColor);
-    o.number("intensity", s.intensity, kIntensity);
-    if (const json* v = o.object("disk")) {
-      ObjectReader disk = section(*v, o.at("disk"));
-      disk.boolean("visible", s.disk.visible);
-      disk.number("angularRadiusDeg", s.disk.angularRadiusDeg, kDiskAngularRadiusDeg);
-      disk.number("intensity", s.disk.intensity, kIntensity);
-      disk.number("limbDarkening", s.disk.limbDarkening, kUnit);
-      disk.keepUnknownKeys();
-    }
-    o.keepUnknownKeys();
-  }
-
-  void readViewer(ObjectReader o) {
-    o.number("altitudeKm", style_.viewer.altitudeKm, kViewerAltitudeKm);
-    o.keepUnknownKeys();
-  }
-
-  void readAmbiguity(ObjectReader o) {
-    Ambiguity& a = style_.ambiguity;
-    o.number("radiusDeg", a.radiusDeg, kAmbiguityRadiusDeg);
-    o.number("grainDeg", a.grainDeg, kSmallAngleDeg);
-    o.integer("seed", a.seed, 0, kMaxSeed);
-    o.keepUnknownKeys();
-  }
-
-  void readClouds(ObjectReader o) {
-    Clouds& c = style_.clouds;
-    o.choice<CloudProjection>("projection", c.projection, kCloudProjections);
-    o.choice<CloudType>("type", c.type, kCloudTypes);
-    o.choice<CloudNoise>("noise", c.noise, kCloudNoises);
-    if (const json* v = o.object("layer")) readCloudLayer(section(*v, o.at("layer")));
-    o.number("windDeg", c.windDeg, kAzimuthDeg);
-    o.number("coverage", c.coverage, kUnit);
-    o.number("density", c.density, kCloudDensity);
-    o.integer("complexity", c.complexity, kMinComplexity, kMaxComplexity);
-    o.number("scaleDeg", c.scaleDeg, kCloudScaleDeg);
-    o.number("softness", c.softness, kUnit);
-    o.integer("seed", c.seed, 0, kMaxSeed);
-    o.rgb("color", c.color, kUnit);
-    if (const json* shapes = o.take("shapes")) readShapes(*shapes, o.at("shapes"));
-    o.keepUnknownKeys();
-  }
-
-  void readCloudLayer(ObjectReader o) {
-    CloudLayerGeometry& g = style_.clouds.layer;
-    o.number("baseKm", g.baseKm, kCloudBaseKm);
-    o.number("thicknessKm", g.thicknessKm, kCloudThicknessKm);
-    o.keepUnknownKeys();
+  void readField(ObjectReader& o, const StyleField& field) {
+    const std::string key(field.key());
+    const FieldRange& range = field.range;
+    std::visit(
+        [&](auto accessor) {
+          auto& member = accessor(style_);
+          using T = std::remove_reference_t<decltype(member)>;
+          if constexpr (std::is_same_v<T, std::string>) {
+            o.text(key, member);
+          } else if constexpr (std::is_same_v<T, double>) {
+            o.number(key, member, range);
+          } else if constexpr (std::is_same_v<T, Rgb>) {
+            o.rgb(key, member, range);
+          } else if constexpr (std::is_same_v<T, bool>) {
+            o.boolean(key, member);
+          } else if constexpr (std::is_integral_v<T>) {
+            o.integer(key, member, static_cast<long long>(range.lo), static_cast<long long>(range.hi));
+          } else if constexpr (std::is_same_v<T, std::optional<int>>) {  // absent: the tier's default
+            int value = 0;
+            if (o.take(key) && o.integer(key, value, static_cast<long long>(range.lo), static_cast<long long>(range.hi)))
+              member = value;
+          } else if constexpr (std::is_same_v<T, std::optional<Rgb>>) {  // absent: another field's value
+            Rgb value{};
+            if (const json* v = o.take(key); v && readRgb(d_, *v, o.at(key), range, value)) member = value;
+          } else if constexpr (std::is_enum_v<T>) {
+            o.choice<T>(key, member, enumNames(T{}));
+          } else if constexpr (std::is_same_v<T, std::vector<CloudShape>>) {
+            if (const json* shapes = o.take(key)) readShapes(*shapes, o.at(key));
+          } else if constexpr (std::is_same_v<T, json>) {
+            if (const json* v = o.object(key)) member = *v;
+          } else {
+            static_assert(std::is_same_v<T, std::vector<SkyPoint>>, "a style field of a type the loader cannot read");
+            throw std::logic_error("a shape's points are read with their shape");
+          }
+        },
+        field.access);
   }
 
   void readShapes(const json& shapes, const std::string& pointer) {
@@ -686,12 +588,13 @@ class StyleReader {
     ObjectReader o = section(v, pointer);
     // Without a valid kind the other keys cannot be judged: report only the kind.
     if (!o.take("kind")) {
-      d_.error(o.at("kind"), "missing required key (expected " + enumChoices<CloudShapeKind>(kShapeKinds) + ")");
+      d_.error(o.at("kind"), "missing required key (expected " + enumChoices(enumNames(CloudShapeKind{})) + ")");
       return;
     }
-    if (!o.choice<CloudShapeKind>("kind", shape.kind, kShapeKinds)) return;
+    if (!o.choice<CloudShapeKind>("kind", shape.kind, enumNames(CloudShapeKind{}))) return;
 
     const bool spline = shape.kind == CloudShapeKind::Spline;
+    const auto number = [&](const ShapeField& f) { o.number(std::string(f.key()), f.in<double>(shape), f.range); };
     if (spline) o.boolean("closed", shape.closed);
     const std::size_t minPoints = !spline ? 1 : shape.closed ? 3 : 2;
     const std::string pointsWanted = "an array of " + std::to_string(minPoints) + " to " +
@@ -699,15 +602,15 @@ class StyleReader {
     if (const json* points = o.take("points")) readPoints(*points, o.at("points"), minPoints, pointsWanted, shape.points);
     else d_.error(o.at("points"), "missing required key (expected " + pointsWanted + ")");
     if (spline) {
-      o.number("widthDeg", shape.widthDeg, kSmallAngleDeg);
+      number(shapeField("/widthDeg"));
       o.boolean("fill", shape.fill);
     } else {
-      o.number("radiusDeg", shape.radiusDeg, kSmallAngleDeg);
+      number(shapeField("/radiusDeg"));
     }
-    o.number("strength", shape.strength, kShapeStrength);
+    number(shapeField("/strength"));
 
     const std::string otherKindNote =
-        std::string("not used by \"") + enumName<CloudShapeKind>(kShapeKinds, shape.kind) + "\" shapes, kept";
+        std::string("not used by \"") + enumName(enumNames(CloudShapeKind{}), shape.kind) + "\" shapes, kept";
     o.keepUnknownKeys([&](const std::string& key) {
       const bool otherKindKey = spline ? key == "radiusDeg" : (key == "closed" || key == "widthDeg" || key == "fill");
       return otherKindKey ? otherKindNote : std::string();
@@ -728,48 +631,14 @@ class StyleReader {
         continue;
       }
       ObjectReader p = section(v[i], at);
-      const std::tuple<const char*, Range, double SkyPoint::*> coordinates[] = {
-          {"azimuthDeg", kAzimuthDeg, &SkyPoint::azimuthDeg},
-          {"elevationDeg", kElevationDeg, &SkyPoint::elevationDeg}};
-      for (const auto& [key, range, field] : coordinates) {
-        if (p.take(key)) p.number(key, points[i].*field, range);
-        else d_.error(p.at(key), std::string("missing required key (expected a number in ") + range.text() + ")");
+      for (const PointField& coordinate : kPointFields) {
+        const std::string key(coordinate.key());
+        if (p.take(key)) p.number(key, coordinate.in<double>(points[i]), coordinate.range);
+        else d_.error(p.at(key), "missing required key (expected a number in " + coordinate.range.text() + ")");
       }
       p.keepUnknownKeys();
     }
     out = std::move(points);
-  }
-
-  void readGround(ObjectReader o) {
-    o.choice<GroundMode>("mode", style_.ground.mode, kGroundModes);
-    o.rgb("color", style_.ground.color, kUnit);
-    if (const json* v = o.take("albedo")) {
-      Rgb albedo = style_.ground.reflectance();
-      if (readRgb(d_, *v, o.at("albedo"), kUnit, albedo)) style_.ground.albedo = albedo;
-    }
-    o.keepUnknownKeys();
-  }
-
-  void readRender(ObjectReader o) {
-    RenderSettings& r = style_.render;
-    o.choice<ModelTier>("model", r.model, kModelTiers);
-    const std::pair<const char*, std::optional<int> RenderSettings::*> sampleCounts[] = {
-        {"viewSamples", &RenderSettings::viewSamples}, {"lightSamples", &RenderSettings::lightSamples}};
-    for (const auto& [key, field] : sampleCounts) {
-      int samples = 0;
-      if (o.take(key) && o.integer(key, samples, kMinSamples, kMaxSamples)) r.*field = samples;
-    }
-    o.number("maxErrorPercent", r.maxErrorPercent, kErrorBudgetPercent);
-    o.choice<CloudTier>("cloudTier", r.cloudTier, kCloudTiers);
-    o.integer("transmittanceWidth", r.transmittanceWidth, kMinTransmittanceWidth, kMaxTransmittanceWidth);
-    o.integer("transmittanceHeight", r.transmittanceHeight, kMinTransmittanceHeight, kMaxTransmittanceHeight);
-    o.keepUnknownKeys();
-  }
-
-  void readTonemap(ObjectReader o) {
-    o.number("exposure", style_.tonemap.exposure, kExposure);
-    o.choice<ToneOperator>("operator", style_.tonemap.op, kToneOperators);
-    o.keepUnknownKeys();
   }
 
   Diagnostics& d_;
@@ -899,7 +768,7 @@ ordered_json rgbJson(const Rgb& c) { return ordered_json::array({c[0], c[1], c[2
 
 ordered_json shapeJson(const CloudShape& shape) {
   ordered_json j = ordered_json::object();
-  j["kind"] = enumName<CloudShapeKind>(kShapeKinds, shape.kind);
+  j["kind"] = enumName(enumNames(CloudShapeKind{}), shape.kind);
   ordered_json points = ordered_json::array();
   for (const SkyPoint& p : shape.points) {
     ordered_json point = ordered_json::object();
@@ -920,6 +789,10 @@ ordered_json shapeJson(const CloudShape& shape) {
 }
 
 }  // namespace
+
+std::string FieldRange::text() const {
+  return std::string(loOpen ? "(" : "[") + formatNumber(lo) + ", " + formatNumber(hi) + (hiOpen ? ")" : "]");
+}
 
 std::optional<std::vector<std::string>> splitJsonPointer(const std::string& pointer) {
   if (pointer.empty() || pointer[0] != '/') return std::nullopt;
@@ -1085,99 +958,51 @@ nlohmann::ordered_json styleToJson(const Style& style) {
   ordered_json j = ordered_json::object();
   j["format"] = kStyleFormatName;
   j["version"] = kStyleFormatVersion;
-  j["name"] = style.name;
-  j["description"] = style.description;
 
-  const Atmosphere& a = style.atmosphere;
-  ordered_json& atmosphere = j["atmosphere"] = ordered_json::object();
-  atmosphere["planetRadiusKm"] = a.planetRadiusKm;
-  atmosphere["atmosphereHeightKm"] = a.atmosphereHeightKm;
-  atmosphere["rayleighScaleHeightKm"] = a.rayleighScaleHeightKm;
-  atmosphere["mieScaleHeightKm"] = a.mieScaleHeightKm;
-  ordered_json& ozone = atmosphere["ozone"] = ordered_json::object();
-  ozone["enabled"] = a.ozone.enabled;
-  ozone["absorptionPerKm"] = rgbJson(a.ozone.absorptionPerKm);
-  ozone["peakAltitudeKm"] = a.ozone.peakAltitudeKm;
-  ozone["widthKm"] = a.ozone.widthKm;
-  atmosphere["multipleScattering"] = a.multipleScattering;
-
-  const Scattering& s = style.scattering;
-  ordered_json& scattering = j["scattering"] = ordered_json::object();
-  scattering["rayleighPerKm"] = rgbJson(s.rayleighPerKm);
-  scattering["miePerKm"] = rgbJson(s.miePerKm);
-  scattering["mieAbsorptionPerKm"] = rgbJson(s.mieAbsorptionPerKm);
-  scattering["mieAnisotropy"] = s.mieAnisotropy;
-
-  const Sun& sunIn = style.sun;
-  ordered_json& sun = j["sun"] = ordered_json::object();
-  sun["azimuthDeg"] = sunIn.azimuthDeg;
-  sun["elevationDeg"] = sunIn.elevationDeg;
-  sun["color"] = rgbJson(sunIn.color);
-  sun["intensity"] = sunIn.intensity;
-  ordered_json& disk = sun["disk"] = ordered_json::object();
-  disk["visible"] = sunIn.disk.visible;
-  disk["angularRadiusDeg"] = sunIn.disk.angularRadiusDeg;
-  disk["intensity"] = sunIn.disk.intensity;
-  disk["limbDarkening"] = sunIn.disk.limbDarkening;
-
-  j["viewer"] = ordered_json::object();
-  j["viewer"]["altitudeKm"] = style.viewer.altitudeKm;
-
-  ordered_json& ambiguity = j["ambiguity"] = ordered_json::object();
-  ambiguity["radiusDeg"] = style.ambiguity.radiusDeg;
-  ambiguity["grainDeg"] = style.ambiguity.grainDeg;
-  ambiguity["seed"] = style.ambiguity.seed;
-
-  const Clouds& c = style.clouds;
-  ordered_json& clouds = j["clouds"] = ordered_json::object();
-  clouds["projection"] = enumName<CloudProjection>(kCloudProjections, c.projection);
-  clouds["type"] = enumName<CloudType>(kCloudTypes, c.type);
-  clouds["noise"] = enumName<CloudNoise>(kCloudNoises, c.noise);
-  clouds["layer"] = ordered_json{{"baseKm", c.layer.baseKm}, {"thicknessKm", c.layer.thicknessKm}};
-  clouds["windDeg"] = c.windDeg;
-  clouds["coverage"] = c.coverage;
-  clouds["density"] = c.density;
-  clouds["complexity"] = c.complexity;
-  clouds["scaleDeg"] = c.scaleDeg;
-  clouds["softness"] = c.softness;
-  clouds["seed"] = c.seed;
-  clouds["color"] = rgbJson(c.color);
-  ordered_json shapes = ordered_json::array();
-  for (const CloudShape& shape : c.shapes) shapes.push_back(shapeJson(shape));
-  clouds["shapes"] = std::move(shapes);
-
-  ordered_json& ground = j["ground"] = ordered_json::object();
-  ground["mode"] = enumName<GroundMode>(kGroundModes, style.ground.mode);
-  ground["color"] = rgbJson(style.ground.color);
-  if (style.ground.albedo) ground["albedo"] = rgbJson(*style.ground.albedo);
-
-  ordered_json& render = j["render"] = ordered_json::object();
-  const ModelTier tier = style.render.model == ModelTier::Reference ? ModelTier::Integrated : style.render.model;
-  render["model"] = enumName<ModelTier>(kModelTiers, tier);
-  if (style.render.viewSamples) render["viewSamples"] = *style.render.viewSamples;
-  if (style.render.lightSamples) render["lightSamples"] = *style.render.lightSamples;
-  render["maxErrorPercent"] = style.render.maxErrorPercent;
-  render["cloudTier"] = enumName<CloudTier>(kCloudTiers, style.render.cloudTier);
-  render["transmittanceWidth"] = style.render.transmittanceWidth;
-  render["transmittanceHeight"] = style.render.transmittanceHeight;
-
-  ordered_json& tonemap = j["tonemap"] = ordered_json::object();
-  tonemap["exposure"] = style.tonemap.exposure;
-  tonemap["operator"] = enumName<ToneOperator>(kToneOperators, style.tonemap.op);
-
-  j["extras"] = style.extras.is_object() ? ordered_json(style.extras) : ordered_json::object();
+  for (const StyleField& field : kStyleFields) {
+    std::optional<ordered_json> value = std::visit(
+        [&](auto accessor) -> std::optional<ordered_json> {
+          const auto& member = accessor(const_cast<Style&>(style));
+          using T = std::remove_cvref_t<decltype(member)>;
+          if constexpr (std::is_same_v<T, Rgb>) {
+            return rgbJson(member);
+          } else if constexpr (std::is_same_v<T, std::optional<int>>) {
+            return member ? std::optional<ordered_json>(*member) : std::nullopt;
+          } else if constexpr (std::is_same_v<T, std::optional<Rgb>>) {
+            return member ? std::optional<ordered_json>(rgbJson(*member)) : std::nullopt;
+          } else if constexpr (std::is_same_v<T, ModelTier>) {
+            return enumName(enumNames(T{}), member == ModelTier::Reference ? ModelTier::Integrated : member);
+          } else if constexpr (std::is_enum_v<T>) {
+            return enumName(enumNames(T{}), member);
+          } else if constexpr (std::is_same_v<T, std::vector<CloudShape>>) {
+            ordered_json shapes = ordered_json::array();
+            for (const CloudShape& shape : member) shapes.push_back(shapeJson(shape));
+            return shapes;
+          } else if constexpr (std::is_same_v<T, json>) {
+            return member.is_object() ? ordered_json(member) : ordered_json::object();
+          } else if constexpr (std::is_same_v<T, std::vector<SkyPoint>>) {
+            throw std::logic_error("a shape's points are written with their shape");
+          } else {
+            return ordered_json(member);
+          }
+        },
+        field.access);
+    if (value) j[ordered_json::json_pointer(std::string(field.pointer))] = std::move(*value);
+  }
 
   if (style.unknown.is_object())
     for (const auto& [pointer, value] : style.unknown.items()) restoreUnknownKey(j, pointer, value);
   return j;
 }
 
-std::string serializeStyle(const Style& style) {
+std::string serializeStyleJson(const nlohmann::ordered_json& styleJson) {
   std::string text;
-  writeJson(text, styleToJson(style), 0, false);
+  writeJson(text, styleJson, 0, false);
   text += '\n';
   return text;
 }
+
+std::string serializeStyle(const Style& style) { return serializeStyleJson(styleToJson(style)); }
 
 std::string saveStyleFile(const Style& style, const std::string& path) {
   const std::string text = serializeStyle(style);

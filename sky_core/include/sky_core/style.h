@@ -1,6 +1,7 @@
 // The style: everything an artist sets about a sky, in artist units (km, degrees, linear
 // Rec.709 colours). The JSON file format (styles/aoas-style.schema.json) mirrors this
-// struct one key per field; the defaults here are the built-in default style.
+// struct one key per field; the defaults here are the built-in default style. Each field's range,
+// unit and editor control are in sky_core/style_fields.h, the one list of the style's keys.
 #pragma once
 
 #include <array>
@@ -36,14 +37,14 @@ struct OzoneLayer {
 };
 
 struct Atmosphere {
-  double planetRadiusKm = 6360.0;        // (0, 1e6]
-  double atmosphereHeightKm = 60.0;      // (0, 1e5]
-  double rayleighScaleHeightKm = 8.0;    // (0, 1e4]
-  double mieScaleHeightKm = 1.2;         // (0, 1e4]
+  double planetRadiusKm = 6360.0;
+  double atmosphereHeightKm = 60.0;
+  double rayleighScaleHeightKm = 8.0;
+  double mieScaleHeightKm = 1.2;
   OzoneLayer ozone;
   // Light scattered more than once (sky_model.glsl, "Multiple scattering"): 0 single
   // scattering (what a file without the key means), 1 physical, up to 2 an artistic boost.
-  double multipleScattering = 0.0;       // [0, 2]
+  double multipleScattering = 0.0;
 };
 
 // The hue: scattering constants, any colour allowed (non-photoreal included).
@@ -51,14 +52,14 @@ struct Scattering {
   Rgb rayleighPerKm{5.802e-3, 13.558e-3, 33.1e-3};
   Rgb miePerKm{3.996e-3, 3.996e-3, 3.996e-3};
   Rgb mieAbsorptionPerKm{0.444e-3, 0.444e-3, 0.444e-3};
-  double mieAnisotropy = 0.8;  // Cornette-Shanks g in [-1, 1]; |g| is clamped to 0.999
+  double mieAnisotropy = 0.8;  // Cornette-Shanks g; |g| is clamped to 0.999
 };
 
 struct SunDisk {
   bool visible = true;
   double angularRadiusDeg = 0.2678;  // the real sun: 0.004675 rad
   double intensity = 1000.0;         // disk-centre radiance / sun illuminance (real sun ≈ 14560)
-  double limbDarkening = 0.6;        // linear limb-darkening coefficient u in [0, 1]
+  double limbDarkening = 0.6;        // linear limb-darkening coefficient u
 };
 
 struct Sun {
@@ -123,11 +124,11 @@ struct Clouds {
   CloudNoise noise = CloudNoise::Procedural;  // new styles: Baked (defaultStyle)
   CloudLayerGeometry layer;
   double windDeg = 0.0;     // the azimuth the cirrus streaks run along (and the layer drifts)
-  double coverage = 0.0;    // [0, 1]
-  double density = 1.0;     // [0, 10]
-  int complexity = 4;       // fBm octaves [1, 8]
+  double coverage = 0.0;
+  double density = 1.0;
+  int complexity = 4;       // fBm octaves
   double scaleDeg = 20.0;
-  double softness = 0.3;    // [0, 1]
+  double softness = 0.3;
   std::uint32_t seed = 1;
   Rgb color{1.0, 1.0, 1.0};
   std::vector<CloudShape> shapes;

@@ -54,6 +54,8 @@ nlohmann::ordered_json styleToJson(const Style& style);
 // numbers in the shortest form that reads back to the same double, UTF-8 without a byte order
 // mark, '\n' line ends and a final '\n'. Equal styles give byte-identical text.
 std::string serializeStyle(const Style& style);
+// The same text from a document styleToJson made (for a caller that needs both, once each).
+std::string serializeStyleJson(const nlohmann::ordered_json& styleJson);
 
 // Writes serializeStyle(style) to path atomically (a temporary file in the same folder,
 // fsync, rename; a symbolic link is written through to its target). Returns "" on success,
