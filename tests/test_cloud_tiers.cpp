@@ -3,6 +3,7 @@
 // the top tier (full) on the presets and on seeded random layers, and auto against what it
 // promises.
 #include <doctest/doctest.h>
+#include <stdexcept>
 
 #include <algorithm>
 #include <cmath>
@@ -22,11 +23,7 @@ using test::luminance;
 
 namespace {
 
-Style preset(const std::string& name) {
-  StyleLoadResult r = loadStyleFile(std::string(AOAS_SOURCE_DIR) + "/styles/" + name);
-  REQUIRE_MESSAGE(r.ok(), name);
-  return *r.style;
-}
+using sky::test::preset;
 
 struct TierError {
   double rms = 0.0;
@@ -199,8 +196,10 @@ TEST_CASE("cloud tiers: auto picks the cheapest tier within the budget, the eval
     CAPTURE(c.reason);
     CHECK(c.measuredErrorPercent <= budget);
     if (c.tier != CloudTier::Full) CHECK(100.0 * errorAgainstFull(s, c.tier, 384).rms <= 1.5 * budget);
-    // The evaluator (and through it the GPU's pattern block) marches what auto chose.
-    const SkyEvaluator e(s, ModelTier::ONeil);
+    // The evaluator (and through it the GPU's pattern block) marches what auto chose, once the
+    // caller has chosen it: an evaluator is never handed an auto tier.
+    CHECK_THROWS_AS(SkyEvaluator(s, ModelTier::ONeil), std::invalid_argument);
+    const SkyEvaluator e(resolveAutoStyle(s, ModelTier::ONeil));
     REQUIRE(e.floatPattern() != nullptr);
     CHECK(e.floatPattern()->cloudTier == makePatternParams([&] {
                                             Style t = s;

@@ -73,6 +73,7 @@ TEST_CASE("view exactly at the horizon and just below it: no 0/0, continuous sky
     CHECK(dipDeg == doctest::Approx(-std::sqrt(2.0 / R) * kRadToDeg).epsilon(0.01));
     const dbl::SkyParams& p = high.params();
     const glm::dvec3 above = azEl(90, 0.5 * dipDeg), below = azEl(90, 1.5 * dipDeg);
+    const TransmittanceTableScope tables = high.tablesInScope();
     CHECK_FALSE(dbl::skySample(p, 1.0, above.y, p.sunDirection.y, glm::dot(above, p.sunDirection)).hitsGround);
     CHECK(dbl::skySample(p, 1.0, below.y, p.sunDirection.y, glm::dot(below, p.sunDirection)).hitsGround);
     // Below the dip the sky meets the lit ground; far away the ground is hazed towards the sky.

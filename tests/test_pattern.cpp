@@ -151,6 +151,7 @@ TEST_CASE("pattern: disabled layer is skyRadiance bit for bit (default style, ze
         Style t = s;
         t.ground.mode = ground;
         const SkyEvaluator sky(t, tier);
+        const TransmittanceTableScope tables = sky.tablesInScope();
         const Pattern q = makePattern(t);
         CHECK(q.single->cloudsEnabled == 0);
         CHECK(q.single->ambiguityRadius == 0.0f);
@@ -278,6 +279,7 @@ TEST_CASE("ambiguity: the sun disk stays at its place and is not smeared") {
   for (ModelTier tier : test::kFastTiers) {
     CAPTURE(toString(tier));
     const SkyEvaluator sky(s, tier);
+    const TransmittanceTableScope tables = sky.tablesInScope();
     const Pattern q = makePattern(s);
     const glm::vec3 sun(sky.floatParams().sunDirection);
     const double disk = luminance(glm::dvec3(gpu::skyRadiance(sky.floatParams(), sun, kUp)));

@@ -36,8 +36,8 @@ TEST_CASE("the reference is converged to 1e-5 relative (doubling its segments ch
     s.sun.elevationDeg = sunEl;
     SkyEvaluator ref(s, ModelTier::Reference);
     ReferenceOptions doubled{128, 32};
-    SkyEvaluator ref2(s, ModelTier::Reference, doubled);
-    SkyEvaluator fast(s, ModelTier::Reference, test::fastReference());
+    SkyEvaluator ref2(s, EvaluatorOptions{.tier = ModelTier::Reference, .reference = doubled});
+    SkyEvaluator fast(s, EvaluatorOptions{.tier = ModelTier::Reference, .reference = test::fastReference()});
     for (const glm::dvec3& d : {azEl(0, 90), azEl(0, 0.3), azEl(40, 3), azEl(180, 10)}) {
       CAPTURE(sunEl);
       const glm::dvec3 a = ref.radiance(d), b = ref2.radiance(d);

@@ -24,16 +24,19 @@ AccuracyReport measureAccuracy(const Style& style, std::uint64_t styleRevision, 
   report.styleRevision = styleRevision;
   const std::vector<glm::dvec3> set = skyDirections(directions);
   report.directions = int(set.size());
-  const SkyEvaluator reference(style, ModelTier::Reference);
+  // The tiers are measured with the clouds at the cloud tier they are drawn at.
+  report.cloudAutoChoice = chooseAutoCloudTier(style);
+  Style drawn = style;
+  if (drawn.render.cloudTier == CloudTier::Auto) drawn.render.cloudTier = report.cloudAutoChoice.tier;
+  const SkyEvaluator reference(drawn, ModelTier::Reference);
   auto start = Clock::now();
   const std::vector<glm::dvec3> truth = evaluateAll(reference, set, 1);
   report.referenceMillisecondsPerDirection = millisecondsSince(start) / std::max<std::size_t>(set.size(), 1);
   const glm::dvec3 sun = reference.params().sunDirection;
   const double sunRadius = reference.params().sunAngularRadius;
-  report.autoChoice = chooseAutoTier(style);
-  report.cloudAutoChoice = chooseAutoCloudTier(style);
+  report.autoChoice = chooseAutoTier(drawn);
   for (ModelTier tier : {ModelTier::ONeil, ModelTier::Lut, ModelTier::Integrated}) {
-    const SkyEvaluator sky(style, tier);
+    const SkyEvaluator sky(drawn, tier);
     start = Clock::now();
     std::vector<glm::dvec3> approx;
     for (int i = 0; i < kTimingRepeats; ++i) approx = evaluateAll(sky, set, 1);

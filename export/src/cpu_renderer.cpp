@@ -2,6 +2,7 @@
 // projection.glsl gives (compiled in float, as on the GPU).
 #include <thread>
 
+#include "sky_core/auto_tier.h"
 #include "sky_core/evaluator.h"
 #include "sky_core/model.h"
 #include "sky_export/renderer.h"
@@ -12,7 +13,7 @@ namespace {
 class CpuSkyRenderer final : public SkyRenderer {
  public:
   CpuSkyRenderer(const Style& style, std::optional<ModelTier> tier, unsigned threads)
-      : sky_(style, tier), threads_(threads ? threads : std::max(1u, std::thread::hardware_concurrency())) {
+      : sky_(resolveAutoStyle(style, tier)), threads_(threads ? threads : std::max(1u, std::thread::hardware_concurrency())) {
     // lut reads its view table as the GPU renderer does: for a clear sky (a no-op for other tiers).
     if (!sky_.floatPattern()) sky_.enableViewTable();
   }

@@ -2,6 +2,7 @@
 
 #include <epoxy/gl.h>
 
+#include "sky_core/auto_tier.h"
 #include "sky_core/sky_params.h"
 
 #include <algorithm>
@@ -249,7 +250,8 @@ bool GpuSkyRenderer::setStyle(const Style& style, std::optional<ModelTier> tier,
   if (!error) error = &local;
   // No CPU tables for the lut tier (they live on the GPU), but those multiple scattering's ground
   // ambient reads, shared with the evaluator before this edit where their inputs are unchanged.
-  auto next = std::make_unique<SkyEvaluator>(style, tier, ReferenceOptions{}, sky_.get(), /*cpuTables=*/false);
+  auto next = std::make_unique<SkyEvaluator>(resolveAutoStyle(style, tier),
+                                             EvaluatorOptions{.tier = std::nullopt, .previous = sky_.get(), .cpuTables = false});
   if (next->tier() == ModelTier::Reference) {
     *error = "the reference tier runs on the CPU only";
     return false;

@@ -22,6 +22,8 @@ double rmsPercent(const std::vector<glm::dvec3>& a, const std::vector<glm::dvec3
 
 AutoChoice chooseAutoTier(const Style& style) {
   Style probe = style;
+  // The probes see the clouds at the cloud tier the style will draw them at.
+  if (probe.render.cloudTier == CloudTier::Auto) probe.render.cloudTier = chooseAutoCloudTier(style).tier;
   probe.render.viewSamples.reset();
   probe.render.lightSamples.reset();
   probe.sun.disk.visible = false;
@@ -124,7 +126,7 @@ CloudAutoChoice chooseAutoCloudTier(const Style& style) {
   auto march = [&](CloudTier tier, const SkyEvaluator* previous) {
     Style s = probe;
     s.render.cloudTier = tier;
-    auto e = std::make_unique<SkyEvaluator>(s, ModelTier::ONeil, ReferenceOptions{}, previous);
+    auto e = std::make_unique<SkyEvaluator>(s, EvaluatorOptions{.tier = ModelTier::ONeil, .previous = previous});
     std::vector<double> y;
     for (const glm::dvec3& d : dirs) y.push_back(luminance(e->radiance(d)));
     return std::pair(std::move(e), std::move(y));
@@ -165,16 +167,28 @@ CloudAutoChoice chooseAutoCloudTier(const Style& style) {
 
 Style resolveAutoStyle(const Style& style) {
   Style s = style;
+  // The cloud tier first: the sky's probes then see the clouds as they will be drawn.
+  if (style.render.cloudTier == CloudTier::Auto) s.render.cloudTier = chooseAutoCloudTier(style).tier;
   if (style.render.model == ModelTier::Auto) {
-    const AutoChoice c = chooseAutoTier(style);
+    const AutoChoice c = chooseAutoTier(s);
     s.render.model = c.tier;
     // Under auto the sample counts are auto's too.
     s.render.viewSamples.reset();
     s.render.lightSamples.reset();
     if (c.viewSamples > 0) s.render.viewSamples = c.viewSamples;
   }
-  if (style.render.cloudTier == CloudTier::Auto) s.render.cloudTier = chooseAutoCloudTier(style).tier;
   return s;
+}
+
+}  // namespace sky
+
+namespace sky {
+
+Style resolveAutoStyle(const Style& style, std::optional<ModelTier> tier) {
+  if (!tier) return resolveAutoStyle(style);
+  Style s = style;
+  s.render.model = *tier;
+  return resolveAutoStyle(s);
 }
 
 }  // namespace sky

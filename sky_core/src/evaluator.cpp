@@ -1,6 +1,7 @@
 #include "sky_core/evaluator.h"
 
-#include "sky_core/auto_tier.h"
+#include <stdexcept>
+
 #include "sky_core/sky_params.h"
 
 namespace sky {
@@ -9,22 +10,23 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 }
 
-SkyEvaluator::SkyEvaluator(const Style& style, std::optional<ModelTier> tierOverride, ReferenceOptions referenceOptions,
-                           const SkyEvaluator* previous, bool cpuTables)
-    : referenceOptions_(referenceOptions) {
-  // "auto" becomes a tier (and its sample counts) for this style first.
-  // So does a cloud tier of "auto".
-  const ModelTier asked = tierOverride.value_or(style.render.model);
-  Style resolved;
-  const bool resolve = asked == ModelTier::Auto || style.render.cloudTier == CloudTier::Auto;
-  if (resolve) {
-    Style s = style;
-    s.render.model = asked;
-    resolved = resolveAutoStyle(s);
+SkyEvaluator::SkyEvaluator(const Style& styleIn, const EvaluatorOptions& options)
+    : tier_(options.tier.value_or(styleIn.render.model)), referenceOptions_(options.reference) {
+  // Choosing an auto tier is the caller's policy (resolveAutoStyle). A cloud tier of auto on a
+  // style that marches no cloud layer has nothing to choose: it is the top tier, as
+  // chooseAutoCloudTier says.
+  const bool marchesLayer = cloudsEnabled(styleIn) && styleIn.clouds.projection == CloudProjection::Layer;
+  if (tier_ == ModelTier::Auto || (styleIn.render.cloudTier == CloudTier::Auto && marchesLayer))
+    throw std::invalid_argument("SkyEvaluator: the style's auto tiers are chosen first (resolveAutoStyle)");
+  Style withTopCloudTier;
+  if (styleIn.render.cloudTier == CloudTier::Auto) {
+    withTopCloudTier = styleIn;
+    withTopCloudTier.render.cloudTier = CloudTier::Full;
   }
-  const Style& used = resolve ? resolved : style;
-  tier_ = resolve ? used.render.model : asked;
-  params_ = makeSkyParams(used, tier_);
+  const Style& style = styleIn.render.cloudTier == CloudTier::Auto ? withTopCloudTier : styleIn;
+  const SkyEvaluator* previous = options.previous;
+  const bool cpuTables = options.cpuTables;
+  params_ = makeSkyParams(style, tier_);
   // Multiple scattering needs its table on the CPU whichever tier (and whichever backend: the
   // ground ambient below reads it), and that table the transmittance table.
   const bool multiple = tier_ != ModelTier::Reference && params_.multipleScattering > 0.0;
@@ -69,7 +71,7 @@ SkyEvaluator::SkyEvaluator(const Style& style, std::optional<ModelTier> tierOver
   // The clouds read the (unpatterned) ambient above as their skylight, so the pattern
   // layer is set up last.
   if (patternEnabled(style)) {
-    dbl::PatternParams q = makePatternParams(used);
+    dbl::PatternParams q = makePatternParams(style);
     if (q.cloudProjection == dbl::kCloudProjectionLayer) setCloudAmbient(q);
     pattern_ = std::make_shared<const dbl::PatternParams>(q);
     floatPattern_ = std::make_shared<const gpu::PatternParams>(toFloat(*pattern_));
@@ -101,8 +103,7 @@ void SkyEvaluator::setCloudAmbient(dbl::PatternParams& q) const {
 
 void SkyEvaluator::enableViewTable(int width, int height) {
   if (tier_ != ModelTier::Lut || !table_) return;
-  const TransmittanceTableScope scope(table_.get(), nullptr, multiple_.get());  // the bake reads psi_ms
-  view_ = std::make_shared<const ViewTable>(bakeViewTable(floatParams_, *table_, width, height));
+  view_ = std::make_shared<const ViewTable>(bakeViewTable(floatParams_, *table_, multiple_.get(), width, height));
 }
 
 glm::dvec3 SkyEvaluator::referenceWithPattern(const glm::dvec3& d, const glm::dvec3& up) const {

@@ -54,7 +54,8 @@ TransmittanceTable bakeTransmittanceTable(const gpu::SkyParams& p) {
   return t;
 }
 
-ViewTable bakeViewTable(gpu::SkyParams& p, const TransmittanceTable& transmittance, int width, int height) {
+ViewTable bakeViewTable(gpu::SkyParams& p, const TransmittanceTable& transmittance,
+                        const MultipleScatteringTable* multiple, int width, int height) {
   ViewTable v;
   v.width = std::max(width, 2);
   v.height = std::max(height + (height & 1), 2);
@@ -64,7 +65,6 @@ ViewTable bakeViewTable(gpu::SkyParams& p, const TransmittanceTable& transmittan
   const size_t count = size_t(v.width) * size_t(v.height);
   for (auto& plane : v.planes) plane.resize(count);
   const gpu::SkyParams bake = p;
-  const MultipleScatteringTable* multiple = detail::currentMultiple;  // the caller's, if any
   auto rows = [&](int first, int step) {
     const TransmittanceTableScope scope(&transmittance, nullptr, multiple);
     for (int y = first; y < v.height; y += step)

@@ -10,6 +10,7 @@
 // chosen; with none, lut at 48 samples.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -75,6 +76,9 @@ std::vector<glm::dvec3> cloudProbeDirections(const Style& style, int count = kCl
 // `style` itself unless its render.model or render.cloudTier is auto; then the style with
 // the chosen tiers and sample count written in (render.model and render.viewSamples,
 // render.cloudTier).
+// An evaluator takes only a resolved style: this is where its callers make the choice.
 Style resolveAutoStyle(const Style& style);
+// The same for the style drawn at `tier` (absent: its own render.model, which may be auto).
+Style resolveAutoStyle(const Style& style, std::optional<ModelTier> tier);
 
 }  // namespace sky

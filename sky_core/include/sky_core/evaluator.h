@@ -17,15 +17,27 @@
 
 namespace sky {
 
+class SkyEvaluator;
+
+struct EvaluatorOptions {
+  // The tier to evaluate; absent: the style's render.model. Never auto.
+  std::optional<ModelTier> tier;
+  ReferenceOptions reference{};  // the reference tier's quadrature
+  // An evaluator of the same session (e.g. before an edit) that lends its tables when this
+  // style bakes the same ones (sameTransmittanceInputs ...): no re-bake.
+  const SkyEvaluator* previous = nullptr;
+  // false: no lut tables on the CPU (the GPU renderer's evaluator, whose tables live on the
+  // GPU; it serves the parameters only, its radiance() is not the lut sky).
+  bool cpuTables = true;
+};
+
 class SkyEvaluator {
  public:
-  // `previous` (an evaluator of the same session, e.g. before an edit) lends its transmittance
-  // table when this style bakes the same one (sameTransmittanceInputs): no re-bake.
-  // `cpuTables` false: no lut tables on the CPU (the GPU renderer's evaluator, whose tables
-  // live on the GPU; it serves the parameters only, its radiance() is not the lut sky).
-  explicit SkyEvaluator(const Style& style, std::optional<ModelTier> tierOverride = std::nullopt,
-                        ReferenceOptions referenceOptions = {}, const SkyEvaluator* previous = nullptr,
-                        bool cpuTables = true);
+  // `style` is resolved: neither its tier (nor options.tier) nor its cloud tier is auto
+  // (resolveAutoStyle, sky_core/auto_tier.h, chooses them first); an auto one throws
+  // std::invalid_argument. Bakes the tables the tier needs.
+  explicit SkyEvaluator(const Style& style, const EvaluatorOptions& options = {});
+  SkyEvaluator(const Style& style, ModelTier tier) : SkyEvaluator(style, EvaluatorOptions{tier}) {}
 
   ModelTier tier() const { return tier_; }
   const dbl::SkyParams& params() const { return params_; }
@@ -40,6 +52,12 @@ class SkyEvaluator {
   const ViewTable* viewTable() const { return view_.get(); }
   // psi_ms, baked at construction when the style asks for multiple scattering, else null.
   const MultipleScatteringTable* multipleScatteringTable() const { return multiple_.get(); }
+  // Makes this evaluator's tables the ones the model reads on this thread while the returned
+  // scope lives: for code that calls the model's functions (gpu::skyRadiance ...) directly with
+  // floatParams() or params().
+  [[nodiscard]] TransmittanceTableScope tablesInScope() const {
+    return TransmittanceTableScope(table_.get(), view_.get(), multiple_.get());
+  }
   // The packed pattern layer, or null when the style uses none.
   const gpu::PatternParams* floatPattern() const { return floatPattern_.get(); }
 

@@ -4,6 +4,7 @@
 // (transmittanceTexelMix, viewTableTexel) on the thread that evaluates it.
 #pragma once
 
+#include <cassert>
 #include <memory>
 #include <vector>
 
@@ -44,9 +45,12 @@ struct ViewTable {
   std::vector<glm::vec3> planes[4];  // Rayleigh sums, Mie sums, transmittance, multiple scattering; row-major
 };
 
-// Every texel through gpu::viewTableBakeTexel, on every core; reads `transmittance`. p gets
-// the table's size and sun (p.viewTableWidth/Height/MuS) so that the model reads it.
-ViewTable bakeViewTable(gpu::SkyParams& p, const TransmittanceTable& transmittance, int width = kViewTableWidth,
+// Every texel through gpu::viewTableBakeTexel, on every core; reads `transmittance` and, for a
+// style with multiple scattering, `multiple` (its psi_ms table, a MultipleScatteringTable below;
+// null for one without). p gets the table's size and sun (p.viewTableWidth/Height/MuS) so that
+// the model reads it.
+ViewTable bakeViewTable(gpu::SkyParams& p, const TransmittanceTable& transmittance,
+                        const TransmittanceTable* multiple, int width = kViewTableWidth,
                         int height = kViewTableHeight);
 
 // The multiple-scattering table (sky_model.glsl, "Multiple scattering"): 56 sun zenith cosines
@@ -97,10 +101,17 @@ inline thread_local const TransmittanceTable* currentTransmittance = nullptr;
 inline thread_local const ViewTable* currentView = nullptr;
 inline thread_local const MultipleScatteringTable* currentMultiple = nullptr;
 
+// A table hook read with no table in scope is a bug (the lut tier, or multiple scattering,
+// evaluated outside an evaluator's TransmittanceTableScope): debug builds stop there; release
+// builds read texels of 0, finite, so no NaN reaches a pixel.
+#define AOAS_TABLE_IN_SCOPE(table, what) \
+  assert((table) && "the model read the " what " table with none in scope (TransmittanceTableScope)")
+
 // The row of two texels the filter mixes, x0, x1 and y clamped to the table: one table check,
-// one row. Null with no table (a bug: the lut tier outside an evaluator; the texels are then 0).
+// one row. Null with no table.
 inline const glm::vec3* transmittanceRowOfCurrent(int& x0, int& x1, int y) {
   const TransmittanceTable* t = currentTransmittance;
+  AOAS_TABLE_IN_SCOPE(t, "transmittance");
   if (!t || t->texels.empty()) return nullptr;
   const int w = t->width;
   x0 = x0 < 0 ? 0 : (x0 >= w ? w - 1 : x0);
@@ -110,6 +121,7 @@ inline const glm::vec3* transmittanceRowOfCurrent(int& x0, int& x1, int y) {
 }
 inline glm::vec3 viewTexelOfCurrent(int plane, int x, int y) {
   const ViewTable* t = currentView;
+  AOAS_TABLE_IN_SCOPE(t, "view");
   if (!t || plane < 0 || plane > 3 || t->planes[plane].empty()) return glm::vec3(0.0f);
   x = x < 0 ? 0 : (x >= t->width ? t->width - 1 : x);
   y = y < 0 ? 0 : (y >= t->height ? t->height - 1 : y);
@@ -119,6 +131,7 @@ inline glm::vec3 viewTexelOfCurrent(int plane, int x, int y) {
 // with no table.
 inline const glm::vec3* multipleRowOfCurrent(int plane, int& x0, int& x1, int y) {
   const MultipleScatteringTable* t = currentMultiple;
+  AOAS_TABLE_IN_SCOPE(t, "multiple-scattering");
   if (!t || t->texels.empty() || plane < 0 || plane >= gpu::kMsPlanes) return nullptr;
   const int w = t->width / gpu::kMsPlanes;  // a row holds every plane
   x0 = x0 < 0 ? 0 : (x0 >= w ? w - 1 : x0);
@@ -130,6 +143,7 @@ inline const glm::vec3* multipleRowOfCurrent(int plane, int& x0, int& x1, int y)
 inline thread_local const TransmittanceTable* currentOrder = nullptr;
 inline glm::vec3 orderTexelOfCurrent(int x, int y) {
   const TransmittanceTable* t = currentOrder;
+  AOAS_TABLE_IN_SCOPE(t, "previous scattering order's");
   if (!t || t->texels.empty()) return glm::vec3(0.0f);
   x = x < 0 ? 0 : (x >= t->width ? t->width - 1 : x);
   y = y < 0 ? 0 : (y >= t->height ? t->height - 1 : y);
