@@ -38,4 +38,4 @@ target_compile_definitions(aoas_editor PRIVATE AOAS_SOURCE_DIR="${PROJECT_SOURCE
 add_executable(aoas
   main.cpp
 )
-target_link_libraries(aoas PRIVATE sky::core sky::export sky::editor CLI11::CLI11 sky::warnings)
+target_link_libraries(aoas PRIVATE sky::core sky::export sky::bench sky::editor CLI11::CLI11 sky::warnings)

@@ -17,12 +17,12 @@
 #include "aoas_sky_params_fields.h"
 #include "editor/editor_app.h"
 #include "sky_core/auto_tier.h"
-#include "sky_core/bench.h"
+#include "sky_bench/bench.h"
 #include "sky_core/camera.h"
 #include "sky_core/evaluator.h"
 #include "sky_core/path_tracer.h"
 #include "sky_core/style_json.h"
-#include "sky_export/export_bench.h"
+#include "sky_bench/export_bench.h"
 #include "sky_export/exporter.h"
 #include "sky_export/image_io.h"
 #include "sky_export/renderer.h"
@@ -164,7 +164,7 @@ int runSample(const SampleArgs& a) {
       if (!end || *end || n < 1 || n > 1000) throw CommandError{"--orders " + a.orders + ": expected all or 1 to 1000"};
       o.maxOrder = int(n);
     }
-    const sky::dbl::SkyParams p = sky::SkyEvaluator(style, sky::ModelTier::Reference).params();
+    const sky::dbl::SkyParams p = sky::SkyEvaluator(sky::resolveAutoStyle(style, sky::ModelTier::Reference)).params();
     // A cloud layer is traced as a medium; clouds painted on the dome are no volume to trace.
     const sky::dbl::PatternParams clouds = sky::makePatternParams(style);
     if (sky::cloudsEnabled(style)) {
@@ -215,7 +215,7 @@ struct ParamsArgs {
 // tests compare its own packing with it field by field.
 int runParams(const ParamsArgs& a) {
   const sky::Style style = loadStyleOrDefault(a.style);
-  const sky::SkyEvaluator sky(style, tierOption(a.model), {}, nullptr, false);
+  const sky::SkyEvaluator sky(sky::resolveAutoStyle(style, tierOption(a.model)), {.tier = std::nullopt, .cpuTables = false});
   const sky::gpu::SkyParams& p = sky.floatParams();
   auto v3 = [](const glm::vec3& v) { return nlohmann::ordered_json::array({v.x, v.y, v.z}); };
   auto v4 = [](const glm::vec4& v) { return nlohmann::ordered_json::array({v.x, v.y, v.z, v.w}); };
@@ -438,7 +438,7 @@ int runExport(const ExportArgs& a) {
     r = sky::exportSky(style, o, [&](const sky::ExportProgress& p) { bar.update(p); });
   }
   for (const auto& w : r.warnings) std::cerr << "aoas: warning: " << w << "\n";
-  if (!r.ok()) throw CommandError{r.error};
+  if (!r.ok()) throw CommandError{sky::describeExportError(*r.error, sky::kCommandLineWords)};
   std::printf("exported %zu files in %.2f s (%s):\n", r.files.size(), r.seconds, r.backendDescription.c_str());
   for (const auto& f : r.files) std::printf("  %s\n", f.c_str());
   return 0;

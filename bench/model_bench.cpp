@@ -3,6 +3,7 @@
 #include <benchmark/benchmark.h>
 
 #include "sky_core/accuracy.h"
+#include "sky_core/auto_tier.h"
 #include "sky_core/evaluator.h"
 #include "sky_core/lut.h"
 #include "sky_core/sky_params.h"
@@ -22,7 +23,7 @@ void runTier(benchmark::State& state, sky::ModelTier tier, double sunElevationDe
   style.render.model = tier;
   if (state.range(0) > 0) style.render.viewSamples = int(state.range(0));
   if (state.range(1) > 0) style.render.lightSamples = int(state.range(1));
-  sky::SkyEvaluator sky(style);
+  sky::SkyEvaluator sky(sky::resolveAutoStyle(style));
   if (viewTable) sky.enableViewTable();
   const auto& dirs = directions();
   size_t i = 0;
@@ -73,8 +74,9 @@ void BM_ViewTableBake(benchmark::State& state) {
   sky::gpu::SkyParams p = sky::toFloat(sky::makeSkyParams(style, sky::ModelTier::Lut));
   const sky::TransmittanceTable t = sky::bakeTransmittanceTable(p);
   const sky::MultipleScatteringTable m = sky::bakeMultipleScatteringTable(p, t);
-  const sky::TransmittanceTableScope scope(&t, nullptr, state.range(2) > 0 ? &m : nullptr);
-  for (auto _ : state) benchmark::DoNotOptimize(sky::bakeViewTable(p, t, int(state.range(0)), int(state.range(1))));
+  const sky::MultipleScatteringTable* multiple = state.range(2) > 0 ? &m : nullptr;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(sky::bakeViewTable(p, t, multiple, int(state.range(0)), int(state.range(1))));
 }
 
 // The cloud layer (coverage 0.5, 4 octaves) over the oneil sky, per direction on the upper
@@ -85,7 +87,7 @@ void runCloudLayer(benchmark::State& state, sky::CloudType type) {
   style.clouds.projection = sky::CloudProjection::Layer;
   style.clouds.type = type;
   style.clouds.coverage = 0.5;
-  sky::SkyEvaluator sky(style);
+  sky::SkyEvaluator sky(sky::resolveAutoStyle(style));
   std::vector<glm::dvec3> up;
   for (const glm::dvec3& d : directions())
     if (d.y > 0.0) up.push_back(d);

@@ -7,7 +7,6 @@ add_library(aoas_export
   src/targets.cpp
   src/exporter.cpp
   src/irradiance_sh.cpp
-  src/export_bench.cpp
 )
 add_library(sky::export ALIAS aoas_export)
 target_include_directories(aoas_export PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

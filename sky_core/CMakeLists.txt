@@ -14,7 +14,6 @@ add_library(aoas_sky_core
   src/camera.cpp
   src/hue.cpp
   src/accuracy.cpp
-  src/bench.cpp
   src/style_json.cpp
   src/staged_write.cpp
 )

@@ -1,4 +1,4 @@
-#include "sky_core/bench.h"
+#include "sky_bench/bench.h"
 
 #include <algorithm>
 #include <chrono>
@@ -59,6 +59,12 @@ std::vector<BenchConfig> benchConfigs(bool quick) {
 
 namespace {
 
+// An evaluator of the style at `tier` (absent: the style's own), its auto tiers chosen first.
+SkyEvaluator evaluatorFor(const Style& style, std::optional<ModelTier> tier = std::nullopt,
+                          ReferenceOptions reference = {}) {
+  return SkyEvaluator(resolveAutoStyle(style, tier), EvaluatorOptions{.tier = std::nullopt, .reference = reference});
+}
+
 double medianOf(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v.empty() ? 0.0 : v[v.size() / 2];
@@ -112,11 +118,11 @@ BenchReport runModelBench(const Style& base, const BenchOptions& optionsIn,
   // The reference: its cost, and how far it is from converged.
   {
     const Style s = canonicalBenchSkies(base)[1].style;
-    SkyEvaluator ref(s, ModelTier::Reference);
+    SkyEvaluator ref = evaluatorFor(s, ModelTier::Reference);
     ReferenceOptions doubled;
     doubled.viewSegments *= 2;
     doubled.lightSegments *= 2;
-    SkyEvaluator ref2(s, ModelTier::Reference, doubled);
+    SkyEvaluator ref2 = evaluatorFor(s, ModelTier::Reference, doubled);
     std::vector<glm::dvec3> probe = {{0, 1, 0}, {0.0, 0.02, -1.0}, {0.7, 0.1, -0.7}, {0.0, 0.3, 1.0}};
     std::vector<double> times;
     double change = 0.0;
@@ -136,12 +142,12 @@ BenchReport runModelBench(const Style& base, const BenchOptions& optionsIn,
   const auto configs = benchConfigs(options.quick);
   for (const BenchSky& bs : canonicalBenchSkies(base)) {
     say("reference: " + bs.name);
-    SkyEvaluator ref(bs.style, ModelTier::Reference);
+    SkyEvaluator ref = evaluatorFor(bs.style, ModelTier::Reference);
     const auto refSky = evaluateAll(ref, skyDirs);
     const auto refBand = evaluateAll(ref, bandDirs);
     for (const BenchConfig& c : configs) {
       const auto t0 = std::chrono::steady_clock::now();
-      SkyEvaluator sky(withConfig(bs.style, c));
+      SkyEvaluator sky = evaluatorFor(withConfig(bs.style, c));
       if (c.viewTableWidth > 0) sky.enableViewTable(c.viewTableWidth, c.viewTableHeight);
       BenchRow row;
       row.sky = bs.name;
@@ -246,7 +252,7 @@ std::vector<PatternBenchRow> runPatternBench(const Style& base, const BenchOptio
     for (ModelTier tier : {ModelTier::ONeil, ModelTier::Integrated}) {
       Style s = style;
       s.render.model = tier;
-      const double ns = timePerDirection(SkyEvaluator(s), dirs, options.repeats);
+      const double ns = timePerDirection(evaluatorFor(s), dirs, options.repeats);
       (tier == ModelTier::ONeil ? row.oneilNs : row.integratedNs) = ns;
     }
     rows.push_back(row);
@@ -315,9 +321,9 @@ std::vector<FeatureBenchRow> runFeatureBench(const Style& base, const BenchOptio
   for (const auto& [name, style] : cases) {
     FeatureBenchRow r;
     r.feature = name;
-    r.oneilNs = timePerDirection(SkyEvaluator(style, ModelTier::ONeil), dirs, repeats);
-    r.lutNs = timePerDirection(SkyEvaluator(style, ModelTier::Lut), dirs, repeats);
-    r.integratedNs = timePerDirection(SkyEvaluator(style, ModelTier::Integrated), dirs, repeats);
+    r.oneilNs = timePerDirection(evaluatorFor(style, ModelTier::ONeil), dirs, repeats);
+    r.lutNs = timePerDirection(evaluatorFor(style, ModelTier::Lut), dirs, repeats);
+    r.integratedNs = timePerDirection(evaluatorFor(style, ModelTier::Integrated), dirs, repeats);
     rows.push_back(r);
   }
   return rows;
@@ -361,10 +367,11 @@ std::vector<MultipleScatteringBenchRow> runMultipleScatteringBench(const BenchOp
     style.sun.disk.visible = false;
     Style single = style;
     style.atmosphere.multipleScattering = 1.0;
-    SkyEvaluator lut(style, ModelTier::Lut), lutSingle(single, ModelTier::Lut), integrated(style, ModelTier::Integrated);
+    SkyEvaluator lut = evaluatorFor(style, ModelTier::Lut), lutSingle = evaluatorFor(single, ModelTier::Lut),
+                 integrated = evaluatorFor(style, ModelTier::Integrated);
     lut.enableViewTable();
     lutSingle.enableViewTable();
-    const dbl::SkyParams p = SkyEvaluator(style, ModelTier::Reference).params();
+    const dbl::SkyParams p = evaluatorFor(style, ModelTier::Reference).params();
     const PathGuide guide = buildPathGuide(p);  // once for the sky's ten directions
     PathTracerOptions o;
     o.guide = &guide;
@@ -504,11 +511,11 @@ std::vector<CloudBenchRow> runCloudBench(const std::vector<std::pair<std::string
         Style clear = style;
         clear.clouds.coverage = 0.0;
         clear.clouds.shapes.clear();
-        const SkyEvaluator march(style, ModelTier::Integrated), sky(clear, ModelTier::Integrated);
+        const SkyEvaluator march = evaluatorFor(style, ModelTier::Integrated), sky = evaluatorFor(clear, ModelTier::Integrated);
         const int n = options.quick ? 8 : options.directions;
         // Below the layer: the sky above the horizon; above it: the layer below, and the sky above.
         const std::vector<glm::dvec3> dirs = above ? fibonacciBetween(n, -90.0, 60.0) : fibonacciBetween(n, 0.0, 90.0);
-        const dbl::SkyParams p = SkyEvaluator(style, ModelTier::Reference).params();
+        const dbl::SkyParams p = evaluatorFor(style, ModelTier::Reference).params();
         const dbl::PatternParams q = makePatternParams(style);
         const PathGuide guide = buildPathGuide(p);
         PathTracerOptions o;
@@ -595,308 +602,6 @@ std::string formatCloudBench(const std::vector<CloudBenchRow>& rows, const Cloud
   return out.str();
 }
 
-namespace {
-
-// A log-log chart's frame, as both bench charts draw it: the SVG header and title, a grid line
-// and label at every decade of x (lx0..lx1) and of the error (ly0..ly1, in per cent; the lowest
-// marked "<= " when it is a floor the points are clamped to), and the axis titles.
-void writeLogChartFrame(std::ostringstream& o, double W, double H, double left, double right, double top, double bottom,
-                        double lx0, double lx1, double ly0, double ly1, const std::function<double(double)>& px,
-                        const std::function<double(double)>& py, const char* title, const char* xTitle, const char* yTitle,
-                        bool floorMarked) {
-  char b[512];
-  std::snprintf(b, sizeof b,
-                "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.0f\" height=\"%.0f\" viewBox=\"0 0 %.0f %.0f\" "
-                "font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n",
-                W, H, W, H);
-  o << b << "<title>" << title << "</title>\n";
-  for (double d = lx0; d <= lx1; ++d) {
-    std::snprintf(b, sizeof b,
-                  "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#ddd\"/><text x=\"%.1f\" y=\"%.1f\" "
-                  "text-anchor=\"middle\">%g</text>\n",
-                  px(std::pow(10, d)), top, px(std::pow(10, d)), H - bottom, px(std::pow(10, d)), H - bottom + 16,
-                  std::pow(10, d));
-    o << b;
-  }
-  for (double d = ly0; d <= ly1; ++d) {
-    std::snprintf(b, sizeof b,
-                  "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#ddd\"/><text x=\"%.1f\" y=\"%.1f\" "
-                  "text-anchor=\"end\">%s%g%%</text>\n",
-                  left, py(std::pow(10, d)), W - right, py(std::pow(10, d)), left - 6, py(std::pow(10, d)) + 4,
-                  floorMarked && d == ly0 ? "≤ " : "", std::pow(10, d));
-    o << b;
-  }
-  std::snprintf(b, sizeof b,
-                "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">%s</text>\n"
-                "<text x=\"16\" y=\"%.1f\" text-anchor=\"middle\" transform=\"rotate(-90 16 %.1f)\">%s</text>\n",
-                left + (W - left - right) / 2, H - 16, xTitle, top + (H - top - bottom) / 2, top + (H - top - bottom) / 2,
-                yTitle);
-  o << b;
-}
-
-}  // namespace
-
-// ---------------------------------------------------------------------------------------------
-// The cloud tiers against the top tier.
-
-std::vector<CloudTierBenchRow> runCloudTierBench(const std::vector<std::pair<std::string, Style>>& presets,
-                                                 const CloudTierBenchOptions& options,
-                                                 const std::function<void(const std::string&)>& log) {
-  std::vector<CloudTierBenchRow> rows;
-  struct Sky {
-    double sunDeg;  // < -90: the preset's own
-    bool above;
-  };
-  const std::vector<Sky> skies = options.quick ? std::vector<Sky>{{-100.0, false}}
-                                               : std::vector<Sky>{{-100.0, false}, {6.0, false}, {1.0, false}, {-100.0, true}};
-  for (const auto& [name, preset] : presets) {
-    if (!cloudsEnabled(preset) || preset.clouds.projection != CloudProjection::Layer) continue;
-    for (const Sky& k : skies)
-      for (CloudNoise noise : {CloudNoise::Procedural, CloudNoise::Baked}) {
-        Style style = preset;
-        style.clouds.noise = noise;
-        if (k.sunDeg > -90.0) style.sun.elevationDeg = k.sunDeg;
-        style.sun.disk.visible = false;
-        if (k.above) style.viewer.altitudeKm = style.clouds.layer.baseKm + style.clouds.layer.thicknessKm + 2.0;
-        style.render.model = ModelTier::Lut;
-        style.render.viewSamples.reset();
-        char label[160];
-        std::snprintf(label, sizeof label, "%s, sun %g°, %s%s", name.c_str(), style.sun.elevationDeg,
-                      k.above ? "above" : "below", noise == CloudNoise::Baked ? ", baked noise" : "");
-        if (log) log(label);
-        const std::vector<glm::dvec3> dirs = cloudProbeDirections(style, options.quick ? 64 : options.directions);
-        const std::vector<glm::dvec3> timed(dirs.begin(), dirs.begin() + std::min<std::ptrdiff_t>(dirs.size(), 256));
-        Style autoStyle = style;
-        autoStyle.render.cloudTier = CloudTier::Auto;
-        const CloudTier picked = chooseAutoCloudTier(autoStyle).tier;
-        std::vector<double> full;
-        double floor = 0.0;
-        for (CloudTier tier : {CloudTier::Full, CloudTier::Balanced, CloudTier::Fast}) {
-          Style s = style;
-          s.render.cloudTier = tier;
-          const SkyEvaluator e(s, ModelTier::Lut);
-          std::vector<double> y;
-          for (const glm::dvec3& d : dirs) y.push_back(luminanceOf(e.radiance(d)));
-          CloudTierBenchRow r;
-          r.sky = label;
-          r.noise = noise;
-          r.tier = tier;
-          r.autoChoice = tier == picked;
-          if (tier == CloudTier::Full) {
-            full = y;
-            double mean = 0.0;
-            for (double v : y) mean += v / double(std::max<std::size_t>(y.size(), 1));
-            floor = std::max(1e-3 * mean, 1e-30);
-          }
-          std::vector<double> errors;
-          for (std::size_t i = 0; i < y.size(); ++i) errors.push_back(std::abs(y[i] - full[i]) / std::max(full[i], floor));
-          r.luminance = statsOf(errors);
-          r.ns = medianNsPerDirection(e, timed, options.quick ? 3 : 7);
-          rows.push_back(r);
-        }
-      }
-  }
-  return rows;
-}
-
-std::string formatCloudTierBench(const std::vector<CloudTierBenchRow>& rows, const CloudTierBenchOptions& options) {
-  std::ostringstream out;
-  out << "The cloud tiers against the top tier (full), the lut atmosphere: " << (options.quick ? 64 : options.directions)
-      << " directions through the layer per sky; luminance error |Y - Y_full| / Y_full; CPU ns per direction (median, "
-         "one thread); × full: against the full tier of the computed noise (clouds.noise \"procedural\") on the same sky; "
-         "errors: against the full tier of the same noise (the baked field is another sky); auto: the tier auto picks at "
-         "the style's budget\n\n"
-         "| sky | tier | ns/direction | × full | luminance RMS | p99 | auto |\n|---|---|---:|---:|---:|---:|---|\n";
-  char line[300];
-  double fullNs = 0.0;
-  for (const CloudTierBenchRow& r : rows) {
-    if (r.tier == CloudTier::Full && r.noise == CloudNoise::Procedural) fullNs = r.ns;
-    std::snprintf(line, sizeof line, "| %s | %s | %.0f | %.2f | %.2f %% | %.2f %% | %s |\n", r.sky.c_str(),
-                  toString(r.tier), r.ns, fullNs > 0.0 ? r.ns / fullNs : 0.0, 100 * r.luminance.rms,
-                  100 * r.luminance.p99, r.autoChoice ? "chosen" : "");
-    out << line;
-  }
-  return out.str();
-}
-
-std::string cloudTierPlotSvg(const std::vector<CloudTierBenchRow>& rows) {
-  const double W = 820, H = 520, left = 90, right = 300, top = 30, bottom = 60;
-  const double floorPercent = 0.01;  // full itself, drawn on the error axis' floor
-  auto errorOf = [&](const CloudTierBenchRow& r) { return std::max(100.0 * r.luminance.rms, floorPercent); };
-  double x0 = 1e300, x1 = 0, y1 = 1.0;
-  for (const CloudTierBenchRow& r : rows) {
-    if (!(r.ns > 0)) continue;
-    x0 = std::min(x0, r.ns);
-    x1 = std::max(x1, r.ns);
-    y1 = std::max(y1, errorOf(r));
-  }
-  if (!(x1 > 0)) x0 = 1, x1 = 10;
-  const double lx0 = std::floor(std::log10(x0)), lx1 = std::ceil(std::log10(x1));
-  const double ly0 = std::log10(floorPercent), ly1 = std::ceil(std::log10(y1));
-  auto px = [&](double ns) { return left + (std::log10(ns) - lx0) / std::max(lx1 - lx0, 1.0) * (W - left - right); };
-  auto py = [&](double e) { return top + (ly1 - std::log10(e)) / std::max(ly1 - ly0, 1.0) * (H - top - bottom); };
-  const char* colours[] = {"#7570b3", "#1b9e77", "#d95f02"};  // full, balanced, fast
-  std::ostringstream o;
-  char b[512];
-  writeLogChartFrame(o, W, H, left, right, top, bottom, lx0, lx1, ly0, ly1, px, py,
-                     "aoas bench: the cloud tiers, CPU cost per direction against the luminance error versus full",
-                     "CPU ns per direction through the layer (one thread, log)",
-                     "luminance RMS error vs full (log; full on the floor)", true);
-  // One polyline per sky through its three tiers.
-  std::vector<std::string> skies;
-  for (const CloudTierBenchRow& r : rows)
-    if (std::find(skies.begin(), skies.end(), r.sky) == skies.end()) skies.push_back(r.sky);
-  for (const std::string& sky : skies) {
-    std::string points;
-    for (const CloudTierBenchRow& r : rows)
-      if (r.sky == sky && r.ns > 0) {
-        std::snprintf(b, sizeof b, "%s%.1f,%.1f", points.empty() ? "" : " ", px(r.ns), py(errorOf(r)));
-        points += b;
-      }
-    o << "<polyline fill=\"none\" stroke=\"#bbb\" points=\"" << points << "\"><title>" << sky << "</title></polyline>\n";
-  }
-  for (const CloudTierBenchRow& r : rows) {
-    if (!(r.ns > 0)) continue;
-    std::snprintf(b, sizeof b,
-                  "<circle class=\"point\" cx=\"%.1f\" cy=\"%.1f\" r=\"%d\" %s%s><title>%s, %s: %.0f ns, %.3g%% "
-                  "RMS, %.3g%% p99%s</title></circle>\n",
-                  px(r.ns), py(errorOf(r)), r.autoChoice ? 7 : 4,
-                  (r.noise == CloudNoise::Baked ? std::string("fill=\"#fff\" stroke=\"") + colours[int(r.tier) % 3] +
-                                                      "\" stroke-width=\"2\""
-                                                : std::string("fill=\"") + colours[int(r.tier) % 3] + "\"")
-                      .c_str(),
-                  r.autoChoice ? " stroke=\"#000\" stroke-width=\"1.5\"" : "", r.sky.c_str(), toString(r.tier), r.ns,
-                  100 * r.luminance.rms, 100 * r.luminance.p99, r.autoChoice ? " (auto's choice)" : "");
-    o << b;
-  }
-  double ly = top + 10;
-  for (CloudTier t : {CloudTier::Full, CloudTier::Balanced, CloudTier::Fast}) {
-    std::snprintf(b, sizeof b, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"5\" fill=\"%s\"/><text x=\"%.1f\" y=\"%.1f\">%s</text>\n",
-                  W - right + 20, ly, colours[int(t)], W - right + 32, ly + 4, toString(t));
-    o << b;
-    ly += 18;
-  }
-  std::snprintf(b, sizeof b,
-                "<text x=\"%.1f\" y=\"%.1f\">large, outlined: auto's choice</text>\n<text x=\"%.1f\" y=\"%.1f\">grey "
-                "lines: one sky's tiers (%zu skies)</text>\n<text x=\"%.1f\" y=\"%.1f\">hollow: baked noise</text>\n",
-                W - right + 14, ly + 4, W - right + 14, ly + 22, skies.size(), W - right + 14, ly + 40);
-  o << b << "</svg>\n";
-  return o.str();
-}
-
-// ---------------------------------------------------------------------------------------------
-// The chart.
-
-namespace {
-
-double rowError(const BenchRow& r) { return std::max(r.skyError.rms, r.horizonError.rms); }
-
-const char* tierColour(ModelTier t) {
-  switch (t) {
-    case ModelTier::ONeil: return "#d95f02";
-    case ModelTier::Lut: return "#1b9e77";
-    case ModelTier::Integrated: return "#7570b3";
-    default: return "#666666";
-  }
-}
-
-// The lut tier read from its view table gets its own colour: it is another trade.
-constexpr const char* kViewTableColour = "#e7298a";
-const char* rowColour(const BenchRow& r) {
-  return r.config.tier == ModelTier::Lut && r.config.viewTableWidth > 0 ? kViewTableColour : tierColour(r.config.tier);
-}
-
-}  // namespace
-
-std::string benchPlotSvg(const BenchReport& report) {
-  const double W = 820, H = 520, left = 90, right = 250, top = 30, bottom = 60;
-  std::vector<const BenchRow*> rows;
-  for (const BenchRow& r : report.rows)
-    if (r.nsPerDirection > 0 && std::isfinite(rowError(r))) rows.push_back(&r);
-  double x0 = 1e300, x1 = 0, y0 = 1e300, y1 = 0;
-  for (const BenchRow* r : rows) {
-    x0 = std::min(x0, r->nsPerDirection);
-    x1 = std::max(x1, r->nsPerDirection);
-    const double e = std::max(100.0 * rowError(*r), 1e-3);
-    y0 = std::min(y0, e);
-    y1 = std::max(y1, e);
-  }
-  if (rows.empty()) x0 = 1, x1 = 10, y0 = 0.01, y1 = 1;
-  const double lx0 = std::floor(std::log10(x0)), lx1 = std::ceil(std::log10(x1));
-  const double ly0 = std::floor(std::log10(y0)), ly1 = std::ceil(std::log10(y1));
-  auto px = [&](double ns) { return left + (std::log10(ns) - lx0) / std::max(lx1 - lx0, 1.0) * (W - left - right); };
-  auto py = [&](double e) {
-    return top + (ly1 - std::log10(std::max(e, 1e-3))) / std::max(ly1 - ly0, 1.0) * (H - top - bottom);
-  };
-  std::ostringstream o;
-  char b[512];
-  writeLogChartFrame(o, W, H, left, right, top, bottom, lx0, lx1, ly0, ly1, px, py,
-                     "aoas bench: CPU cost per direction against RMS error versus the reference",
-                     "CPU ns per direction (one thread, log)",
-                     "RMS error vs reference (larger of sky and ±5° band, log)", false);
-  // The Pareto front: sorted by cost, each point more exact than every cheaper one.
-  std::vector<const BenchRow*> sorted = rows;
-  std::sort(sorted.begin(), sorted.end(),
-            [](const BenchRow* a, const BenchRow* c) { return a->nsPerDirection < c->nsPerDirection; });
-  std::string front;
-  double best = 1e300;
-  for (const BenchRow* r : sorted)
-    if (rowError(*r) < best) {
-      best = rowError(*r);
-      std::snprintf(b, sizeof b, "%s%.1f,%.1f", front.empty() ? "" : " ", px(r->nsPerDirection), py(100 * best));
-      front += b;
-    }
-  o << "<polyline class=\"pareto\" fill=\"none\" stroke=\"#222\" stroke-width=\"1.5\" stroke-dasharray=\"5 3\" points=\""
-    << front << "\"/>\n";
-  std::vector<std::string> skies;
-  for (const BenchRow* r : rows)
-    if (std::find(skies.begin(), skies.end(), r->sky) == skies.end()) skies.push_back(r->sky);
-  for (const BenchRow* r : rows) {
-    const int shape = int(std::find(skies.begin(), skies.end(), r->sky) - skies.begin());
-    const double x = px(r->nsPerDirection), y = py(100 * rowError(*r));
-    std::string title = r->sky + ", " + toString(r->config.tier) + " " + std::to_string(r->config.viewSamples);
-    if (r->config.tier == ModelTier::Integrated) title += "x" + std::to_string(r->config.lightSamples);
-    if (r->config.viewTableWidth > 0)
-      title += ", view table " + std::to_string(r->config.viewTableWidth) + "x" + std::to_string(r->config.viewTableHeight);
-    if (r->config.transmittanceWidth > 0)
-      title += ", T " + std::to_string(r->config.transmittanceWidth) + "x" + std::to_string(r->config.transmittanceHeight);
-    std::snprintf(b, sizeof b, "%.0f ns, %.3g%%", r->nsPerDirection, 100 * rowError(*r));
-    title += std::string(": ") + b;
-    if (shape % 2 == 0)
-      std::snprintf(b, sizeof b, "<circle class=\"point\" cx=\"%.1f\" cy=\"%.1f\" r=\"%d\" fill=\"%s\"%s>", x, y,
-                    r->isDefault ? 6 : 4, rowColour(*r), shape == 2 ? " fill-opacity=\"0.5\"" : "");
-    else
-      std::snprintf(b, sizeof b, "<rect class=\"point\" x=\"%.1f\" y=\"%.1f\" width=\"%d\" height=\"%d\" fill=\"%s\"%s>",
-                    x - (r->isDefault ? 6 : 4), y - (r->isDefault ? 6 : 4), r->isDefault ? 12 : 8, r->isDefault ? 12 : 8,
-                    rowColour(*r), shape == 3 ? " fill-opacity=\"0.5\"" : "");
-    o << b << "<title>" << title << "</title></" << (shape % 2 == 0 ? "circle" : "rect") << ">\n";
-  }
-  // Legend.
-  double ly = top + 10;
-  for (ModelTier t : {ModelTier::ONeil, ModelTier::Lut, ModelTier::Integrated}) {
-    std::snprintf(b, sizeof b, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"5\" fill=\"%s\"/><text x=\"%.1f\" y=\"%.1f\">%s</text>\n",
-                  W - right + 20, ly, tierColour(t), W - right + 32, ly + 4, toString(t));
-    o << b;
-    ly += 18;
-  }
-  std::snprintf(b, sizeof b, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"5\" fill=\"%s\"/><text x=\"%.1f\" y=\"%.1f\">lut, view table</text>\n",
-                W - right + 20, ly, kViewTableColour, W - right + 32, ly + 4);
-  o << b;
-  ly += 18;
-  for (size_t i = 0; i < skies.size(); ++i) {
-    const char* mark = i % 2 == 0 ? (i == 2 ? "○ (faint)" : "○") : (i == 3 ? "□ (faint)" : "□");
-    std::snprintf(b, sizeof b, "<text x=\"%.1f\" y=\"%.1f\">%s %s</text>\n", W - right + 14, ly + 4, mark,
-                  skies[i].c_str());
-    o << b;
-    ly += 18;
-  }
-  std::snprintf(b, sizeof b,
-                "<text x=\"%.1f\" y=\"%.1f\">large: the tier's default</text>\n<text x=\"%.1f\" y=\"%.1f\">dashed: "
-                "Pareto front</text>\n",
-                W - right + 14, ly + 4, W - right + 14, ly + 22);
-  o << b << "</svg>\n";
-  return o.str();
-}
 
 // ---------------------------------------------------------------------------------------------
 // auto against the reference.
@@ -968,8 +673,8 @@ AutoBenchReport runAutoBench(const std::vector<std::pair<std::string, Style>>& p
     row.chooseMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     row.chosen = c.tier;
     row.viewSamples = c.viewSamples;
-    const SkyEvaluator chosen(style);
-    const SkyEvaluator ref(style, ModelTier::Reference, ReferenceOptions{16, 6});
+    const SkyEvaluator chosen = evaluatorFor(style);
+    const SkyEvaluator ref = evaluatorFor(style, ModelTier::Reference, ReferenceOptions{16, 6});
     const glm::dvec3 sun = ref.params().sunDirection;
     const double e = std::max(relativeErrors(evaluateAll(chosen, skyDirs), evaluateAll(ref, skyDirs), skyDirs, sun, 0.0).rms,
                               relativeErrors(evaluateAll(chosen, bandDirs), evaluateAll(ref, bandDirs), bandDirs, sun, 0.0).rms);
@@ -978,7 +683,7 @@ AutoBenchReport runAutoBench(const std::vector<std::pair<std::string, Style>>& p
     Style exact = style;
     exact.render.model = ModelTier::Lut;
     exact.render.viewSamples = kLutPreciseSamples;
-    const SkyEvaluator exactSky(exact);
+    const SkyEvaluator exactSky = evaluatorFor(exact);
     row.chosenNs = timePerDirection(chosen, timingDirs, 3);
     row.exactNs = timePerDirection(exactSky, timingDirs, 3);
     report.rows.push_back(row);
@@ -1018,5 +723,87 @@ std::string formatAutoBench(const AutoBenchReport& report) {
   return out.str();
 }
 
-}  // namespace sky
+// ---------------------------------------------------------------------------------------------
+// The cloud tiers against the top tier.
 
+std::vector<CloudTierBenchRow> runCloudTierBench(const std::vector<std::pair<std::string, Style>>& presets,
+                                                 const CloudTierBenchOptions& options,
+                                                 const std::function<void(const std::string&)>& log) {
+  std::vector<CloudTierBenchRow> rows;
+  struct Sky {
+    double sunDeg;  // < -90: the preset's own
+    bool above;
+  };
+  const std::vector<Sky> skies = options.quick ? std::vector<Sky>{{-100.0, false}}
+                                               : std::vector<Sky>{{-100.0, false}, {6.0, false}, {1.0, false}, {-100.0, true}};
+  for (const auto& [name, preset] : presets) {
+    if (!cloudsEnabled(preset) || preset.clouds.projection != CloudProjection::Layer) continue;
+    for (const Sky& k : skies)
+      for (CloudNoise noise : {CloudNoise::Procedural, CloudNoise::Baked}) {
+        Style style = preset;
+        style.clouds.noise = noise;
+        if (k.sunDeg > -90.0) style.sun.elevationDeg = k.sunDeg;
+        style.sun.disk.visible = false;
+        if (k.above) style.viewer.altitudeKm = style.clouds.layer.baseKm + style.clouds.layer.thicknessKm + 2.0;
+        style.render.model = ModelTier::Lut;
+        style.render.viewSamples.reset();
+        char label[160];
+        std::snprintf(label, sizeof label, "%s, sun %g°, %s%s", name.c_str(), style.sun.elevationDeg,
+                      k.above ? "above" : "below", noise == CloudNoise::Baked ? ", baked noise" : "");
+        if (log) log(label);
+        const std::vector<glm::dvec3> dirs = cloudProbeDirections(style, options.quick ? 64 : options.directions);
+        const std::vector<glm::dvec3> timed(dirs.begin(), dirs.begin() + std::min<std::ptrdiff_t>(dirs.size(), 256));
+        Style autoStyle = style;
+        autoStyle.render.cloudTier = CloudTier::Auto;
+        const CloudTier picked = chooseAutoCloudTier(autoStyle).tier;
+        std::vector<double> full;
+        double floor = 0.0;
+        for (CloudTier tier : {CloudTier::Full, CloudTier::Balanced, CloudTier::Fast}) {
+          Style s = style;
+          s.render.cloudTier = tier;
+          const SkyEvaluator e = evaluatorFor(s, ModelTier::Lut);
+          std::vector<double> y;
+          for (const glm::dvec3& d : dirs) y.push_back(luminanceOf(e.radiance(d)));
+          CloudTierBenchRow r;
+          r.sky = label;
+          r.noise = noise;
+          r.tier = tier;
+          r.autoChoice = tier == picked;
+          if (tier == CloudTier::Full) {
+            full = y;
+            double mean = 0.0;
+            for (double v : y) mean += v / double(std::max<std::size_t>(y.size(), 1));
+            floor = std::max(1e-3 * mean, 1e-30);
+          }
+          std::vector<double> errors;
+          for (std::size_t i = 0; i < y.size(); ++i) errors.push_back(std::abs(y[i] - full[i]) / std::max(full[i], floor));
+          r.luminance = statsOf(errors);
+          r.ns = medianNsPerDirection(e, timed, options.quick ? 3 : 7);
+          rows.push_back(r);
+        }
+      }
+  }
+  return rows;
+}
+
+std::string formatCloudTierBench(const std::vector<CloudTierBenchRow>& rows, const CloudTierBenchOptions& options) {
+  std::ostringstream out;
+  out << "The cloud tiers against the top tier (full), the lut atmosphere: " << (options.quick ? 64 : options.directions)
+      << " directions through the layer per sky; luminance error |Y - Y_full| / Y_full; CPU ns per direction (median, "
+         "one thread); × full: against the full tier of the computed noise (clouds.noise \"procedural\") on the same sky; "
+         "errors: against the full tier of the same noise (the baked field is another sky); auto: the tier auto picks at "
+         "the style's budget\n\n"
+         "| sky | tier | ns/direction | × full | luminance RMS | p99 | auto |\n|---|---|---:|---:|---:|---:|---|\n";
+  char line[300];
+  double fullNs = 0.0;
+  for (const CloudTierBenchRow& r : rows) {
+    if (r.tier == CloudTier::Full && r.noise == CloudNoise::Procedural) fullNs = r.ns;
+    std::snprintf(line, sizeof line, "| %s | %s | %.0f | %.2f | %.2f %% | %.2f %% | %s |\n", r.sky.c_str(),
+                  toString(r.tier), r.ns, fullNs > 0.0 ? r.ns / fullNs : 0.0, 100 * r.luminance.rms,
+                  100 * r.luminance.p99, r.autoChoice ? "chosen" : "");
+    out << line;
+  }
+  return out.str();
+}
+
+}  // namespace sky

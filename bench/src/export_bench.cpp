@@ -1,4 +1,4 @@
-#include "sky_export/export_bench.h"
+#include "sky_bench/export_bench.h"
 
 #include <algorithm>
 #include <chrono>
@@ -69,7 +69,7 @@ std::vector<ExportBenchRow> runExportBench(const Style& style, const ExportBench
           const ExportResult result = exportSky(style, o);
           times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
           if (!result.ok()) {
-            if (log) log("export failed: " + result.error);
+            if (log) log("export failed: " + describeExportError(*result.error, kCommandLineWords));
             break;
           }
           if (backend == Backend::Gpu && !result.warnings.empty()) backendName = "cpu (no GPU)";
