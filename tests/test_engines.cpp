@@ -282,7 +282,7 @@ TEST_CASE("each target loads the layouts its engine imports, and refuses the res
     ExportOptions o = cpuOptions(dir, EngineTarget::Godot, 8);
     o.layout = layout;
     const ExportResult r = exportSky(defaultStyle(), o);
-    CHECK(r.error == std::string("--layout ") + toString(layout) +
+    CHECK(cliError(r) == std::string("--layout ") + toString(layout) +
                          ": Godot 4 loads equirect, strip (Godot imports a cubemap only from one image laid out 6x1, "
                          "1x6, 2x3 or 3x2: use --layout strip, or equirect for a PanoramaSkyMaterial)");
     CHECK(filesIn(dir.path).empty());
@@ -391,7 +391,7 @@ TEST_CASE("a missing output folder is made, as mkdir -p would, and one that cann
   std::ofstream(dir.path / "plain").put('x');
   o.outputDir = (dir.path / "plain" / "sub").string();
   ExportResult bad = exportSky(defaultStyle(), o);
-  CHECK(bad.error.rfind(o.outputDir + ": cannot create the output folder: ", 0) == 0);
+  CHECK(cliError(bad).rfind(o.outputDir + ": cannot create the output folder: ", 0) == 0);
   // Refused after the folder would be made (a layout the target does not load): no folder left.
   o.outputDir = (dir.path / "x" / "y").string();
   o.target = EngineTarget::Unreal;
@@ -403,6 +403,6 @@ TEST_CASE("a missing output folder is made, as mkdir -p would, and one that cann
   o.target = EngineTarget::OpenGL;
   std::atomic<bool> cancel{true};
   bad = exportSky(defaultStyle(), o, nullptr, &cancel);
-  CHECK(bad.error == "cancelled");
+  CHECK(cliError(bad) == "cancelled");
   CHECK_FALSE(fs::exists(dir.path / "x"));
 }

@@ -269,7 +269,7 @@ void exportSettings(ExportDialogState& dialog) {
   ImGui::InputTextWithHint("name", "from the style's name", &dialog.baseName);
   ImGui::Checkbox("GPU (headless EGL)", &dialog.gpu);
   ImGui::SameLine();
-  ImGui::Checkbox("overwrite files", &dialog.force);
+  ImGui::Checkbox(kOverwriteFilesLabel, &dialog.force);
   ImGui::PushTextWrapPos(0.0f);
   ImGui::TextDisabled("%s", current.howToLoad.c_str());
   ImGui::PopTextWrapPos();
@@ -278,7 +278,8 @@ void exportSettings(ExportDialogState& dialog) {
 void exportResult(const ExportResult& result, const ExportOptions& options) {
   if (!result.ok()) {
     ImGui::PushTextWrapPos(0.0f);
-    ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "Export failed: %s", result.error.c_str());
+    ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "Export failed: %s",
+                       describeExportError(*result.error, kEditorExportWords).c_str());
     ImGui::PopTextWrapPos();
     return;
   }

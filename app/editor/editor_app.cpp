@@ -138,7 +138,7 @@ EditorExit exportWithoutDisplay(const EditorOptions& options, const std::string&
   exportOptions.force = true;
   const ExportResult result = exportSky(style, exportOptions);
   for (const std::string& w : result.warnings) std::cerr << "aoas edit: warning: " << w << "\n";
-  if (!result.ok()) return {1, result.error};
+  if (!result.ok()) return {1, describeExportError(*result.error, kCommandLineWords)};
   std::cerr << "aoas edit: exported " << result.files.size() << " files in " << result.seconds << " s ("
             << result.backendDescription << "):\n";
   for (const std::string& f : result.files) std::cerr << "  " << f << "\n";

@@ -12,6 +12,11 @@
 
 namespace sky::editor {
 
+// The export dialog's words for the options an export error names: its controls' labels.
+inline constexpr const char* kOverwriteFilesLabel = "overwrite files";
+inline const ExportOptionWords kEditorExportWords{"layout", "size",
+                                                  std::string("tick \"") + kOverwriteFilesLabel + "\" to replace it"};
+
 class ExportJob {
  public:
   ExportJob() = default;

@@ -97,6 +97,9 @@ struct ExportPlan {
   std::vector<std::string> images;  // in the order they are written
   std::string sidecar;
   std::vector<fs::path> madeFolders;  // the folders this export created, deepest last
+  // Computed once, for the images' metadata and the sidecar alike.
+  nlohmann::ordered_json styleJson;  // styleToJson(style)
+  GroundSun sun{};                   // groundSun(style)
 };
 
 // Takes back the folders an export made (only those still empty).
@@ -106,8 +109,14 @@ void removeMadeFolders(std::vector<fs::path>& made) {
   made.clear();
 }
 
+ExportError optionError(ExportOption option, std::string subject, std::string reason) {
+  return {option, std::move(subject), std::move(reason)};
+}
+ExportError plainError(std::string reason) { return {ExportOption::None, "", std::move(reason)}; }
+ExportError fileError(const std::string& path, std::string reason) { return {ExportOption::None, path, std::move(reason)}; }
+
 // The plan, or the reason it cannot be made (then nothing is left on disk).
-std::string planExport(const Style& style, const ExportOptions& options, ExportPlan& plan) {
+std::optional<ExportError> planExport(const Style& style, const ExportOptions& options, ExportPlan& plan) {
   const TargetConvention& target = targetConvention(options.target);
   plan.target = &target;
   plan.layout = options.layout.value_or(target.defaultLayout);
@@ -116,15 +125,19 @@ std::string planExport(const Style& style, const ExportOptions& options, ExportP
   if (std::find(target.layouts.begin(), target.layouts.end(), plan.layout) == target.layouts.end()) {
     std::string supported;
     for (CubeLayout l : target.layouts) supported += (supported.empty() ? "" : ", ") + std::string(toString(l));
-    return std::string("--layout ") + toString(plan.layout) + ": " + target.displayName + " loads " + supported +
-           (target.layoutsWhy.empty() ? "" : " (" + target.layoutsWhy + ")");
+    return optionError(ExportOption::Layout, toString(plan.layout),
+                       target.displayName + " loads " + supported +
+                           (target.layoutsWhy.empty() ? "" : " (" + target.layoutsWhy + ")"));
   }
   if (options.size < 1 || options.size > kMaxExportSize)
-    return "--size: expected a face size in [1, " + std::to_string(kMaxExportSize) + "], got " + std::to_string(options.size);
+    return optionError(ExportOption::Size, "",
+                       "expected a face size in [1, " + std::to_string(kMaxExportSize) + "], got " +
+                           std::to_string(options.size));
   if (layoutPixels(plan.layout, options.size) * 3 * sizeof(float) > kMaxExportBytes)
-    return "--size " + std::to_string(options.size) + ": a " + toString(plan.layout) + " image would need " +
-           std::to_string(layoutPixels(plan.layout, options.size) * 12 >> 20) + " MiB (at most " +
-           std::to_string(kMaxExportBytes >> 20) + " MiB)";
+    return optionError(ExportOption::Size, std::to_string(options.size),
+                       std::string("a ") + toString(plan.layout) + " image would need " +
+                           std::to_string(layoutPixels(plan.layout, options.size) * 12 >> 20) + " MiB (at most " +
+                           std::to_string(kMaxExportBytes >> 20) + " MiB)");
   std::error_code ec;
   plan.dir = fs::path(options.outputDir.empty() ? "." : options.outputDir);
   // A missing output folder is made, as mkdir -p would; only what cannot be made is refused.
@@ -136,26 +149,28 @@ std::string planExport(const Style& style, const ExportOptions& options, ExportP
       if (p == p.parent_path()) break;
     }
     fs::create_directories(plan.dir, ec);
-    if (ec) return options.outputDir + ": cannot create the output folder: " + ec.message();
+    if (ec) return fileError(options.outputDir, "cannot create the output folder: " + ec.message());
   }
-  if (!fs::is_directory(plan.dir, ec)) return options.outputDir + ": is not a folder";
+  if (!fs::is_directory(plan.dir, ec)) return fileError(options.outputDir, "is not a folder");
   if (::access(plan.dir.c_str(), W_OK) != 0)
-    return options.outputDir + ": output folder is not writable: " + std::strerror(errno);
+    return fileError(options.outputDir, std::string("output folder is not writable: ") + std::strerror(errno));
 
   const std::string stem = safeFileStem(options.baseName.empty() ? style.name : options.baseName);
   plan.images = plannedImageFiles(options, stem, plan.layout, plan.format);
   plan.sidecar = (plan.dir / (stem + ".aoas.json")).string();
   if (!options.force) {
     for (const std::string& f : plan.images)
-      if (fs::exists(f, ec)) return f + ": exists (use --force to overwrite)";
-    if (fs::exists(plan.sidecar, ec)) return plan.sidecar + ": exists (use --force to overwrite)";
+      if (fs::exists(f, ec)) return optionError(ExportOption::Overwrite, f, "exists");
+    if (fs::exists(plan.sidecar, ec)) return optionError(ExportOption::Overwrite, plan.sidecar, "exists");
   }
   // Not even --force replaces a folder: found now, before anything is written, rather than
   // by the last renames after others have already replaced their files.
   for (const std::string& f : plan.images)
-    if (fs::is_directory(f, ec)) return f + ": is a folder";
-  if (fs::is_directory(plan.sidecar, ec)) return plan.sidecar + ": is a folder";
-  return "";
+    if (fs::is_directory(f, ec)) return fileError(f, "is a folder");
+  if (fs::is_directory(plan.sidecar, ec)) return fileError(plan.sidecar, "is a folder");
+  plan.styleJson = styleToJson(style);
+  plan.sun = groundSun(style);
+  return std::nullopt;
 }
 
 // The renderer: the GPU if asked and possible, else the CPU with a warning.
@@ -177,7 +192,7 @@ ImageWriteOptions imageWriteOptions(const Style& style, const ExportOptions& opt
   o.tonemap = style.tonemap;
   o.exrHalf = !options.exrFloat;
   o.png16 = options.png16;
-  o.styleJson = serializeStyle(style);
+  o.styleJson = serializeStyleJson(plan.styleJson);
   o.attributes = {{"aoas:target", toString(options.target)}, {"aoas:layout", toString(plan.layout)}};
   // OpenEXR's standard envmap attribute (ImfEnvmapAttribute; OpenImageIO writes it from
   // "textureformat"): only for what matches OpenEXR's own layouts. Our lat-long is
@@ -234,8 +249,12 @@ class StagedFiles {
 
 }  // namespace
 
-nlohmann::ordered_json buildSidecar(const Style& style, const ExportOptions& options, CubeLayout layout,
-                                    ImageFormat format, const std::vector<std::string>& images, const ShAccumulator& sh) {
+namespace {
+
+// The sidecar from the style's JSON and ground sun as the plan computed them.
+nlohmann::ordered_json sidecarOf(const Style& style, const nlohmann::ordered_json& styleJson, const GroundSun& sun,
+                                 const ExportOptions& options, CubeLayout layout, ImageFormat format,
+                                 const std::vector<std::string>& images, const ShAccumulator& sh) {
   const TargetConvention& target = targetConvention(options.target);
   // The sidecar: the style, the conventions used, and the sun as the ground sees it.
   nlohmann::ordered_json side;
@@ -278,7 +297,6 @@ nlohmann::ordered_json buildSidecar(const Style& style, const ExportOptions& opt
                                        "direction = (sin lon cos lat, sin lat, cos lon cos lat)"}};
   if (layout == CubeLayout::Cross) side["cross"] = "4x3: row 0 [. +Y . .], row 1 [-X +Z +X -Z], row 2 [. -Y . .]";
   if (layout == CubeLayout::Strip) side["strip"] = "6x1: +X -X +Y -Y +Z -Z";
-  const GroundSun sun = groundSun(style);
   side["sun"] = {{"direction", vec3Json(sun.direction)},
                  {"directionEngine", vec3Json(styleToWorld(target) * sun.direction)},
                  {"directionEngineAxes", target.worldAxes},
@@ -303,8 +321,26 @@ nlohmann::ordered_json buildSidecar(const Style& style, const ExportOptions& opt
         {"coefficients", coefficients}};
   }
   side["howToLoad"] = target.howToLoad;
-  side["style"] = styleToJson(style);
+  side["style"] = styleJson;
   return side;
+}
+
+}  // namespace
+
+nlohmann::ordered_json buildSidecar(const Style& style, const ExportOptions& options, CubeLayout layout,
+                                    ImageFormat format, const std::vector<std::string>& images, const ShAccumulator& sh) {
+  return sidecarOf(style, styleToJson(style), groundSun(style), options, layout, format, images, sh);
+}
+
+std::string describeExportError(const ExportError& error, const ExportOptionWords& words) {
+  switch (error.option) {
+    case ExportOption::Layout: return words.layout + " " + error.subject + ": " + error.reason;
+    case ExportOption::Size:
+      return words.size + (error.subject.empty() ? "" : " " + error.subject) + ": " + error.reason;
+    case ExportOption::Overwrite: return error.subject + ": " + error.reason + " (" + words.overwrite + ")";
+    case ExportOption::None: break;
+  }
+  return error.subject.empty() ? error.reason : error.subject + ": " + error.reason;
 }
 
 // The stages: the plan (checks, folder, names), the renderer, the layout rendered and its images
@@ -316,22 +352,23 @@ ExportResult exportSky(const Style& style, const ExportOptions& options,
   ExportResult result;
   ExportPlan plan;
   StagedFiles staged;
-  auto fail = [&](std::string message) {
+  auto fail = [&](ExportError error) {
     staged.abandon();
     removeMadeFolders(plan.madeFolders);
-    result.error = std::move(message);
+    result.error = std::move(error);
     result.files.clear();
     return result;
   };
-  if (std::string error = planExport(style, options, plan); !error.empty()) return fail(std::move(error));
+  if (std::optional<ExportError> error = planExport(style, options, plan)) return fail(std::move(*error));
   const TargetConvention& target = *plan.target;
 
   const std::unique_ptr<SkyRenderer> renderer = chooseRenderer(style, options, result.warnings);
   result.backendDescription = renderer->description();
   const int widest = plan.layout == CubeLayout::Equirect ? 2 * options.size : options.size;
   if (widest > renderer->maxImageSize())
-    return fail("--size " + std::to_string(options.size) + ": the renderer draws at most " +
-                std::to_string(renderer->maxImageSize()) + " pixels across (" + renderer->description() + ")");
+    return fail(optionError(ExportOption::Size, std::to_string(options.size),
+                            "the renderer draws at most " + std::to_string(renderer->maxImageSize()) +
+                                " pixels across (" + renderer->description() + ")"));
 
   const ImageWriteOptions writeOptions = imageWriteOptions(style, options, plan);
   const int renders = plan.layout == CubeLayout::Equirect ? 1 : 6;
@@ -356,26 +393,26 @@ ExportResult exportSky(const Style& style, const ExportOptions& options,
     RgbImage pano = renderer->renderEquirect(2 * options.size, options.size, panoramaYawRadians(target),
                                              [&](double f) { report(f, "rendering the panorama"); });
     rendered = 1;
-    if (cancelled()) return fail("cancelled");
-    if (pano.pixels.empty()) return fail(renderer->lastError());
+    if (cancelled()) return fail(plainError("cancelled"));
+    if (pano.pixels.empty()) return fail(plainError(renderer->lastError()));
     accumulateShEquirect(sh, pano, panoramaYawRadians(target));
-    if (std::string error = write(plan.images[0], pano); !error.empty()) return fail(std::move(error));
+    if (std::string error = write(plan.images[0], pano); !error.empty()) return fail(plainError(std::move(error)));
   } else {
     RgbImage assembled;
     if (plan.layout == CubeLayout::Strip) assembled = {6 * options.size, options.size, {}};
     if (plan.layout == CubeLayout::Cross) assembled = {4 * options.size, 3 * options.size, {}};
     if (plan.layout != CubeLayout::Faces) assembled.pixels.assign(size_t(assembled.width) * assembled.height * 3, 0.0f);
     for (int face = 0; face < 6; ++face) {
-      if (cancelled()) return fail("cancelled");
+      if (cancelled()) return fail(plainError("cancelled"));
       const std::string rendering = std::string("rendering ") + kFaceAxes[size_t(face)];
       RgbImage img = renderer->renderView(targetFaceBasis(target, face), options.size, options.size,
                                           [&](double f) { report(f, rendering); });
       ++rendered;
-      if (img.pixels.empty()) return fail(renderer->lastError());
+      if (img.pixels.empty()) return fail(plainError(renderer->lastError()));
       accumulateSh(sh, img, targetFaceBasis(target, face));  // before writing: PNG tone-maps
       if (plan.layout == CubeLayout::Faces) {
         // Streamed: one face in memory at a time.
-        if (std::string error = write(plan.images[size_t(face)], img); !error.empty()) return fail(std::move(error));
+        if (std::string error = write(plan.images[size_t(face)], img); !error.empty()) return fail(plainError(std::move(error)));
       } else if (plan.layout == CubeLayout::Strip) {
         paste(assembled, img, face, 0);
       } else {
@@ -385,16 +422,17 @@ ExportResult exportSky(const Style& style, const ExportOptions& options,
       }
     }
     if (plan.layout != CubeLayout::Faces)
-      if (std::string error = write(plan.images[0], assembled); !error.empty()) return fail(std::move(error));
+      if (std::string error = write(plan.images[0], assembled); !error.empty()) return fail(plainError(std::move(error)));
   }
   if (clamped > 0)
     result.warnings.push_back(std::to_string(clamped) +
                               " values above 65504 were clamped to fit half float (the sun disk?); use --exr-float");
 
-  const nlohmann::ordered_json side = buildSidecar(style, options, plan.layout, plan.format, plan.images, sh);
-  if (std::string error = staged.stage(plan.sidecar, side.dump(2) + "\n"); !error.empty()) return fail(std::move(error));
-  if (cancelled()) return fail("cancelled");
-  if (std::string error = staged.commit(result.files); !error.empty()) return fail(std::move(error));
+  const nlohmann::ordered_json side =
+      sidecarOf(style, plan.styleJson, plan.sun, options, plan.layout, plan.format, plan.images, sh);
+  if (std::string error = staged.stage(plan.sidecar, side.dump(2) + "\n"); !error.empty()) return fail(plainError(std::move(error)));
+  if (cancelled()) return fail(plainError("cancelled"));
+  if (std::string error = staged.commit(result.files); !error.empty()) return fail(plainError(std::move(error)));
   if (progress) progress({1.0, "done"});
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;

@@ -1,7 +1,8 @@
 // `aoas export` as a library call: render a style as the files an engine loads (cube
 // faces, a 6x1 strip, a horizontal cross or a 2:1 equirect; EXR, HDR or PNG), with the
 // engine's orientation and naming, the style in every image's metadata and a sidecar
-// <name>.aoas.json beside them. Returns an error the CLI or the editor can show.
+// <name>.aoas.json beside them. An error names the option it is about, so that the CLI and the
+// editor each say it in their own words.
 #pragma once
 
 #include <atomic>
@@ -39,13 +40,33 @@ struct ExportProgress {
   std::string stage;                    // "rendering +X", "writing sky_px.exr", ...
 };
 
+// The option an export error is about (None: the output folder, a file, the renderer).
+enum class ExportOption { None, Layout, Size, Overwrite };
+
+struct ExportError {
+  ExportOption option = ExportOption::None;
+  std::string subject;  // the option's value ("20000", "faces") or the file concerned; may be empty
+  std::string reason;   // "exists", "expected a face size in [1, 16384], got 0"
+};
+
+// A front end's words for the options: the CLI's flags, the editor's controls.
+struct ExportOptionWords {
+  std::string layout;     // "--layout"
+  std::string size;       // "--size"
+  std::string overwrite;  // what to do about a file that exists: "use --force to overwrite"
+};
+inline const ExportOptionWords kCommandLineWords{"--layout", "--size", "use --force to overwrite"};
+
+// One line: "--size 20000: a cross image would need ...", "sky_px.exr: exists (use --force ...)".
+std::string describeExportError(const ExportError& error, const ExportOptionWords& words);
+
 struct ExportResult {
-  std::string error;                    // empty on success
+  std::optional<ExportError> error;     // absent on success
   std::vector<std::string> files;       // written (images, then the sidecar)
   std::vector<std::string> warnings;
   std::string backendDescription;
   double seconds = 0.0;
-  bool ok() const { return error.empty(); }
+  bool ok() const { return !error.has_value(); }
 };
 
 // Limits on the size: at least 1, at most 16384 and what the backend supports, and the
