@@ -16,6 +16,7 @@ add_executable(aoas_core_tests
   test_cloud_noise.cpp
   test_style_json.cpp
   test_lut.cpp
+  test_multiple_scattering.cpp
   test_property.cpp
   test_staged_write.cpp
 )
@@ -45,7 +46,8 @@ add_test(NAME glsl_pattern_compiles
 # The GPU renderer (headless EGL) against the CPU, each engine target's orientation, seams,
 # every file format read back, the sidecar and half overflow. Needs EGL: fails, with
 # a message, where no context can be made.
-add_executable(aoas_export_tests test_main.cpp test_export.cpp test_engines.cpp)
+add_executable(aoas_export_tests test_main.cpp test_gpu_renderer.cpp test_preview.cpp test_layouts.cpp
+               test_export_files.cpp test_engines.cpp)
 target_link_libraries(aoas_export_tests PRIVATE sky::export sky::core doctest::doctest PkgConfig::OpenImageIO
                       sky::warnings)
 target_compile_definitions(aoas_export_tests PRIVATE AOAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -73,6 +75,12 @@ set_tests_properties(editor_e2e PROPERTIES SKIP_RETURN_CODE 77)
 # behind; `aoas render` / `aoas sample` on the GPU against the CPU.
 add_test(NAME export_cli COMMAND ${CMAKE_COMMAND} -E env AOAS=$<TARGET_FILE:aoas> SRC=${PROJECT_SOURCE_DIR}
          bash ${CMAKE_CURRENT_SOURCE_DIR}/export_cli_test.sh)
+
+# Every preset exported on the GPU and the CPU, its bytes against the checksums stored in
+# tests/data/export-checksums.txt: a change not meant to change the look leaves them all equal
+# (the script's --update regenerates them when a change is meant to).
+add_test(NAME export_checksums COMMAND ${CMAKE_COMMAND} -E env AOAS=$<TARGET_FILE:aoas> SRC=${PROJECT_SOURCE_DIR}
+         bash ${CMAKE_CURRENT_SOURCE_DIR}/export_checksums_test.sh)
 
 # A real consumer: three.js's HDRLoader, EXRLoader and HDRCubeTextureLoader parse our exports in
 # Node (three pinned in tests/threejs/package.json, installed into the build tree on first use
@@ -117,12 +125,22 @@ add_test(NAME runtime_style_pointers
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/runtime/style_pointers_test.sh ${PROJECT_SOURCE_DIR})
 
 # The sanitized build (scripts/sanitized-tests.sh) runs the unit suites and these.
-set_tests_properties(cli export_cli editor_e2e PROPERTIES LABELS cli)
+set_tests_properties(cli export_cli editor_e2e PROPERTIES LABELS "cli;slow")
+
 
 # doctest_discover_tests splits a test's name at ';' into several ctest filters that match
 # nothing, and ctest then reports the never-run test as passed: no test name may hold one.
 add_test(NAME test_names_run_under_ctest
          COMMAND bash -c "! grep -n 'TEST_CASE(\"[^\"]*;' ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
+
+# `ctest -L quick`: the unit cases not labelled slow (quick_labels.cmake, read once ctest has
+# discovered them) and these checks; the rest (the browser, Blender, Node loaders, the bench's
+# smoke runs, the editor under X, every preset's export) carry "slow".
+set_tests_properties(glsl_compiles glsl_pattern_compiles style_schema runtime_glsl_es runtime_params
+                     runtime_style_pointers test_names_run_under_ctest PROPERTIES LABELS quick)
+set_tests_properties(runtime_browser blender_world threejs_loaders babylon_loaders export_checksums
+                     PROPERTIES LABELS slow)
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_SOURCE_DIR}/quick_labels.cmake)
 
 if(AOAS_FUZZ)
   add_subdirectory(fuzz)

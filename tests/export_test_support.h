@@ -45,6 +45,11 @@ struct TempDir {
 
 // The default style with the sun where a test wants it and a disk wide enough for a coarse
 // image's texel centres to fall inside it.
+// An export's error as the command line says it ("" on success).
+inline std::string cliError(const ExportResult& r) {
+  return r.error ? describeExportError(*r.error, kCommandLineWords) : std::string();
+}
+
 inline Style sunStyle(double azimuthDeg, double elevationDeg, double diskRadiusDeg = 2.0) {
   Style s = defaultStyle();
   s.sun.azimuthDeg = azimuthDeg;
@@ -129,6 +134,50 @@ inline const EngineTarget kAllTargets[] = {EngineTarget::OpenGL, EngineTarget::U
 inline bool supports(EngineTarget target, CubeLayout layout) {
   const auto& l = targetConvention(target).layouts;
   return std::find(l.begin(), l.end(), layout) != l.end();
+}
+
+inline std::vector<fs::path> presetFiles() {
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::directory_iterator(fs::path(AOAS_SOURCE_DIR) / "styles")) {
+    const std::string name = entry.path().filename().string();
+    if (entry.path().extension() == ".json" && name.find(".schema.") == std::string::npos) files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+inline Style loadPreset(const fs::path& path) {
+  StyleLoadResult r = loadStyleFile(path.string());
+  std::string errors;
+  for (const auto& e : r.errors) errors += e + "\n";
+  REQUIRE_MESSAGE(r.ok(), errors);
+  return *r.style;
+}
+
+// Directions all over the sphere (a Fibonacci lattice) plus the axes, the 12 edge midpoints
+// and the 8 corners of the cube, where the face choice is a tie.
+inline std::vector<glm::dvec3> sphereDirections(int n) {
+  std::vector<glm::dvec3> dirs;
+  const double golden = kPi * (3.0 - std::sqrt(5.0));
+  for (int i = 0; i < n; ++i) {
+    const double y = 1.0 - 2.0 * (i + 0.5) / n, r = std::sqrt(1.0 - y * y);
+    dirs.push_back({r * std::cos(golden * i), y, r * std::sin(golden * i)});
+  }
+  for (int x = -1; x <= 1; ++x)
+    for (int y = -1; y <= 1; ++y)
+      for (int z = -1; z <= 1; ++z)
+        if (x || y || z) dirs.push_back(glm::normalize(glm::dvec3(x, y, z)));
+  return dirs;
+}
+
+// The default style with a cumulus layer of this coverage and density.
+inline Style cumulusLayerStyle(double coverage, double density) {
+  Style style = defaultStyle();
+  style.clouds.projection = CloudProjection::Layer;
+  style.clouds.type = CloudType::Cumulus;
+  style.clouds.coverage = coverage;
+  style.clouds.density = density;
+  return style;
 }
 
 }  // namespace sky::exporttest

@@ -1147,7 +1147,17 @@ TEST_CASE("export job: runs beside the caller, reports progress, can be cancelle
   job.wait();
   const std::optional<ExportResult> cancelled = job.result();
   REQUIRE(cancelled);
-  CHECK(cancelled->error.find("cancelled") != std::string::npos);
+  CHECK(cancelled->error->reason.find("cancelled") != std::string::npos);
   for (const auto& entry : fs::directory_iterator(folder.path()))
     CHECK(entry.path().filename().string().find("cancelled") == std::string::npos);
+}
+
+TEST_CASE("the editor says an export's errors in its own words, not the command line's") {
+  ExportError exists{ExportOption::Overwrite, "/tmp/sky_px.exr", "exists"};
+  CHECK(describeExportError(exists, kEditorExportWords) == "/tmp/sky_px.exr: exists (tick \"overwrite files\" to replace it)");
+  CHECK(describeExportError(exists, kCommandLineWords) == "/tmp/sky_px.exr: exists (use --force to overwrite)");
+  const ExportError tooBig{ExportOption::Size, "20000", "a cross image would need 4 GiB"};
+  CHECK(describeExportError(tooBig, kEditorExportWords) == "size 20000: a cross image would need 4 GiB");
+  CHECK(describeExportError(tooBig, kCommandLineWords) == "--size 20000: a cross image would need 4 GiB");
+  CHECK(describeExportError({ExportOption::None, "", "cancelled"}, kEditorExportWords) == "cancelled");
 }

@@ -7,8 +7,10 @@
 #include <doctest/doctest.h>
 #include <glm/glm.hpp>
 
+#include "sky_core/auto_tier.h"
 #include "sky_core/evaluator.h"
 #include "sky_core/sky_params.h"
+#include "sky_core/style_json.h"
 
 namespace sky::test {
 
@@ -34,8 +36,24 @@ inline const ModelTier kAllTiers[] = {ModelTier::ONeil, ModelTier::Integrated, M
 // converged to ~1e-6; the default options are verified separately).
 inline ReferenceOptions fastReference() { return ReferenceOptions{16, 6}; }
 
+// The style at `tier`, its cloud tier chosen first when it is auto.
 inline SkyEvaluator makeSky(const Style& s, ModelTier tier) {
-  return SkyEvaluator(s, tier, fastReference());
+  return SkyEvaluator(resolveAutoStyle(s, tier), EvaluatorOptions{.tier = std::nullopt, .reference = fastReference()});
+}
+
+// A preset of styles/ by file name.
+inline Style preset(const std::string& name) {
+  StyleLoadResult r = loadStyleFile(std::string(AOAS_SOURCE_DIR) + "/styles/" + name);
+  REQUIRE_MESSAGE(r.ok(), name);
+  return *r.style;
+}
+
+// The style with the sun at this elevation and its disk hidden.
+inline Style sunAt(const Style& base, double elevationDeg) {
+  Style s = base;
+  s.sun.elevationDeg = elevationDeg;
+  s.sun.disk.visible = false;
+  return s;
 }
 
 }  // namespace sky::test
