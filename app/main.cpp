@@ -260,6 +260,7 @@ int runParams(const ParamsArgs& a) {
                       {"cloudShadowSteps", q->cloudShadowSteps},
                       {"cloudTier", q->cloudTier}, {"cloudWind", v4(q->cloudWind)},
                       {"cloudAmbientTop", v4(q->cloudAmbientTop)}, {"cloudAmbientBottom", v4(q->cloudAmbientBottom)},
+                      {"cloudAirShadow", v4(q->cloudAirShadow)},
                       {"cloudBlobs", list(q->cloudBlobs, q->cloudBlobCount)},
                       {"cloudBlobStrengths", list(q->cloudBlobStrengths, (q->cloudBlobCount + 3) / 4)},
                       {"cloudVertices", list(q->cloudVertices, sky::gpu::kMaxCloudVertices)},

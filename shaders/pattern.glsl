@@ -665,6 +665,17 @@ Real cloudBrokenLayerDepth(IN(PatternParams) q, Real sigma, Real hfStart, Real h
   return sum * length * q.cloudWind.w / Real(kCloudShadowRestSegments);
 }
 
+// Where in each view step the density is sampled, in [0, 1): a hash of d quantised to 2^-13, the
+// same on every backend and face. The same offset in every step of a ray (stratified), a
+// different one from ray to ray: steps that sample the same relative position in every pixel
+// slice a cloud's side into stripes; this turns them into a fine grain.
+Real cloudStepJitter(IN(Real3) d) {
+  Real3 cell = floor(d * Real(8192));
+  Uint hash = pcgHash(Uint(int(cell.x) + kLatticeBias) +
+                      pcgHash(Uint(int(cell.y) + kLatticeBias) + pcgHash(Uint(int(cell.z) + kLatticeBias))));
+  return Real(hash & 65535u) * Real(1.0 / 65536.0);
+}
+
 // One ray of sunlight through the layer from x (km) at height fraction hf: the optical depth of
 // the clouds' bodies (the steps are too long to resolve the detail) along q.cloudShadowSteps steps
 // towards the sun, each twice as long as the one before, over the path to the layer's top (or
@@ -707,16 +718,270 @@ Real cloudShadowDepth(IN(PatternParams) q, IN(Real3) x, Real hf, IN(Real3) toSun
   return tau + cloudBrokenLayerDepth(q, sigma, hfStart, (tBase >= Real(0)) ? Real(0) : Real(1), rest);
 }
 
-// Where in each view step the density is sampled, in [0, 1): a hash of d quantised to 2^-13, the
-// same on every backend and face. The same offset in every step of a ray (stratified), a
-// different one from ray to ray: steps that sample the same relative position in every pixel
-// slice a cloud's side into stripes; this turns them into a fine grain.
-Real cloudStepJitter(IN(Real3) d) {
-  Real3 cell = floor(d * Real(8192));
-  Uint hash = pcgHash(Uint(int(cell.x) + kLatticeBias) +
-                      pcgHash(Uint(int(cell.y) + kLatticeBias) + pcgHash(Uint(int(cell.z) + kLatticeBias))));
-  return Real(hash & 65535u) * Real(1.0 / 65536.0);
+// The shadow map's reach: how far from the point below the viewer it covers the layer's base
+// (km along the base sphere): 1.5 times the distance at which the layer's top sinks below the
+// ground's horizon, which takes in every point of the air below the top that a view ray reaches
+// and the sun's way from it to the base for a sun above about 1 degree.
+Real cloudShadowMapReach(IN(SkyParams) p, IN(PatternParams) q) {
+  Real top = q.cloudBaseKm + max(q.cloudThicknessKm, Real(1e-3));
+  return Real(1.5) * sqrt(top * (Real(2) * p.planetRadius + top));
 }
+
+// The point on the layer's base (km, the viewer's frame) at arc distance rho along the base sphere
+// from the point above the viewer's ground point, towards azimuth theta (0 at -Z, pi/2 at +X). Its
+// height is base - 2 rb sin^2(a / 2), not rb cos(a) - R: a GPU's cosine is good to an absolute
+// 1e-5 or so, which times the planet's radius moved the point tens of metres off the base.
+Real3 cloudShadowMapPoint(IN(SkyParams) p, IN(PatternParams) q, Real rho, Real theta) {
+  Real rb = p.planetRadius + q.cloudBaseKm;
+  Real a = rho / rb;
+  Real halfSine = sin(Real(0.5) * a);
+  return Real3(rb * sin(a) * sin(theta), q.cloudBaseKm - Real(2) * rb * halfSine * halfSine, -rb * sin(a) * cos(theta));
+}
+
+// The layer's transmittance towards the sun from the point y on its base: its density (the bodies
+// and their shapes, at the detail level of far-apart samples) marched along the sun's ray to the
+// layer's top, in equal steps of at most 1 / kCloudShadowMapStepsPerFeature feature (at most
+// kCloudShadowMapMaxSteps; a low sun's way through a broken layer crosses tens of its clouds). 1
+// for a sun below y's horizon: it lights nothing below the layer there.
+Real cloudLayerSunTransmittance(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) y) {
+  Real R = p.planetRadius;
+  Real base = q.cloudBaseKm;
+  Real thick = max(q.cloudThicknessKm, Real(1e-3));
+  Real top = base + thick;
+  Real3 fromCentre = y + Real3(0, R, 0);
+  Real rb = length(fromCentre);
+  Real mu_s = dot(p.sunDirection, fromCentre / rb);
+  if (!(mu_s > Real(0))) return Real(1);
+  Real across = max(sphereExitDistance(rb * mu_s, (rb - R - top) * (rb + R + top)), Real(0));
+  int steps = int(clamp(ceil(across * q.cloudWind.w * Real(kCloudShadowMapStepsPerFeature)), Real(1),
+                        Real(kCloudShadowMapMaxSteps)));
+  Real dt = across / Real(steps);
+  Real sigma = q.cloudOpticalDepth / thick;
+  Real h = max(p.viewerAltitude, Real(0));
+  Real tau = Real(0);
+  for (int i = 0; i < kCloudShadowMapMaxSteps; ++i) {
+    if (i >= steps) break;
+    Real3 x = y + p.sunDirection * ((Real(i) + Real(0.5)) * dt);
+    Real alt = cloudAltitude(x, R, length(x + Real3(0, R, 0)));
+    tau += cloudLayerDensityAt(q, x, (alt - base) / thick, h, Real(0)) * sigma * dt;
+  }
+  return exp(-tau);
+}
+
+// One texel (ix around, iy outwards) of the shadow map: the transmittance from its centre.
+Real cloudShadowMapBakeTexel(IN(SkyParams) p, IN(PatternParams) q, int ix, int iy) {
+  Real s = (Real(iy) + Real(0.5)) / Real(kCloudShadowMapHeight);
+  Real theta = Real(2) * kPi * (Real(ix) + Real(0.5)) / Real(kCloudShadowMapWidth);
+  return cloudLayerSunTransmittance(p, q, cloudShadowMapPoint(p, q, cloudShadowMapReach(p, q) * s * s, theta));
+}
+
+#ifndef AOAS_CLOUD_AIR_SHADOW
+#define AOAS_CLOUD_AIR_SHADOW 1
+#endif
+#if AOAS_CLOUD_AIR_SHADOW
+// The host's shadow map for the style and its sun: texel (ix, iy), in range. The CPU's reads the
+// map its evaluator baked (sky_core/pattern.h), or computes the texel where none is in scope; the
+// GPU's, the texture the host uploaded or baked.
+#ifdef __cplusplus
+Real cloudShadowMapFetch(IN(SkyParams) p, IN(PatternParams) q, int ix, int iy);
+#else
+uniform highp sampler2D uCloudShadowMap;  // kCloudShadowMapWidth x kCloudShadowMapHeight, .r
+Real cloudShadowMapFetch(IN(SkyParams) p, IN(PatternParams) q, int ix, int iy) {
+  return texelFetch(uCloudShadowMap, ivec2(ix, iy), 0).r;
+}
+#endif
+
+// The layer's transmittance towards the sun from the point y on its base, from the shadow map,
+// filtered bilinearly here (around wrapped, outwards clamped); `beyond` past the map's reach.
+Real cloudShadowMapLookup(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) y, Real beyond) {
+  Real R = p.planetRadius;
+  Real3 fromCentre = y + Real3(0, R, 0);
+  Real horizontal = length(Real2(fromCentre.x, fromCentre.z));
+  Real rho = (R + q.cloudBaseKm) * atan(horizontal, fromCentre.y);
+  Real s = sqrt(max(rho, Real(0)) / cloudShadowMapReach(p, q));
+  if (!(s < Real(1))) return beyond;
+  Real theta = atan(fromCentre.x, -fromCentre.z);
+  Real gx = fract(theta / (Real(2) * kPi) + Real(1)) * Real(kCloudShadowMapWidth) - Real(0.5);
+  Real gy = clamp(s * Real(kCloudShadowMapHeight) - Real(0.5), Real(0), Real(kCloudShadowMapHeight - 1));
+  Real cx = floor(gx);
+  Real cy = min(floor(gy), Real(kCloudShadowMapHeight - 2));
+  Real fx = gx - cx;
+  Real fy = gy - cy;
+  int x0 = (int(cx) + kCloudShadowMapWidth) % kCloudShadowMapWidth;
+  int x1 = (x0 + 1) % kCloudShadowMapWidth;
+  int y0 = int(cy);
+  return mix(mix(cloudShadowMapFetch(p, q, x0, y0), cloudShadowMapFetch(p, q, x1, y0), fx),
+             mix(cloudShadowMapFetch(p, q, x0, y0 + 1), cloudShadowMapFetch(p, q, x1, y0 + 1), fx), fy);
+}
+
+// What every point of one view ray shares in the layer's shadow on the air (cloudAirShadowAlong):
+// the layer's mean transmittance towards the sun, for points past the shadow map's reach; the
+// clouds' diffuse transmittance; the sun's optical depth through the air at the bottom and top of
+// the shadowed stretch, in which the weights interpolate by altitude.
+struct CloudAirShadowRay {
+  Real beyond;
+  Real diffuse;
+  Real altLow;
+  Real altHigh;
+  Real3 sunDepthLow;
+  Real3 sunDepthHigh;
+};
+
+// The share of the sun's light that the air at x (km, the viewer's frame; altitude alt) gets
+// past the layer: the direct light through the clouds towards the sun, plus what they intercept
+// and pass on diffusely (two-stream through the mean column). 1 above the layer, where nothing
+// stands between the air and a sun above the horizon. Below the layer the sun's ray is followed
+// up to the base, where the shadow map has the rest; inside the layer, the map's transmittance
+// from where the sun's ray through x enters the layer, for the share of the layer still above x.
+Real cloudAirSunVisibility(IN(SkyParams) p, IN(PatternParams) q, IN(CloudAirShadowRay) ray, IN(Real3) x, Real alt) {
+  Real R = p.planetRadius;
+  Real base = q.cloudBaseKm;
+  Real thick = max(q.cloudThicknessKm, Real(1e-3));
+  if (alt >= base + thick) return Real(1);
+  Real3 fromCentre = x + Real3(0, R, 0);
+  Real b = dot(p.sunDirection, fromCentre);
+  Real c = (alt - base) * (Real(2) * R + alt + base);
+  Real direct;
+  if (alt < base) {
+    Real tOut = sphereExitDistance(b, c);
+    if (!(tOut > Real(0))) return Real(1);
+    direct = cloudShadowMapLookup(p, q, x + p.sunDirection * tOut, ray.beyond);
+  } else {
+    Real tBack = sphereEntryDistance(-b, c);  // back along the sun's ray, down to the base
+    if (!(tBack >= Real(0))) return Real(1);
+    Real above = clamp((base + thick - alt) / thick, Real(0), Real(1));
+    direct = pow(max(cloudShadowMapLookup(p, q, x - p.sunDirection * tBack, ray.beyond), Real(1e-30)), above);
+  }
+  return direct + (Real(1) - direct) * ray.diffuse;
+}
+
+// The sun's optical depth through the air from altitude a (km) with zenith cosine mu_s, as the
+// tier computes its transmittance (a large finite depth where it is 0).
+Real3 cloudAirSunDepth(IN(SkyParams) p, Real a, Real mu_s) {
+  return -log(max(cloudSunTransmittance(p, max(a, Real(0)), mu_s), Real3(1e-30)));
+}
+
+// Sums of the air's single scattering towards the viewer along d over [t0, t1] km, in `count`
+// samples warped towards t0, each in the middle of its stretch: total, its share
+// the layer shadows (`lost`, only where `shadowed`), and the optical depth from the viewer, carried
+// from one stretch of the ray to the next. The weight is Rayleigh's and Mie's scattering with
+// their phase functions, through the air in front and lit by the sun through the air, in
+// luminance.
+struct CloudAirShadowSums {
+  Real total;
+  Real lost;
+  Real totalFront;  // the same over the ray's first tCut km (the air in front of a cloud)
+  Real lostFront;
+  Real3 depth;
+  Real tPrevious;
+};
+
+CloudAirShadowSums cloudAirShadowStretch(IN(SkyParams) p, IN(PatternParams) q, IN(CloudAirShadowRay) ray, IN(Real3) d,
+                                         Real t0, Real t1, Real tCut, int count, bool shadowed,
+                                         IN(CloudAirShadowSums) before) {
+  CloudAirShadowSums sums = before;
+  Real R = p.planetRadius;
+  Real h = max(p.viewerAltitude, Real(0));
+  Real nu = clamp(dot(d, p.sunDirection), Real(-1), Real(1));
+  Real phaseR = rayleighPhase(nu);
+  Real phaseM = cornetteShanksPhase(p.mieG, nu);
+  Real span = max(t1 - t0, Real(0));
+  Real altSpan = max(ray.altHigh - ray.altLow, Real(1e-3));
+  for (int i = 0; i < kCloudAirMaxShadowSamples; ++i) {
+    if (i >= count) break;
+    Real u0 = Real(i) / Real(count);
+    Real u1 = Real(i + 1) / Real(count);
+    Real um = (Real(i) + Real(0.5)) / Real(count);
+    Real t = t0 + um * um * span;
+    Real dt = (u1 * u1 - u0 * u0) * span;
+    Real3 x = Real3(0, h, 0) + d * t;
+    Real3 fromCentre = x + Real3(0, R, 0);
+    Real alt = cloudAltitude(x, R, length(fromCentre));
+    Real altAir = max(alt, Real(0));
+    Real rayleigh = rayleighDensity(p, altAir);
+    Real mie = mieDensity(p, altAir);
+    sums.depth += (p.rayleighScattering * rayleigh + p.mieExtinction * mie + p.ozoneAbsorption * ozoneDensity(p, altAir)) *
+                  (t - sums.tPrevious);
+    sums.tPrevious = t;
+    // Below the layer's top the sun's depth interpolated by altitude; elsewhere (a few samples) the tier's.
+    Real3 sunDepth = shadowed ? mix(ray.sunDepthLow, ray.sunDepthHigh, clamp((altAir - ray.altLow) / altSpan, Real(0), Real(1)))
+                              : cloudAirSunDepth(p, altAir, clamp(dot(p.sunDirection, fromCentre / length(fromCentre)), Real(-1), Real(1)));
+    Real3 scattering = p.rayleighScattering * (rayleigh * phaseR) + p.mieScattering * (mie * phaseM);
+    Real w = dot(scattering * exp(-(sums.depth + sunDepth)), Real3(0.2126, 0.7152, 0.0722)) * dt;
+    if (!(w > Real(0))) continue;
+    // The share of this sample's stretch in front of tCut, so the front's sums move smoothly with it.
+    Real ta = t0 + u0 * u0 * span;
+    Real front = clamp((tCut - ta) / max(dt, Real(1e-6)), Real(0), Real(1));
+    Real lost = shadowed ? w * (Real(1) - cloudAirSunVisibility(p, q, ray, x, alt)) : Real(0);
+    sums.total += w;
+    sums.lost += lost;
+    sums.totalFront += w * front;
+    sums.lostFront += lost * front;
+  }
+  return sums;
+}
+
+// How much of the air's in-scattering along d the layer leaves, in [0, 1] (1: none of it
+// shadowed; the in-scattering's single-scattering share, weighted as cloudAirShadowStretch
+// weighs it): x over the whole ray, [0, tEnd] km, y over its first tCut km (the air in front of a
+// cloud). The stretch of the ray below the layer's top gets the shadow samples (the tier's
+// count), the rest kCloudAirLitSamples, for its share of the total only. One set of samples for
+// both, at positions that do not depend on tCut: the front's share follows a cloud's distance
+// smoothly instead of taking up its grain.
+Real2 cloudAirShadowAlong(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) d, IN(Real3) up, Real tEnd, Real tCut,
+                          Real diffuse) {
+  Real R = p.planetRadius;
+  Real h = max(p.viewerAltitude, Real(0));
+  Real base = q.cloudBaseKm;
+  Real thick = max(q.cloudThicknessKm, Real(1e-3));
+  Real top = base + thick;
+  Real mu = clamp(dot(d, up), Real(-1), Real(1));
+  Real b = (R + h) * mu;
+  Real cTop = (h - top) * (Real(2) * R + h + top);
+  // [tIn, tOut]: the ray below the top of the layer (within [0, tEnd]).
+  Real tIn = Real(0);
+  Real tOut = tEnd;
+  if (h < top) {
+    tOut = min(tEnd, max(sphereExitDistance(b, cTop), Real(0)));
+  } else {
+    tIn = sphereEntryDistance(b, cTop);
+    if (!(tIn >= Real(0)) || !(tIn < tEnd)) return Real2(Real(1), Real(1));
+  }
+  if (!(tOut > tIn)) return Real2(Real(1), Real(1));
+  Real mu_s = clamp(dot(p.sunDirection, up), Real(-1), Real(1));
+  CloudAirShadowRay ray;
+  ray.diffuse = diffuse;
+  {
+    // Past the map's reach: the broken layer's mean transmittance along the sun's way through it.
+    Real across = max(sphereExitDistance((R + base) * mu_s, (base - top) * (Real(2) * R + base + top)), Real(0));
+    ray.beyond = (mu_s > Real(0)) ? exp(-cloudBrokenLayerDepth(q, q.cloudOpticalDepth / thick, Real(0), Real(1), across)) : Real(1);
+  }
+  ray.altLow = Real(0);
+  ray.altHigh = top;
+  ray.sunDepthLow = cloudAirSunDepth(p, ray.altLow, mu_s);
+  ray.sunDepthHigh = cloudAirSunDepth(p, ray.altHigh, mu_s);
+  // A short stretch (the ground a few hundred metres away, a ray that barely dips under the layer's
+  // top) needs no more than two samples a feature.
+  Real tierCount = Real(kCloudAirShadowSamples) * q.cloudStepScale;
+  int count = clamp(int(min(tierCount, Real(4) + Real(2) * (tOut - tIn) * q.cloudWind.w) + Real(0.5)), 4,
+                    kCloudAirMaxShadowSamples);
+  // The same sample positions for every direction (no jitter): a jittered count this small drew
+  // the shafts in a grain that changed with the last bit of a direction, from host to host.
+  CloudAirShadowSums sums;
+  sums.total = Real(0);
+  sums.lost = Real(0);
+  sums.totalFront = Real(0);
+  sums.lostFront = Real(0);
+  sums.depth = Real3(0);
+  sums.tPrevious = Real(0);
+  if (tIn > Real(0)) sums = cloudAirShadowStretch(p, q, ray, d, Real(0), tIn, tCut, kCloudAirLitSamples, false, sums);
+  sums = cloudAirShadowStretch(p, q, ray, d, tIn, tOut, tCut, count, true, sums);
+  if (tEnd > tOut) sums = cloudAirShadowStretch(p, q, ray, d, tOut, tEnd, tCut, kCloudAirLitSamples, false, sums);
+  Real all = (sums.total > Real(0)) ? clamp(Real(1) - sums.lost / sums.total, Real(0), Real(1)) : Real(1);
+  Real inFront = (sums.totalFront > Real(0)) ? clamp(Real(1) - sums.lostFront / sums.totalFront, Real(0), Real(1)) : all;
+  return Real2(all, inFront);
+}
+#endif  // AOAS_CLOUD_AIR_SHADOW
 
 // The detail level cloudLayerVolume reads the density at along d (0 where d misses the layer):
 // the level of the field that the path-traced reference (sky_core/path_tracer.h) reads everywhere
@@ -730,12 +995,16 @@ Real cloudViewDetailLod(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) d, IN(Re
   return cloudViewStepLod(q, span / cloudViewStepCountAt(q, span, Real(1)), mu);
 }
 
-CloudVolume cloudLayerVolume(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) d, IN(Real3) up) {
+// The march through the layer along d: the cloud's opacity, light and distance, and the air in
+// front's share of the sunlight as the broken layer's mean (cloudLayerVolume adds the shadow the
+// layer's own clouds cast in the air, where the style asks for it).
+CloudVolume cloudLayerMarch(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) d, IN(Real3) up) {
   CloudVolume v;
   v.alpha = Real(0);
   v.radiance = Real3(0);
   v.distance = Real(0);
   v.airShadow = Real(1);
+  v.skyShadow = Real(1);
   Real R = p.planetRadius;
   Real h = max(p.viewerAltitude, Real(0));
   Real base = q.cloudBaseKm;
@@ -839,6 +1108,30 @@ CloudVolume cloudLayerVolume(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) d, 
   return v;
 }
 
+// The layer along d (cloudLayerMarch), with its clouds' shadows in the air where the style asks
+// for them (q.cloudAirShadow.x > 0, atmosphere.cloudShadows): the air in front of the cloud, and
+// the sky seen past it and through the gaps, get the sun's visibility through the layer along
+// their own stretch of the ray (cloudAirShadowAlong) in place of the broken layer's mean. Shafts
+// of light and shadow fan out from a low sun behind broken clouds and meet again at the antisolar
+// point; beneath a deck the haze is dim. With the strength 0 the march's own composite, exactly.
+CloudVolume cloudLayerVolume(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) d, IN(Real3) up) {
+  CloudVolume v = cloudLayerMarch(p, q, d, up);
+#if AOAS_CLOUD_AIR_SHADOW
+  Real strength = clamp(q.cloudAirShadow.x, Real(0), Real(1));
+  if (!(strength > Real(0))) return v;
+  Real R = p.planetRadius;
+  Real h = max(p.viewerAltitude, Real(0));
+  Real mu = clamp(dot(d, up), Real(-1), Real(1));
+  Real diffuse = Real(1) / (Real(1) + kCloudDiffusionSlope * q.cloudOpticalDepth * kCloudMeanMask * kCloudMeanProfile);
+  RaySegment ray = atmosphereSegment(R, p.atmosphereHeight, h, mu);
+  if (!ray.valid) return v;
+  Real2 f = cloudAirShadowAlong(p, q, d, up, ray.tEnd, v.distance, diffuse);
+  if (v.alpha > Real(0)) v.airShadow = mix(Real(1), f.y, strength);
+  if (v.alpha < Real(0.999)) v.skyShadow = mix(Real(1), f.x, strength);
+#endif
+  return v;
+}
+
 // The atmosphere's transmittance along d from the viewer (altitude h, zenith cosine mu) over
 // distance t: six samples of the style's extinction, warped towards the viewer.
 Real3 cloudAirTransmittance(IN(SkyParams) p, Real h, Real mu, Real t) {
@@ -861,6 +1154,7 @@ Real3 cloudAirTransmittance(IN(SkyParams) p, Real h, Real mu, Real t) {
 // `fromViewer`: the tier's in-scattering along d from the viewer, S(viewer) (skyRadianceAndInscatter's).
 Real3 compositeCloudVolumeFrom(IN(SkyParams) p, IN(Real3) d, IN(Real3) up, IN(Real3) sky, IN(Real3) fromViewer,
                                IN(CloudVolume) c) {
+  if (!(c.alpha > Real(0))) return max(sky * c.skyShadow, Real3(0));  // a gap: only the shadow in the air
   Real R = p.planetRadius;
   Real h = max(p.viewerAltitude, Real(0));
   Real mu = clamp(dot(d, up), Real(-1), Real(1));
@@ -870,10 +1164,11 @@ Real3 compositeCloudVolumeFrom(IN(SkyParams) p, IN(Real3) d, IN(Real3) up, IN(Re
   Real3 air = cloudAirTransmittance(p, h, mu, c.distance);
   Real3 fromCloud = skySample(p, at.h, at.mu, at.mu_s, nu).inscatter;
   Real3 inFront = max(fromViewer - air * fromCloud, Real3(0)) * c.airShadow;
-  return max(sky * (Real(1) - c.alpha) + c.alpha * (inFront + air * c.radiance), Real3(0));
+  return max(sky * ((Real(1) - c.alpha) * c.skyShadow) + c.alpha * (inFront + air * c.radiance), Real3(0));
 }
 
 Real3 compositeCloudVolume(IN(SkyParams) p, IN(Real3) d, IN(Real3) up, IN(Real3) sky, IN(CloudVolume) c) {
+  if (!(c.alpha > Real(0))) return max(sky * c.skyShadow, Real3(0));
   Real h = max(p.viewerAltitude, Real(0));
   Real3 fromViewer = skySample(p, h, clamp(dot(d, up), Real(-1), Real(1)), clamp(dot(p.sunDirection, up), Real(-1), Real(1)),
                                clamp(dot(d, p.sunDirection), Real(-1), Real(1)))
@@ -952,7 +1247,8 @@ Real2 cloudPanoramaUv(IN(Real3) d) {
 Real4 cloudPanoramaTexel(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) d, IN(Real3) up) {
   CloudVolume v = cloudLayerVolume(p, q, d, up);
   Real3 over = (v.alpha > Real(0)) ? compositeCloudVolume(p, d, up, Real3(0), v) : Real3(0);
-  return Real4(over, v.alpha);
+  // The sky behind is kept (1 - alpha) times, and of that the layer's shadow in the air keeps skyShadow.
+  return Real4(over, Real(1) - (Real(1) - v.alpha) * v.skyShadow);
 }
 
 #if defined(AOAS_CLOUD_PANORAMA) && AOAS_CLOUD_PANORAMA && !defined(__cplusplus)
@@ -1014,7 +1310,7 @@ Real3 patternedSkyRadiance(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) d, IN
       if (panorama.w >= Real(0)) return max(L * (Real(1) - panorama.w) + Real3(panorama), Real3(0));
 #endif
       CloudVolume v = cloudLayerVolume(p, q, d, up);
-      if (v.alpha > Real(0))
+      if (v.alpha > Real(0) || v.skyShadow < Real(1))
         L = unperturbed ? compositeCloudVolumeFrom(p, d, up, L, inscatter, v) : compositeCloudVolume(p, d, up, L, v);
       return L;
     }

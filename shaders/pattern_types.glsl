@@ -80,6 +80,24 @@ const int kCloudMaxViewSteps = 96;    // and at most
 const int kCloudShadowSteps = 3;      // towards the sun from each (the top tier; cheaper tiers fewer)
 const Real kCloudShadowReach = Real(2);  // features: how far towards the sun the shadow looks, at most
 const int kCloudShadowRestSegments = 4;  // the rest of the way out of the layer: stretches by height
+// The layer's shadow in the air (crepuscular rays; atmosphere.cloudShadows): the sun's
+// visibility through the layer sampled at this many points along a view ray's stretch below the
+// layer's top (the balanced tier; times the tier's step scale), plus kCloudAirLitSamples over the
+// rest of the ray, which no cloud shadows, for the share of the in-scattering it holds (each
+// point's light through the layer: pattern.glsl's cloudAirSunVisibility).
+const int kCloudAirShadowSamples = 16;
+const int kCloudAirMaxShadowSamples = 32;
+const int kCloudAirLitSamples = 4;
+// The layer's transmittance towards the sun from its base, baked per style and sun (the shadow
+// map; pattern.glsl's cloudShadowMapBakeTexel): a polar grid around the point below the viewer,
+// kCloudShadowMapWidth texels around, kCloudShadowMapHeight outwards over the distance
+// cloudShadowMapReach (km along the base), warped as distance = reach s^2 so texels crowd near the
+// viewer; each texel marches the sun's ray through the layer in steps of at most a
+// 1 / kCloudShadowMapStepsPerFeature feature, at most kCloudShadowMapMaxSteps of them.
+const int kCloudShadowMapWidth = 512;
+const int kCloudShadowMapHeight = 256;
+const int kCloudShadowMapStepsPerFeature = 3;
+const int kCloudShadowMapMaxSteps = 64;
 const Real kCloudCirrusStretch = Real(6);  // streaks: features this many times longer along the wind
 // The layer's diffuse transmittance, two-stream 1 / (1 + 3/4 (1 - g) tau), with g the mean cosine
 // of the two-lobe phase above: 0.5 x 0.8 + 0.5 x (-0.5) = 0.15.
@@ -154,6 +172,7 @@ struct PatternParams {
   Real4 cloudWind;          // xyz: the wind's unit direction (horizontal, style frame); w: 1 / feature size (1/km)
   Real4 cloudAmbientTop;    // rgb: the sky's mean radiance over the upper hemisphere at the layer (host)
   Real4 cloudAmbientBottom; // rgb: over the lower hemisphere (the ground and the haze below it)
+  Real4 cloudAirShadow;     // x: how much the layer shadows the air's in-scattering, [0, 1] (0: off); yzw unused
 
   Real4 cloudBlobs[kMaxCloudBlobs];                // xyz unit direction, w radius
   Real4 cloudBlobStrengths[kMaxCloudBlobs / 4];    // strength of blob i: [i / 4][i % 4]
@@ -178,6 +197,7 @@ struct CloudVolume {
   Real3 radiance;
   Real distance;
   Real airShadow;  // how much of the sun's light the air in front of the cloud gets (1: unshadowed)
+  Real skyShadow;  // the factor on the sky seen past the cloud and through the gaps (1: unshadowed)
 };
 
 #endif  // AOAS_PATTERN_TYPES_GLSL

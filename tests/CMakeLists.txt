@@ -11,6 +11,7 @@ add_executable(aoas_core_tests
   test_tonemap.cpp
   test_pattern.cpp
   test_cloud_layer.cpp
+  test_cloud_shadows.cpp
   test_cloud_reference.cpp
   test_cloud_tiers.cpp
   test_cloud_noise.cpp

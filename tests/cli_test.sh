@@ -175,8 +175,14 @@ plotdir=$(mktemp -d)
 bench=$(cd "$SRC" && "$AOAS" bench --quick --cloud-tiers-only --plot "$plotdir/tiers.svg" 2>/dev/null)
 if echo "$bench" | LAYERS="$layers" SVG="$plotdir/tiers.svg" python3 -c '
 import os, re, sys
-rows = [l.split("|")[1:-1] for l in sys.stdin.read().splitlines() if re.match(r"^\| [a-z-]+\.json, sun ", l)]
+lines = [l.split("|")[1:-1] for l in sys.stdin.read().splitlines() if re.match(r"^\| [a-z-]+\.json, sun ", l)]
 layers = int(os.environ["LAYERS"])
+# Every preset with a layer draws its shadow in the air: after the tiers of each sky, the full tier
+# without it, which costs less and differs from the full tier by the shadow.
+shadows = [r for r in lines if r[1].strip() == "full, no shadows"]
+rows = [r for r in lines if r[1].strip() != "full, no shadows"]
+assert len(shadows) == 2 * layers, len(shadows)
+assert all(float(r[2]) > 0 and float(r[4].strip(" %")) > 0 for r in shadows), shadows
 assert len(rows) == 6 * layers, len(rows)
 for i in range(0, len(rows), 3):
     full, balanced, fast = rows[i:i + 3]

@@ -13,15 +13,15 @@ trap 'rm -rf "$work"' EXIT
 runtime_copy "$src" "$work/runtime"
 cat > "$work/runtime/emit.mjs" <<'JS'
 import { writeFileSync } from 'node:fs';
-import { skyFragmentShader, skyVertexShader, fullScreenVertexShader, transmittanceBakeShader, multipleScatteringBakeShader, multipleScatteringOrderBakeShader, cloudNoiseBakeShader } from './src/shaders.js';
+import { skyFragmentShader, skyVertexShader, fullScreenVertexShader, transmittanceBakeShader, multipleScatteringBakeShader, multipleScatteringOrderBakeShader, cloudNoiseBakeShader, cloudShadowMapBakeShader } from './src/shaders.js';
 const out = process.argv[2];
 const write = (name, text) => writeFileSync(`${out}/${name}`, '#version 300 es\n' + text);
 let n = 0;
 for (const tier of [0, 1, 2, -1])  // -1: every tier, switched by uSky.model (auto's probes)
   for (const pattern of [false, true])
-    for (const [layer, noise] of [[false, false], [true, false], [true, true]]) {
+    for (const [layer, noise, shadow] of [[false, false, false], [true, false, false], [true, true, false], [true, true, true]]) {
       if (layer && !pattern) continue;
-      const f = { tier, ambiguity: pattern, clouds: pattern, cloudLayer: layer, cloudNoise: noise, mie: true, ozone: true,
+      const f = { tier, ambiguity: pattern, clouds: pattern, cloudLayer: layer, cloudNoise: noise, cloudAirShadow: shadow, mie: true, ozone: true,
                   planetShadow: tier !== 0, multipleScattering: true, groundMode: 0 };
       write(`sky_${n}.frag`, skyFragmentShader(f, { srgb: pattern, toneOperator: 2 }));
       write(`probe_${n}.frag`, skyFragmentShader({ ...f, ambiguity: false, clouds: false, cloudLayer: false }, { directions: true }));
@@ -35,6 +35,8 @@ for (const tier of [0, 1, 2, -1])  // -1: every tier, switched by uSky.model (au
     }
 write('transmittance.frag', transmittanceBakeShader());
 write('cloud_noise.frag', cloudNoiseBakeShader());
+write('cloud_shadow_map.frag', cloudShadowMapBakeShader({ cloudNoise: false }));
+write('cloud_shadow_map_baked_noise.frag', cloudShadowMapBakeShader({ cloudNoise: true }));
 write('multiple.frag', multipleScatteringBakeShader({ mie: true, ozone: false }));
 write('multiple_order.frag', multipleScatteringOrderBakeShader({ mie: true, ozone: false }));
 write('box.vert', skyVertexShader);

@@ -255,6 +255,12 @@ bool cloudsSection(Style& style) {
     ui::helpMarker("The layer's base above the ground; a viewer above the layer sees it below the horizon.");
     changed |= fieldControl(style, styleField("/clouds/layer/thicknessKm"));
     if (c.type == CloudType::Cirrus) changed |= fieldControl(style, styleField("/clouds/windDeg"));
+    changed |= fieldControl(style, styleField("/atmosphere/cloudShadows/enabled"));
+    ui::helpMarker("The layer's shadow in the air: shafts of light around a low sun behind broken clouds, "
+                   "the dim haze beneath a deck.");
+    ImGui::BeginDisabled(!style.atmosphere.cloudShadows.enabled);
+    changed |= fieldControl(style, styleField("/atmosphere/cloudShadows/strength"));
+    ImGui::EndDisabled();
   }
   changed |= fieldControl(style, styleField("/clouds/coverage"));
   changed |= fieldControl(style, styleField("/clouds/density"));

@@ -781,6 +781,25 @@ std::vector<CloudTierBenchRow> runCloudTierBench(const std::vector<std::pair<std
           r.ns = medianNsPerDirection(e, timed, options.quick ? 3 : 7);
           rows.push_back(r);
         }
+        // What the layer's shadow in the air costs, and how much of the picture it is: the full
+        // tier without it, against the full tier with it.
+        if (style.atmosphere.cloudShadows.enabled && style.atmosphere.cloudShadows.strength > 0.0) {
+          Style s = style;
+          s.render.cloudTier = CloudTier::Full;
+          s.atmosphere.cloudShadows.enabled = false;
+          const SkyEvaluator e = evaluatorFor(s, ModelTier::Lut);
+          std::vector<double> errors;
+          for (std::size_t i = 0; i < dirs.size(); ++i)
+            errors.push_back(std::abs(luminanceOf(e.radiance(dirs[i])) - full[i]) / std::max(full[i], floor));
+          CloudTierBenchRow r;
+          r.sky = label;
+          r.noise = noise;
+          r.tier = CloudTier::Full;
+          r.withoutShadows = true;
+          r.luminance = statsOf(errors);
+          r.ns = medianNsPerDirection(e, timed, options.quick ? 3 : 7);
+          rows.push_back(r);
+        }
       }
   }
   return rows;
@@ -792,14 +811,15 @@ std::string formatCloudTierBench(const std::vector<CloudTierBenchRow>& rows, con
       << " directions through the layer per sky; luminance error |Y - Y_full| / Y_full; CPU ns per direction (median, "
          "one thread); × full: against the full tier of the computed noise (clouds.noise \"procedural\") on the same sky; "
          "errors: against the full tier of the same noise (the baked field is another sky); auto: the tier auto picks at "
-         "the style's budget\n\n"
+         "the style's budget; \"full, no shadows\": the full tier with the layer's shadow in the air off, its error "
+         "the shadow's share of the picture\n\n"
          "| sky | tier | ns/direction | × full | luminance RMS | p99 | auto |\n|---|---|---:|---:|---:|---:|---|\n";
   char line[300];
   double fullNs = 0.0;
   for (const CloudTierBenchRow& r : rows) {
-    if (r.tier == CloudTier::Full && r.noise == CloudNoise::Procedural) fullNs = r.ns;
-    std::snprintf(line, sizeof line, "| %s | %s | %.0f | %.2f | %.2f %% | %.2f %% | %s |\n", r.sky.c_str(),
-                  toString(r.tier), r.ns, fullNs > 0.0 ? r.ns / fullNs : 0.0, 100 * r.luminance.rms,
+    if (r.tier == CloudTier::Full && r.noise == CloudNoise::Procedural && !r.withoutShadows) fullNs = r.ns;
+    std::snprintf(line, sizeof line, "| %s | %s%s | %.0f | %.2f | %.2f %% | %.2f %% | %s |\n", r.sky.c_str(),
+                  toString(r.tier), r.withoutShadows ? ", no shadows" : "", r.ns, fullNs > 0.0 ? r.ns / fullNs : 0.0, 100 * r.luminance.rms,
                   100 * r.luminance.p99, r.autoChoice ? "chosen" : "");
     out << line;
   }

@@ -53,7 +53,11 @@ void writeLogChartFrame(std::ostringstream& o, double W, double H, double left, 
 
 }  // namespace
 
-std::string cloudTierPlotSvg(const std::vector<CloudTierBenchRow>& rows) {
+std::string cloudTierPlotSvg(const std::vector<CloudTierBenchRow>& allRows) {
+  // The tiers only (the rows without the layer's shadow measure the shadow, not a tier).
+  std::vector<CloudTierBenchRow> rows;
+  for (const CloudTierBenchRow& r : allRows)
+    if (!r.withoutShadows) rows.push_back(r);
   const double W = 820, H = 520, left = 90, right = 300, top = 30, bottom = 60;
   const double floorPercent = 0.01;  // full itself, drawn on the error axis' floor
   auto errorOf = [&](const CloudTierBenchRow& r) { return std::max(100.0 * r.luminance.rms, floorPercent); };

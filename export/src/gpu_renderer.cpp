@@ -36,6 +36,8 @@ constexpr int kMsOrderUnit = 4;
 static_assert(kMsPlaneCount == 4, "the first bake pass writes the second order and three moments: four targets");
 // The baked cloud noise's atlas (clouds.noise "baked") on unit 3.
 constexpr int kCloudNoiseUnit = 3;
+// The layer's shadow map (atmosphere.cloudShadows) on unit 1.
+constexpr int kCloudShadowMapUnit = 1;
 // The cloud panorama (setCloudPanoramaWidth) on unit 2.
 constexpr int kCloudPanoramaUnit = 2;
 // Previews: the preview table's two planes (sky_model.glsl, previewTableTexel) on units 12, 13.
@@ -174,6 +176,7 @@ GpuSkyRenderer::~GpuSkyRenderer() {
   if (vao_) glDeleteVertexArrays(1, &vao_);
   if (patternUbo_) glDeleteBuffers(1, &patternUbo_);
   if (cloudNoiseTexture_) glDeleteTextures(1, &cloudNoiseTexture_);
+  if (cloudShadowTexture_) glDeleteTextures(1, &cloudShadowTexture_);
   if (panoramaTexture_) glDeleteTextures(1, &panoramaTexture_);
   if (panoramaFbo_) glDeleteFramebuffers(1, &panoramaFbo_);
   if (bakeProgram_) glDeleteProgram(bakeProgram_);
@@ -318,6 +321,7 @@ bool GpuSkyRenderer::setStyle(const Style& style, std::optional<ModelTier> tier,
   }
   if (features_.viewTable && !keepView && !bakeViewTable(error)) return false;
   if (features_.cloudNoise) uploadCloudNoise();
+  if (features_.cloudAirShadow) uploadCloudShadowMap();
   // The panorama holds the layer of the parameters it was filled from: kept only when this edit
   // changed none of them (an exposure, a tonemap), else emptied.
   {
@@ -576,8 +580,28 @@ void GpuSkyRenderer::uploadCloudNoise() {
   cloudNoiseKey_ = key;
 }
 
+// The layer's shadow map, the evaluator's texels as they are (the CPU reads the same map).
+void GpuSkyRenderer::uploadCloudShadowMap() {
+  const CloudShadowMap* map = sky_->cloudShadowMap();
+  if (!map) return;
+  if (!cloudShadowTexture_) glGenTextures(1, &cloudShadowTexture_);
+  glActiveTexture(GLenum(GL_TEXTURE0 + kCloudShadowMapUnit));
+  glBindTexture(GL_TEXTURE_2D, cloudShadowTexture_);
+  GLint previousAlignment = 4;
+  glGetIntegerv(GL_UNPACK_ALIGNMENT, &previousAlignment);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_R32F, gpu::kCloudShadowMapWidth, gpu::kCloudShadowMapHeight, 0, GL_RED, GL_FLOAT,
+               map->texels.data());
+  glPixelStorei(GL_UNPACK_ALIGNMENT, previousAlignment);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);  // fetched, filtered in the shader
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, 0);
+  glActiveTexture(GL_TEXTURE0);
+}
+
 void GpuSkyRenderer::bindTables() {
   if (features_.cloudNoise && cloudNoiseTexture_) bindOnUnits({{kCloudNoiseUnit, cloudNoiseTexture_}});
+  if (features_.cloudAirShadow && cloudShadowTexture_) bindOnUnits({{kCloudShadowMapUnit, cloudShadowTexture_}});
   if (panoramaTexture_) bindOnUnits({{kCloudPanoramaUnit, panoramaTexture_}});
   if (!tableTexture_ || (features_.tier != gpu::kModelLut && !features_.multipleScattering)) return;
   bindOnUnits({{kTableUnit, tableTexture_}});
@@ -677,6 +701,7 @@ void GpuSkyRenderer::uploadSkyParams(unsigned program) {
   // The tables' samplers (absent, -1, where a pass does not read them).
   i1("uTransmittance", kTableUnit);
   i1("uCloudNoise", kCloudNoiseUnit);
+  i1("uCloudShadowMap", kCloudShadowMapUnit);
   i1("uCloudPanorama", kCloudPanoramaUnit);
   for (int i = 0; i < kViewPlanes; ++i) i1(kViewSamplers[i], kViewUnit + i);
   for (int i = 0; i < 2; ++i) i1(kPreviewSamplers[i], kPreviewUnit + i);

@@ -20,6 +20,7 @@ ShaderFeatures shaderFeaturesFor(const Style& style, ModelTier tier) {
   f.clouds = cloudsEnabled(style);
   f.cloudLayer = f.clouds && style.clouds.projection == CloudProjection::Layer;
   f.cloudNoise = f.cloudLayer && style.clouds.noise == CloudNoise::Baked;
+  f.cloudAirShadow = f.cloudLayer && style.atmosphere.cloudShadows.enabled && style.atmosphere.cloudShadows.strength > 0.0;
   const Scattering& s = style.scattering;
   f.mie = false;
   for (int c = 0; c < 3; ++c) f.mie = f.mie || s.miePerKm[size_t(c)] != 0.0 || s.mieAbsorptionPerKm[size_t(c)] != 0.0;
@@ -68,6 +69,7 @@ std::string assembleSkyFragmentShader(const ShaderFeatures& features, const SkyP
   src += define("AOAS_ENABLE_CLOUDS", features.clouds);
   src += define("AOAS_CLOUD_LAYER", features.cloudLayer);
   src += define("AOAS_CLOUD_NOISE_VOLUME", features.cloudNoise);
+  src += define("AOAS_CLOUD_AIR_SHADOW", features.cloudAirShadow);
   src += define("AOAS_ENABLE_MIE", features.mie);
   src += define("AOAS_ENABLE_OZONE", features.ozone);
   src += "#define AOAS_GROUND_MODE " + std::to_string(features.groundMode) + "\n";

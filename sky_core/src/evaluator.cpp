@@ -75,6 +75,8 @@ SkyEvaluator::SkyEvaluator(const Style& styleIn, const EvaluatorOptions& options
     if (q.cloudProjection == dbl::kCloudProjectionLayer) setCloudAmbient(q);
     pattern_ = std::make_shared<const dbl::PatternParams>(q);
     floatPattern_ = std::make_shared<const gpu::PatternParams>(toFloat(*pattern_));
+    if (cloudAirShadowEnabled(*floatPattern_))
+      shadowMap_ = cloudShadowMapFor(floatParams_, *floatPattern_);
   }
 }
 
@@ -118,7 +120,7 @@ glm::dvec3 SkyEvaluator::referenceWithPattern(const glm::dvec3& d, const glm::dv
   glm::dvec3 L = sky + dbl::unperturbedSunDisk(params_, d, up);
   if (q.cloudsEnabled != 0 && q.cloudProjection == dbl::kCloudProjectionLayer) {
     const dbl::CloudVolume v = dbl::cloudLayerVolume(params_, q, d, up);
-    if (v.alpha > 0.0) L = dbl::compositeCloudVolume(params_, d, up, L, v);
+    if (v.alpha > 0.0 || v.skyShadow < 1.0) L = dbl::compositeCloudVolume(params_, d, up, L, v);
     return glm::max(L, glm::dvec3(0.0));
   }
   const dbl::CloudLayer c = dbl::cloudLayer(params_, q, d, up);
@@ -128,6 +130,7 @@ glm::dvec3 SkyEvaluator::referenceWithPattern(const glm::dvec3& d, const glm::dv
 
 glm::dvec3 SkyEvaluator::radianceWithUp(const glm::dvec3& d, const glm::dvec3& up) const {
   const TransmittanceTableScope scope(table_.get(), view_.get(), multiple_.get());
+  const CloudShadowMapScope shadows(shadowMap_.get());
   if (tier_ == ModelTier::Reference)
     return pattern_ ? referenceWithPattern(d, up) : referenceRadiance(params_, d, up, referenceOptions_);
   if (floatPattern_)
@@ -143,6 +146,7 @@ glm::vec3 SkyEvaluator::radianceFloat(const glm::vec3& unitDirection) const {
   if (tier_ == ModelTier::Reference) return glm::vec3(radianceWithUp(glm::dvec3(unitDirection), {0.0, 1.0, 0.0}));
   const glm::vec3 up(0.0f, 1.0f, 0.0f);
   const TransmittanceTableScope scope(table_.get(), view_.get(), multiple_.get());
+  const CloudShadowMapScope shadows(shadowMap_.get());
   if (floatPattern_) return gpu::patternedSkyRadiance(floatParams_, *floatPattern_, unitDirection, up);
   return gpu::skyRadiance(floatParams_, unitDirection, up);
 }

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <condition_variable>
+#include <cstring>
 #include <deque>
 #include <mutex>
 
@@ -371,6 +372,12 @@ dbl::PatternParams makePatternParams(const Style& style, PatternPackingReport* r
     const double wind = bounded(c.windDeg, -360.0, 360.0, 0.0) * kDegToRad;
     q.cloudWind = glm::dvec4(std::sin(wind), 0.0, -std::cos(wind), frequency);
   }
+  {
+    // The layer's shadow in the air: only a layer casts one (painted clouds stand nowhere).
+    const CloudShadows& cs = style.atmosphere.cloudShadows;
+    const bool shadows = cs.enabled && c.projection == CloudProjection::Layer;
+    q.cloudAirShadow = glm::dvec4(shadows ? bounded(cs.strength, 0.0, 1.0, 0.0) : 0.0, 0.0, 0.0, 0.0);
+  }
   if (cloudsEnabled(style)) {
     packBlobs(style, q, r);
     packSplines(style, q, r);
@@ -405,6 +412,7 @@ gpu::PatternParams toFloat(const dbl::PatternParams& d) {
   f.cloudWind = glm::vec4(d.cloudWind);
   f.cloudAmbientTop = glm::vec4(d.cloudAmbientTop);
   f.cloudAmbientBottom = glm::vec4(d.cloudAmbientBottom);
+  f.cloudAirShadow = glm::vec4(d.cloudAirShadow);
   for (int i = 0; i < gpu::kMaxCloudBlobs; ++i) f.cloudBlobs[i] = glm::vec4(d.cloudBlobs[i]);
   for (int i = 0; i < gpu::kMaxCloudBlobs / 4; ++i) f.cloudBlobStrengths[i] = glm::vec4(d.cloudBlobStrengths[i]);
   for (int i = 0; i < gpu::kMaxCloudVertices; ++i) {
@@ -446,6 +454,70 @@ CloudNoiseVolume bakeCloudNoiseVolume(const CloudNoiseKey& key) {
   detail::onEveryCore(rows);
   return v;
 }
+
+CloudShadowMap bakeCloudShadowMap(const gpu::SkyParams& p, const gpu::PatternParams& q) {
+  CloudShadowMap m{std::vector<float>(size_t(kCloudShadowMapTexels))};
+  auto rows = [&](int first, int step) {
+    for (int y = first; y < gpu::kCloudShadowMapHeight; y += step)
+      for (int x = 0; x < gpu::kCloudShadowMapWidth; ++x) {
+        const float t = gpu::cloudShadowMapBakeTexel(p, q, x, y);
+        m.texels[size_t(y) * size_t(gpu::kCloudShadowMapWidth) + size_t(x)] = std::isfinite(t) ? t : 1.0f;
+      }
+  };
+  detail::onEveryCore(rows);
+  return m;
+}
+
+namespace {
+// What a shadow map's texels depend on: the pattern block without the tier's step counts, the
+// skylight and the shadow's strength, and the sun, the planet and the viewer.
+struct CloudShadowMapKey {
+  gpu::PatternParams q;
+  glm::vec3 sun;
+  float planetRadius;
+  float viewerAltitude;
+};
+CloudShadowMapKey cloudShadowMapKeyOf(const gpu::SkyParams& p, const gpu::PatternParams& q) {
+  CloudShadowMapKey k;
+  std::memset(&k, 0, sizeof k);
+  k.q = q;
+  k.q.cloudStepScale = 0.0f;
+  k.q.cloudShadowSteps = 0;
+  k.q.cloudTier = 0;
+  k.q.cloudAmbientTop = glm::vec4(0.0f);
+  k.q.cloudAmbientBottom = glm::vec4(0.0f);
+  k.q.cloudAirShadow = glm::vec4(0.0f);
+  k.sun = p.sunDirection;
+  k.planetRadius = p.planetRadius;
+  k.viewerAltitude = p.viewerAltitude;
+  return k;
+}
+constexpr size_t kCloudShadowMapsCached = 4;
+std::mutex cloudShadowMutex;
+std::deque<std::pair<std::shared_ptr<const CloudShadowMapKey>, std::shared_ptr<const CloudShadowMap>>> cloudShadowCache;
+}  // namespace
+
+std::shared_ptr<const CloudShadowMap> cloudShadowMapFor(const gpu::SkyParams& p, const gpu::PatternParams& q) {
+  auto key = std::make_shared<const CloudShadowMapKey>(cloudShadowMapKeyOf(p, q));
+  const std::lock_guard lock(cloudShadowMutex);
+  for (auto it = cloudShadowCache.begin(); it != cloudShadowCache.end(); ++it)
+    if (std::memcmp(it->first.get(), key.get(), sizeof(CloudShadowMapKey)) == 0) {
+      auto entry = *it;
+      cloudShadowCache.erase(it);
+      cloudShadowCache.push_front(entry);
+      return entry.second;
+    }
+  // Baked under the lock: evaluators of one style made at once (auto's) wait for the one bake.
+  auto map = std::make_shared<const CloudShadowMap>(bakeCloudShadowMap(p, q));
+  cloudShadowCache.emplace_front(std::move(key), map);
+  if (cloudShadowCache.size() > kCloudShadowMapsCached) cloudShadowCache.pop_back();
+  return map;
+}
+
+CloudShadowMapScope::CloudShadowMapScope(const CloudShadowMap* map) : previous_(detail::currentCloudShadowMap) {
+  detail::currentCloudShadowMap = map;
+}
+CloudShadowMapScope::~CloudShadowMapScope() { detail::currentCloudShadowMap = previous_; }
 
 namespace {
 // The cache: the last kCloudNoiseCached volumes used (8 MiB each), the newest first.

@@ -11,4 +11,11 @@ using namespace glm;
 Real cloudNoiseBilinear(IN(PatternParams) q, int sx, int sy, int x0, int x1, int y0, int y1, Real fx, Real fy) {
   return sky::detail::cloudNoiseBilinearOf(sky::cloudNoiseKey(q), sx, sy, x0, x1, y0, y1, fx, fy);
 }
+
+// The shadow map in scope (sky_core/pattern.h), or the texel computed where none is.
+Real cloudShadowMapFetch(IN(SkyParams) p, IN(PatternParams) q, int ix, int iy) {
+  if (const sky::CloudShadowMap* m = sky::detail::currentCloudShadowMap)
+    return m->texels[size_t(iy) * size_t(kCloudShadowMapWidth) + size_t(ix)];
+  return cloudShadowMapBakeTexel(p, q, ix, iy);
+}
 }  // namespace sky::gpu

@@ -1024,6 +1024,7 @@ const Style& defaultStyle() {
     s.clouds.projection = CloudProjection::Layer;  // new styles: clouds with perspective
     s.render.cloudTier = CloudTier::Auto;          // and their cheapest tier within the budget
     s.clouds.noise = CloudNoise::Baked;            // and the baked noise
+    s.atmosphere.cloudShadows.enabled = true;      // and the layer's shadow in the air
     s.description =
         "The built-in default: an Earth-like atmosphere (Bruneton's constants), the sun 30 degrees "
         "high straight ahead. Start here.";

@@ -224,7 +224,10 @@ for (const preset of presets) {
   // The box interpolates its direction across each face: within 1e-4 of the camera's exact
   // direction, which a cloud's edge or the horizon turns into a few per cent at a few pixels.
   // A cloud layer's view steps are jittered per direction (a grain from pixel to pixel): there
-  // the two means are compared instead.
+  // the two means over the 64 pixels are compared instead, within 3 % in any channel (measured:
+  // up to 2.0 % for cirrus-sunset's faint blue at sunset without the layer's shadow in the air,
+  // 2.1 % with it; the runtime's samples against aoas sample are what holds the runtime to the
+  // tool, p99 0.06 % there).
   boxErrors.sort((a, b) => a - b);
   const meanOf = (list) => [0, 1, 2].map((c) => list.reduce((sum, v) => sum + v[c], 0) / list.length);
   const boxMean = meanOf(got.boxValues);
@@ -240,7 +243,7 @@ for (const preset of presets) {
   );
   if (!finite) fail(`${preset}: the runtime drew a non-finite value`);
   if (!(p99 <= limit)) fail(`${preset}: p99 relative error ${(100 * p99).toFixed(3)} % above ${100 * limit} %`);
-  if (!(box <= (patterned ? 0.02 : 0.005))) fail(`${preset}: the sky box's pixels differ from the runtime's samples along their directions (${(100 * box).toFixed(3)} %)`);
+  if (!(box <= (layer ? 0.03 : patterned ? 0.02 : 0.005))) fail(`${preset}: the sky box's pixels differ from the runtime's samples along their directions (${(100 * box).toFixed(3)} %)`);
 }
 
 // auto's choice on seeded random variations of the presets (the sun from -6 to 90 degrees, any

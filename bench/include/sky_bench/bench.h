@@ -146,6 +146,7 @@ struct CloudTierBenchRow {
   double ns = 0.0;          // CPU ns per direction
   ErrorStats luminance;     // against full (0 for full itself)
   bool autoChoice = false;  // auto picks this tier for the sky
+  bool withoutShadows = false;  // the full tier with the layer's shadow in the air off (what the shadow costs)
 };
 struct CloudTierBenchOptions {
   bool quick = false;      // one sky per preset, 64 directions (CI smoke test)

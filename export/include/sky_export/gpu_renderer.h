@@ -197,6 +197,8 @@ class GpuSkyRenderer final : public SkyRenderer {
   void countFirstDraw();
   unsigned cloudNoiseTexture_ = 0;  // the baked cloud noise's atlas (pattern.h), as uploaded for cloudNoiseKey_
   CloudNoiseKey cloudNoiseKey_;
+  unsigned cloudShadowTexture_ = 0;  // the layer's shadow map (pattern.h), the evaluator's, uploaded by setStyle
+  void uploadCloudShadowMap();
   int previewWidth_ = 0, previewHeight_ = 0;  // as allocated
   glm::vec3 previewSunTransmittance_{0.0f}, previewSunTransmittanceSlope_{0.0f};  // previews: the sun disk's
   int viewWidth_ = 0, viewHeight_ = 0;                                      // as allocated

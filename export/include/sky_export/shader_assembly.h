@@ -16,6 +16,7 @@ struct ShaderFeatures {
   bool clouds = false;
   bool cloudLayer = false;  // the clouds lie on the layer with perspective (else the dome's code only)
   bool cloudNoise = false;  // ... and read their body from the baked noise volume (clouds.noise "baked")
+  bool cloudAirShadow = false;  // ... and shadow the air (atmosphere.cloudShadows on, strength > 0): the shadow map
   bool mie = true;    // false: the style has no Mie scattering or absorption (compiled out)
   bool ozone = true;  // false: no ozone layer (compiled out)
   int groundMode = -1;  // the style's gpu::kGround* compiled in; -1: switched by SkyParams.groundMode

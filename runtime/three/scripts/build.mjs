@@ -27,6 +27,7 @@ const parts = {
   multipleScatteringOrderBake: 'multiple_scattering_order_bake.frag.glsl',
   webSky: 'web_sky.frag.glsl',
   cloudNoiseBake: 'cloud_noise_bake.frag.glsl',
+  cloudShadowMapBake: 'cloud_shadow_map_bake.frag.glsl',
 };
 const sources = {};
 for (const [name, file] of Object.entries(parts)) sources[name] = readFileSync(join(repo, 'shaders', file), 'utf8');
@@ -45,9 +46,11 @@ const msSize = lutHeader.match(/inline constexpr int kMsTableWidth = (\d+), kMsT
 if (!msSize) throw new Error('sky_core/include/sky_core/lut.h: no kMsTableWidth, kMsTableHeight');
 const msTable = { width: Number(msSize[1]), height: Number(msSize[2]) };
 
-// The baked cloud noise's atlas and the body's octaves, from the shader's own constants.
+// The baked cloud noise's atlas, the body's octaves and the layer's shadow map, from the shader's
+// own constants.
 const cloudNoise = {};
-for (const k of ['kCloudNoiseAtlasWidth', 'kCloudNoiseAtlasHeight', 'kCloudShapeOctaves', 'kCloudTypeCumulus']) {
+for (const k of ['kCloudNoiseAtlasWidth', 'kCloudNoiseAtlasHeight', 'kCloudShapeOctaves', 'kCloudTypeCumulus',
+  'kCloudShadowMapWidth', 'kCloudShadowMapHeight']) {
   const m = sources.patternTypes.match(new RegExp(`const int ${k} = (\\d+);`));
   if (!m) throw new Error(`shaders/pattern_types.glsl: no constant ${k}`);
   cloudNoise[k] = Number(m[1]);

@@ -29,6 +29,7 @@ import {
   multipleScatteringBakeShader,
   multipleScatteringOrderBakeShader,
   cloudNoiseBakeShader,
+  cloudShadowMapBakeShader,
 } from './shaders.js';
 import { cloudNoise as kCloudNoise, skyParamsFields } from '../generated/aoas-generated.js';
 
@@ -211,6 +212,7 @@ export class AoasSky {
       uMultipleScatteringSpread: { value: state.multiple?.textures[2] ?? null },
       uMultipleScatteringSunward: { value: state.multiple?.textures[3] ?? null },
       uCloudNoise: { value: state.cloudNoise?.texture ?? null },
+      uCloudShadowMap: { value: state.cloudShadow?.texture ?? null },
     };
   }
 
@@ -324,6 +326,19 @@ export class AoasSky {
     state.pattern = q;
     this._uploadPattern(state);
     if (features.cloudNoise) state.cloudNoise = this._cloudNoiseFor(state);
+    // The layer's shadow map for this style and sun, by the tool's own texel function.
+    if (features.cloudAirShadow) {
+      state.cloudShadow = new THREE.WebGLRenderTarget(kCloudNoise.kCloudShadowMapWidth, kCloudNoise.kCloudShadowMapHeight, {
+        type: THREE.FloatType,
+        format: THREE.RedFormat,
+        minFilter: THREE.NearestFilter,
+        magFilter: THREE.NearestFilter,
+        depthBuffer: false,
+        generateMipmaps: false,
+      });
+      const bake = { uSky: { value: skyUniformValue(params) }, uCloudNoise: { value: state.cloudNoise?.texture ?? null } };
+      this._draw(this._pass(cloudShadowMapBakeShader(features), bake), state.cloudShadow, state);
+    }
     // The ground's ambient light: pi x the zenith radiance without the sun disk (the host's
     // evaluator; the lut tier's zenith integrated with 128 sun samples).
     const zenith = { ...params, sunDiskRadiance: [0, 0, 0] };
@@ -362,6 +377,7 @@ export class AoasSky {
     state.transmittance?.dispose();
     state.multiple?.dispose();
     state.multiplePsi?.dispose();
+    state.cloudShadow?.dispose();
     if (state.ubo) this.renderer.getContext().deleteBuffer(state.ubo);
     state.ubo = null;
   }

@@ -397,6 +397,7 @@ export function makePatternParams(style) {
     cloudWind: [0, 0, 0, 0],
     cloudAmbientTop: [0, 0, 0, 0],
     cloudAmbientBottom: [0, 0, 0, 0],
+    cloudAirShadow: [0, 0, 0, 0],
     cloudBlobs: zeros(kMaxCloudBlobs),
     cloudBlobStrengths: zeros(kMaxCloudBlobs / 4),
     cloudVertices: zeros(kMaxCloudVertices),
@@ -428,6 +429,9 @@ export function makePatternParams(style) {
   const featureKm = Math.max((q.cloudBaseKm + 0.5 * q.cloudThicknessKm) * angleRad(c.scaleDeg), 1e-3);
   const wind = bounded(c.windDeg, -360, 360, 0) * DEG;
   q.cloudWind = [Math.sin(wind), 0, -Math.cos(wind), 1 / featureKm];
+  // The layer's shadow in the air: only a layer casts one (pattern.cpp's makePatternParams).
+  const shadows = style.atmosphere.cloudShadows;
+  q.cloudAirShadow = [shadows.enabled && c.projection === 'layer' ? bounded(shadows.strength, 0, 1, 0) : 0, 0, 0, 0];
   if (cloudsEnabled(style)) {
     packBlobs(style, q);
     packSplines(style, q);
@@ -466,8 +470,8 @@ function roundVerticesToFloat(q) {
   }
 }
 
-// The PatternParams block in std140 (the C++ layout, sky_core/pattern.h asserts it): 13968 bytes.
-export const kPatternBlockBytes = 13968;
+// The PatternParams block in std140 (the C++ layout, sky_core/pattern.h asserts it): 13984 bytes.
+export const kPatternBlockBytes = 13984;
 export function packPatternBlock(q, target = new ArrayBuffer(kPatternBlockBytes)) {
   const view = new DataView(target);
   let offset = 0;
@@ -508,6 +512,7 @@ export function packPatternBlock(q, target = new ArrayBuffer(kPatternBlockBytes)
   v4(q.cloudWind);
   v4(q.cloudAmbientTop);
   v4(q.cloudAmbientBottom);
+  v4(q.cloudAirShadow);
   for (const key of ['cloudBlobs', 'cloudBlobStrengths', 'cloudVertices', 'cloudSplineSpans', 'cloudSplineBounds', 'cloudSplineFill'])
     q[key].forEach(v4);
   if (offset !== kPatternBlockBytes) throw new Error(`PatternParams packed to ${offset} bytes, expected ${kPatternBlockBytes}`);
@@ -528,6 +533,7 @@ export function shaderFeatures(style, tier) {
     ambiguity: ambiguityEnabled(style),
     clouds,
     cloudLayer: clouds && style.clouds.projection === 'layer',
+    cloudAirShadow: clouds && style.clouds.projection === 'layer' && a.cloudShadows.enabled && a.cloudShadows.strength > 0,
     cloudNoise: clouds && style.clouds.projection === 'layer' && style.clouds.noise === 'baked',
     mie: [0, 1, 2].some((k) => s.miePerKm[k] !== 0 || s.mieAbsorptionPerKm[k] !== 0),
     ozone: a.ozone.enabled && a.ozone.widthKm > 0,

@@ -15,6 +15,7 @@ export function skyFragmentShader(features, options = {}) {
   src += flag('AOAS_ENABLE_CLOUDS', features.clouds);
   src += flag('AOAS_CLOUD_LAYER', features.cloudLayer);
   src += flag('AOAS_CLOUD_NOISE_VOLUME', features.cloudNoise);
+  src += flag('AOAS_CLOUD_AIR_SHADOW', features.cloudAirShadow);
   src += flag('AOAS_ENABLE_MIE', features.mie);
   src += flag('AOAS_ENABLE_OZONE', features.ozone);
   src += `#define AOAS_GROUND_MODE ${features.groundMode}\n`;
@@ -60,6 +61,17 @@ export function cloudNoiseBakeShader() {
     PRECISION +
     '#define AOAS_TIER 2\n#define AOAS_CLOUD_LAYER 1\n#define AOAS_CLOUD_NOISE_VOLUME 0\n#define AOAS_CLOUD_PANORAMA 0\n' +
     ['prelude', 'skyTypes', 'skyModel', 'gpuTables', 'patternTypes', 'pattern', 'cloudNoiseBake'].map((p) => S[p]).join('\n')
+  );
+}
+
+// The layer's shadow map (pattern.glsl, cloudShadowMapBakeTexel), one texel per fragment; it reads
+// the body from the baked noise where the style's is baked.
+export function cloudShadowMapBakeShader(features) {
+  return (
+    PRECISION +
+    '#define AOAS_TIER 2\n#define AOAS_CLOUD_LAYER 1\n#define AOAS_CLOUD_AIR_SHADOW 0\n#define AOAS_CLOUD_PANORAMA 0\n' +
+    flag('AOAS_CLOUD_NOISE_VOLUME', features.cloudNoise) +
+    ['prelude', 'skyTypes', 'skyModel', 'gpuTables', 'patternTypes', 'pattern', 'cloudShadowMapBake'].map((p) => S[p]).join('\n')
   );
 }
 

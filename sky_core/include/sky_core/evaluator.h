@@ -60,6 +60,9 @@ class SkyEvaluator {
   }
   // The packed pattern layer, or null when the style uses none.
   const gpu::PatternParams* floatPattern() const { return floatPattern_.get(); }
+  // The layer's shadow map (sky_core/pattern.h), baked at construction when the style draws the
+  // layer's shadow in the air, else null. Every radiance() reads it.
+  const CloudShadowMap* cloudShadowMap() const { return shadowMap_.get(); }
 
   // Linear radiance along a unit direction in the style frame (+Y up), the viewer at the
   // dome centre (apex = +Y).
@@ -87,6 +90,7 @@ class SkyEvaluator {
   std::shared_ptr<const MultipleScatteringTable> multiple_;  // when the style asks for it
   std::shared_ptr<const dbl::PatternParams> pattern_;       // null: no pattern layer
   std::shared_ptr<const gpu::PatternParams> floatPattern_;  // shared: copies stay cheap (14 KB)
+  std::shared_ptr<const CloudShadowMap> shadowMap_;          // when the layer shadows the air
 };
 
 }  // namespace sky

@@ -36,6 +36,11 @@
   Real worleyNoiseTiled(IN(Real3) x, Uint seed, int period);                                         \
   Real cloudBodyNoiseTiled(IN(PatternParams) q, IN(Real3) y, int period);                            \
   Real cloudNoiseBakeTexel(IN(PatternParams) q, int ax, int ay);                                     \
+  Real cloudShadowMapBakeTexel(IN(SkyParams) p, IN(PatternParams) q, int ix, int iy);                \
+  Real cloudLayerSunTransmittance(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) y);                \
+  Real3 cloudShadowMapPoint(IN(SkyParams) p, IN(PatternParams) q, Real rho, Real theta);             \
+  Real cloudShadowMapReach(IN(SkyParams) p, IN(PatternParams) q);                                    \
+  Real cloudShadowMapLookup(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) y, Real beyond);         \
   Real cloudNoiseVolume(IN(PatternParams) q, IN(Real3) y);                                           \
   Real cloudBody(IN(PatternParams) q, IN(Real3) y);                                                  \
   Real cloudAltitude(IN(Real3) x, Real R, Real rx);                                                  \
@@ -45,6 +50,9 @@
   Real cloudShadowDepth(IN(PatternParams) q, IN(Real3) x, Real hf, IN(Real3) toSun, Real R, Real h, Real sigma, \
                         Real base, Real thick);                                                      \
   Real cloudViewDetailLod(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) d, IN(Real3) up);          \
+  CloudVolume cloudLayerMarch(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) d, IN(Real3) up);      \
+  Real2 cloudAirShadowAlong(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) d, IN(Real3) up, Real tEnd, Real tCut, \
+                            Real diffuse);                                                          \
   CloudVolume cloudLayerVolume(IN(SkyParams) p, IN(PatternParams) q, IN(Real3) d, IN(Real3) up);     \
   Real3 cloudAirTransmittance(IN(SkyParams) p, Real h, Real mu, Real t);                             \
   Real3 compositeCloudVolumeFrom(IN(SkyParams) p, IN(Real3) d, IN(Real3) up, IN(Real3) sky, IN(Real3) fromViewer, \
@@ -90,12 +98,13 @@ static_assert(offsetof(sky::gpu::PatternParams, cloudTint) == 48);
 static_assert(offsetof(sky::gpu::PatternParams, cloudProjection) == 64);
 static_assert(offsetof(sky::gpu::PatternParams, cloudStepScale) == 80);
 static_assert(offsetof(sky::gpu::PatternParams, cloudWind) == 96);
-static_assert(offsetof(sky::gpu::PatternParams, cloudBlobs) == 144);
-static_assert(offsetof(sky::gpu::PatternParams, cloudBlobStrengths) == 144 + 16 * sky::gpu::kMaxCloudBlobs);
-static_assert(offsetof(sky::gpu::PatternParams, cloudVertices) == 144 + 16 * (sky::gpu::kMaxCloudBlobs * 5 / 4));
+static_assert(offsetof(sky::gpu::PatternParams, cloudAirShadow) == 144);
+static_assert(offsetof(sky::gpu::PatternParams, cloudBlobs) == 160);
+static_assert(offsetof(sky::gpu::PatternParams, cloudBlobStrengths) == 160 + 16 * sky::gpu::kMaxCloudBlobs);
+static_assert(offsetof(sky::gpu::PatternParams, cloudVertices) == 160 + 16 * (sky::gpu::kMaxCloudBlobs * 5 / 4));
 static_assert(offsetof(sky::gpu::PatternParams, cloudSplineFill) + 16 * sky::gpu::kMaxCloudSplines ==
               sizeof(sky::gpu::PatternParams));
-static_assert(sizeof(sky::gpu::PatternParams) == 13968 && sizeof(sky::gpu::PatternParams) <= 16384,
+static_assert(sizeof(sky::gpu::PatternParams) == 13984 && sizeof(sky::gpu::PatternParams) <= 16384,
               "PatternParams must fit the smallest uniform block OpenGL 4.5 guarantees");
 
 namespace sky {
@@ -196,6 +205,43 @@ inline Real cloudNoiseBilinearOf(const CloudNoiseKey& key, int sx, int sy, int x
   assert(sx + x0 >= 0 && sx + x1 < gpu::kCloudNoiseAtlasWidth && sy + y0 >= 0 && sy + y1 < gpu::kCloudNoiseAtlasHeight);
   return glm::mix(glm::mix(Real(row0[x0]), Real(row0[x1]), fx), glm::mix(Real(row1[x0]), Real(row1[x1]), fx), fy);
 }
+}  // namespace detail
+
+// The layer's shadow map (pattern.glsl, cloudShadowMapBakeTexel): its transmittance towards the
+// sun from its base, kCloudShadowMapWidth x kCloudShadowMapHeight floats, row-major, baked for one
+// style and sun. An evaluator whose style draws the layer's shadow in the air bakes one and puts
+// it in scope while it evaluates; the GPU renderer uploads its texels.
+struct CloudShadowMap {
+  std::vector<float> texels;
+};
+inline constexpr int kCloudShadowMapTexels = gpu::kCloudShadowMapWidth * gpu::kCloudShadowMapHeight;
+// Every texel through gpu::cloudShadowMapBakeTexel (float, the GPU's arithmetic), on every core;
+// a non-finite texel (none is expected) is stored as 1.
+CloudShadowMap bakeCloudShadowMap(const gpu::SkyParams& p, const gpu::PatternParams& q);
+// The map for (p, q), from a cache of the last few baked (keyed by what the texels depend on: the
+// layer's density field and the sun, the planet and the viewer's altitude, not the cloud tier
+// nor the skylight), so the evaluators auto builds for one style share one bake.
+std::shared_ptr<const CloudShadowMap> cloudShadowMapFor(const gpu::SkyParams& p, const gpu::PatternParams& q);
+// Whether the layer's shadow in the air is drawn for q (a shadow map is needed).
+template <class Q>
+inline bool cloudAirShadowEnabled(const Q& q) {
+  return q.cloudsEnabled != 0 && q.cloudProjection == gpu::kCloudProjectionLayer && q.cloudAirShadow.x > 0;
+}
+
+// Makes `map` the shadow map the model reads on this thread while the scope lives (null: none,
+// and the hook computes each texel it reads, the same numbers, slowly).
+class CloudShadowMapScope {
+ public:
+  explicit CloudShadowMapScope(const CloudShadowMap* map);
+  ~CloudShadowMapScope();
+  CloudShadowMapScope(const CloudShadowMapScope&) = delete;
+  CloudShadowMapScope& operator=(const CloudShadowMapScope&) = delete;
+
+ private:
+  const CloudShadowMap* previous_;
+};
+namespace detail {
+inline thread_local const CloudShadowMap* currentCloudShadowMap = nullptr;
 }  // namespace detail
 
 // A centripetal (alpha = 0.5) Catmull-Rom curve through unit vectors, evaluated in 3-D

@@ -36,6 +36,13 @@ struct OzoneLayer {
   double widthKm = 30.0;                               // full width of the tent (10..40 km)
 };
 
+// The cloud layer's shadow in the air (crepuscular rays, the haze beneath a deck): off in every
+// file without the key (the layer's mean shadow only, as before it), on in new styles.
+struct CloudShadows {
+  bool enabled = false;    // new styles: true (defaultStyle)
+  double strength = 1.0;   // [0, 1]: 1 the physical shadow, less lets the shadowed air keep some light
+};
+
 struct Atmosphere {
   double planetRadiusKm = 6360.0;
   double atmosphereHeightKm = 60.0;
@@ -45,6 +52,7 @@ struct Atmosphere {
   // Light scattered more than once (sky_model.glsl, "Multiple scattering"): 0 single
   // scattering (what a file without the key means), 1 physical, up to 2 an artistic boost.
   double multipleScattering = 0.0;
+  CloudShadows cloudShadows;
 };
 
 // The hue: scattering constants, any colour allowed (non-photoreal included).

@@ -178,6 +178,9 @@ inline constexpr StyleField kStyleFields[] = {
      {"ozone layer width", 0.1, 1e3, "%.1f km", true}},
     {"/atmosphere/multipleScattering", AOAS_S(atmosphere.multipleScattering), closedRange(0.0, 2.0), "",
      {"multiple scattering", 0.0, 2.0, "%.2f"}},
+    {"/atmosphere/cloudShadows/enabled", AOAS_S(atmosphere.cloudShadows.enabled), {}, "", {"cloud shadows in the air"}},
+    {"/atmosphere/cloudShadows/strength", AOAS_S(atmosphere.cloudShadows.strength), kUnitRange, "",
+     {"shadow strength", 0.0, 1.0, "%.2f"}},
 
     {"/scattering/rayleighPerKm", AOAS_S(scattering.rayleighPerKm), kCoefficientRangePerKm, "1/km",
      coefficientUi("Rayleigh scattering")},
