@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # Every preset (and the built-in default) exported as a small float EXR panorama on the GPU and
-# on the CPU, its bytes compared with the checksums stored in tests/data/export-checksums.txt.
+# on the CPU, its pixels' hash (oiiotool --hash: SHA-1 of the pixel data, not of the file, whose
+# header carries the style's JSON) compared with those stored in tests/data/export-checksums.txt.
 # A change to the code that is not meant to change the look must leave every line as it is; a
 # change that is meant to (a model fix, a new preset) regenerates the file deliberately:
 #   AOAS=build/app/aoas SRC=. bash tests/export_checksums_test.sh --update
-# Exports carry no date unless SOURCE_DATE_EPOCH is set, so equal pixels give equal bytes.
 # Env: AOAS (the binary), SRC (the source tree).
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 stored="$SRC/tests/data/export-checksums.txt"
@@ -33,13 +33,13 @@ for backend in gpu cpu; do
       fail "$backend $name: no GPU context: $(cat "$work/stderr")"
       continue
     fi
-    echo "$backend $name $(sha256sum "$out/sky_equirect.exr" | cut -d' ' -f1)" >>"$work/now"
+    echo "$backend $name $(oiiotool --hash "$out/sky_equirect.exr" | awk '/SHA-1:/ {print $2}')" >>"$work/now"
   done
 done
 
 if [ "${1:-}" = --update ]; then
   {
-    echo "# backend style sha256 of its 48x24 float EXR panorama (tests/export_checksums_test.sh --update)"
+    echo "# backend style SHA-1 of its 48x24 float EXR panorama's pixels (tests/export_checksums_test.sh --update)"
     cat "$work/now"
   } >"$stored"
   echo "wrote $stored"
@@ -49,7 +49,7 @@ fi
 while read -r backend name sum; do
   want=$(grep -v '^#' "$stored" | awk -v b="$backend" -v n="$name" '$1 == b && $2 == n {print $3}')
   if [ -z "$want" ]; then fail "$backend $name: no stored checksum (regenerate with --update)"
-  elif [ "$want" != "$sum" ]; then fail "$backend $name: pixels changed (sha256 $sum, stored $want)"
+  elif [ "$want" != "$sum" ]; then fail "$backend $name: pixels changed (SHA-1 $sum, stored $want)"
   else pass; fi
 done <"$work/now"
 stored_lines=$(grep -vc '^#' "$stored")
