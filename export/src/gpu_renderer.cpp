@@ -558,45 +558,40 @@ void GpuSkyRenderer::uploadMultipleScattering(const MultipleScatteringTable& tab
                   table.texels.data() + size_t(i) * size_t(kMsTableWidth), size_t(table.width));
 }
 
+// A table of one float per texel, fetched by texel and filtered in the shader (the baked noise,
+// the shadow map): created on first use, on `unit`.
+void GpuSkyRenderer::uploadFetchedFloats(unsigned& texture, int unit, int width, int height, const float* texels) {
+  if (!texture) glGenTextures(1, &texture);
+  glActiveTexture(GLenum(GL_TEXTURE0 + unit));
+  glBindTexture(GL_TEXTURE_2D, texture);
+  GLint previousAlignment = 4;
+  glGetIntegerv(GL_UNPACK_ALIGNMENT, &previousAlignment);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_R32F, width, height, 0, GL_RED, GL_FLOAT, texels);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, previousAlignment);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, 0);
+  glActiveTexture(GL_TEXTURE0);
+}
+
 // The style's baked cloud noise, the CPU's texels as they are (the CPU's cloudNoiseTexel reads the
 // same volume): uploaded when its key (seed, cells, octaves) differs from the one uploaded.
 void GpuSkyRenderer::uploadCloudNoise() {
   const CloudNoiseKey key = cloudNoiseKey(*sky_->floatPattern());
   if (cloudNoiseTexture_ && key == cloudNoiseKey_) return;
   const std::shared_ptr<const CloudNoiseVolume> volume = cloudNoiseVolumeFor(key);
-  if (!cloudNoiseTexture_) glGenTextures(1, &cloudNoiseTexture_);
-  glActiveTexture(GLenum(GL_TEXTURE0 + kCloudNoiseUnit));
-  glBindTexture(GL_TEXTURE_2D, cloudNoiseTexture_);
-  GLint previousAlignment = 4;
-  glGetIntegerv(GL_UNPACK_ALIGNMENT, &previousAlignment);
-  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_R32F, gpu::kCloudNoiseAtlasWidth, gpu::kCloudNoiseAtlasHeight, 0, GL_RED, GL_FLOAT,
-               volume->texels.data());
-  glPixelStorei(GL_UNPACK_ALIGNMENT, previousAlignment);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);  // fetched, filtered in the shader
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, 0);
-  glActiveTexture(GL_TEXTURE0);
+  uploadFetchedFloats(cloudNoiseTexture_, kCloudNoiseUnit, gpu::kCloudNoiseAtlasWidth, gpu::kCloudNoiseAtlasHeight,
+                      volume->texels.data());
   cloudNoiseKey_ = key;
 }
 
 // The layer's shadow map, the evaluator's texels as they are (the CPU reads the same map).
 void GpuSkyRenderer::uploadCloudShadowMap() {
   const CloudShadowMap* map = sky_->cloudShadowMap();
-  if (!map) return;
-  if (!cloudShadowTexture_) glGenTextures(1, &cloudShadowTexture_);
-  glActiveTexture(GLenum(GL_TEXTURE0 + kCloudShadowMapUnit));
-  glBindTexture(GL_TEXTURE_2D, cloudShadowTexture_);
-  GLint previousAlignment = 4;
-  glGetIntegerv(GL_UNPACK_ALIGNMENT, &previousAlignment);
-  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_R32F, gpu::kCloudShadowMapWidth, gpu::kCloudShadowMapHeight, 0, GL_RED, GL_FLOAT,
-               map->texels.data());
-  glPixelStorei(GL_UNPACK_ALIGNMENT, previousAlignment);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);  // fetched, filtered in the shader
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, 0);
-  glActiveTexture(GL_TEXTURE0);
+  if (map)
+    uploadFetchedFloats(cloudShadowTexture_, kCloudShadowMapUnit, gpu::kCloudShadowMapWidth, gpu::kCloudShadowMapHeight,
+                        map->texels.data());
 }
 
 void GpuSkyRenderer::bindTables() {

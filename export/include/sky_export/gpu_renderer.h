@@ -199,6 +199,7 @@ class GpuSkyRenderer final : public SkyRenderer {
   CloudNoiseKey cloudNoiseKey_;
   unsigned cloudShadowTexture_ = 0;  // the layer's shadow map (pattern.h), the evaluator's, uploaded by setStyle
   void uploadCloudShadowMap();
+  void uploadFetchedFloats(unsigned& texture, int unit, int width, int height, const float* texels);
   int previewWidth_ = 0, previewHeight_ = 0;  // as allocated
   glm::vec3 previewSunTransmittance_{0.0f}, previewSunTransmittanceSlope_{0.0f};  // previews: the sun disk's
   int viewWidth_ = 0, viewHeight_ = 0;                                      // as allocated

@@ -49,10 +49,10 @@ function skyUniformValue(p) {
   return value;
 }
 
-function floatTarget(width, height, count = 1) {
+function floatTarget(width, height, count = 1, format = THREE.RGBAFormat) {
   return new THREE.WebGLRenderTarget(width, height, {
     type: THREE.FloatType,
-    format: THREE.RGBAFormat,
+    format,
     minFilter: THREE.NearestFilter,
     magFilter: THREE.NearestFilter,
     depthBuffer: false,
@@ -60,6 +60,9 @@ function floatTarget(width, height, count = 1) {
     count,
   });
 }
+
+// One float per texel, fetched by texel (the baked noise, the shadow map).
+const fetchedFloatTarget = (width, height) => floatTarget(width, height, 1, THREE.RedFormat);
 
 function fullScreenTriangle() {
   const g = new THREE.BufferGeometry();
@@ -225,14 +228,7 @@ export class AoasSky {
     const key = `${q.cloudSeed}/${q.cloudType === kCloudNoise.kCloudTypeCumulus ? 1 : 0}/${octaves}`;
     if (this._cloudNoise?.key === key) return this._cloudNoise.target;
     this._cloudNoise?.target.dispose();
-    const target = new THREE.WebGLRenderTarget(kCloudNoise.kCloudNoiseAtlasWidth, kCloudNoise.kCloudNoiseAtlasHeight, {
-      type: THREE.FloatType,
-      format: THREE.RedFormat,
-      minFilter: THREE.NearestFilter,
-      magFilter: THREE.NearestFilter,
-      depthBuffer: false,
-      generateMipmaps: false,
-    });
+    const target = fetchedFloatTarget(kCloudNoise.kCloudNoiseAtlasWidth, kCloudNoise.kCloudNoiseAtlasHeight);
     this._draw(this._pass(cloudNoiseBakeShader(), {}), target, state);
     this._cloudNoise = { key, target };
     return target;
@@ -328,14 +324,7 @@ export class AoasSky {
     if (features.cloudNoise) state.cloudNoise = this._cloudNoiseFor(state);
     // The layer's shadow map for this style and sun, by the tool's own texel function.
     if (features.cloudAirShadow) {
-      state.cloudShadow = new THREE.WebGLRenderTarget(kCloudNoise.kCloudShadowMapWidth, kCloudNoise.kCloudShadowMapHeight, {
-        type: THREE.FloatType,
-        format: THREE.RedFormat,
-        minFilter: THREE.NearestFilter,
-        magFilter: THREE.NearestFilter,
-        depthBuffer: false,
-        generateMipmaps: false,
-      });
+      state.cloudShadow = fetchedFloatTarget(kCloudNoise.kCloudShadowMapWidth, kCloudNoise.kCloudShadowMapHeight);
       const bake = { uSky: { value: skyUniformValue(params) }, uCloudNoise: { value: state.cloudNoise?.texture ?? null } };
       this._draw(this._pass(cloudShadowMapBakeShader(features), bake), state.cloudShadow, state);
     }
